@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs. Idempotent; run as root on a fresh
+# Debian 12 machine. Node packages for the MCAP ecosystem check go into tests/node/
+# (project-local) when npm is present.
+set -euo pipefail
+PKGS=(
+  build-essential cmake ninja-build pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev zlib1g-dev liblz4-dev libzstd-dev
+  python3 python3-matplotlib python3-numpy
+  clang-format clang-tidy iproute2 util-linux procps
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present"
+fi
+here=$(cd "$(dirname "$0")/.." && pwd)
+if [ -f "$here/tests/node/package.json" ] && command -v npm >/dev/null 2>&1; then
+  if [ ! -d "$here/tests/node/node_modules" ]; then
+    (cd "$here/tests/node" && npm install --no-audit --no-fund --silent) || echo "setup: npm install failed; the MCAP ecosystem test will be skipped" >&2
+  fi
+fi

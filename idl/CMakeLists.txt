@@ -1,0 +1,1 @@
+# Placeholder: the DDS foundation generates the types here (fastddsgen -cs at build time).
