@@ -1,0 +1,406 @@
+#include "estimation/state_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "model/kinematics.hpp"
+
+namespace kite::estimation {
+
+namespace {
+
+constexpr double kNsToS = 1e-9;
+
+bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// Constant-acceleration transition and white-jerk process noise over dt (Bar-Shalom,
+// "Estimation with Applications to Tracking and Navigation", sec. 6.2.3).
+template <class Vec, class Mat>
+void predict_ca(Vec& x, Mat& p, double dt, double q) {
+  Mat f = Mat::Identity();
+  f(0, 1) = dt;
+  f(0, 2) = 0.5 * dt * dt;
+  f(1, 2) = dt;
+  const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
+  Mat qm;
+  qm << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,  //
+      dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,     //
+      dt3 / 6.0, dt2 / 2.0, dt;
+  x = f * x;
+  p = f * p * f.transpose() + q * qm;
+}
+
+// Constant-velocity transition and white-acceleration process noise over dt.
+template <class Vec, class Mat>
+void predict_cv(Vec& x, Mat& p, double dt, double q) {
+  Mat f = Mat::Identity();
+  f(0, 1) = dt;
+  Mat qm;
+  qm << dt * dt * dt / 3.0, dt * dt / 2.0, dt * dt / 2.0, dt;
+  x = f * x;
+  p = f * p * f.transpose() + q * qm;
+}
+
+// Innovation z - x0 and its variance p00 + sigma^2.
+template <class Vec, class Mat>
+double innovation_ratio2(const Vec& x, const Mat& p, double z, double sigma) {
+  const double nu = z - x(0);
+  return nu * nu / (p(0, 0) + sigma * sigma);
+}
+
+// Scalar position measurement: H = [1 0 ...].
+template <class Vec, class Mat>
+void correct_scalar(Vec& x, Mat& p, double z, double sigma) {
+  const double s = p(0, 0) + sigma * sigma;
+  const Vec k = p.col(0) / s;
+  x += k * (z - x(0));
+  p -= k * k.transpose() * s;
+  p = 0.5 * (p + p.transpose()).eval();
+}
+
+}  // namespace
+
+const char* to_string(EstimateStatus s) {
+  switch (s) {
+    case EstimateStatus::kInitializing:
+      return "initializing";
+    case EstimateStatus::kOk:
+      return "ok";
+    case EstimateStatus::kDegraded:
+      return "degraded";
+    case EstimateStatus::kInvalid:
+      return "invalid";
+  }
+  return "unknown";
+}
+
+std::string EstimatorSettings::validate() const {
+  std::ostringstream e;
+  auto positive = [&e](const char* name, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) e << name << " must be finite and > 0 (got " << v << "); ";
+  };
+  positive("sigma_theta", sigma_theta);
+  positive("sigma_phi", sigma_phi);
+  positive("sigma_r", sigma_r);
+  positive("q_angle", q_angle);
+  positive("q_r", q_r);
+  positive("max_gap_s", max_gap_s);
+  positive("omega_full", omega_full);
+  positive("q_turn", q_turn);
+  positive("q_speed", q_speed);
+  positive("q_position", q_position);
+  positive("turn_nis_limit", turn_nis_limit);
+  if (!(theta_min < theta_max)) e << "theta_min must be < theta_max; ";
+  if (!(phi_min < phi_max)) e << "phi_min must be < phi_max; ";
+  if (!(r_min < r_max) || !(r_min > 0.0)) e << "r_min must be in (0, r_max); ";
+  if (!(innovation_gate >= 0.0)) e << "innovation_gate must be >= 0 (0 disables); ";
+  if (max_consecutive_outliers < 1) e << "max_consecutive_outliers must be >= 1; ";
+  if (!(omega_hold >= 0.0 && omega_hold < omega_full))
+    e << "omega_hold must be in [0, omega_full); ";
+  if (converge_samples < 1) e << "converge_samples must be >= 1; ";
+  return e.str();
+}
+
+StateEstimator::StateEstimator(const EstimatorSettings& settings) : settings_(settings) {}
+
+void StateEstimator::reset() noexcept {
+  const EstimatorCounters c = est_.counters;
+  started_ = false;
+  samples_since_start_ = 0;
+  consecutive_outliers_ = 0;
+  gamma_held_ = 0.0;
+  est_ = KiteStateEstimate{};
+  est_.counters = c;
+}
+
+void StateEstimator::start(const MeasurementSample& m) noexcept {
+  const auto& s = settings_;
+  // Rates are unknown at start: wide priors that the first ~0.2 s of samples overwrite.
+  x_theta_ << m.theta, 0.0, 0.0;
+  x_phi_ << m.phi, 0.0, 0.0;
+  x_r_ << m.r, 0.0;
+  p_theta_ = Vec3(s.sigma_theta * s.sigma_theta, 1.0, 4.0).asDiagonal();
+  p_phi_ = Vec3(s.sigma_phi * s.sigma_phi, 1.0, 4.0).asDiagonal();
+  p_r_ = Vec2(s.sigma_r * s.sigma_r, 25.0).asDiagonal();
+  started_ = true;
+  turn_active_ = false;
+  last_stamp_ns_ = m.stamp_ns;
+  samples_since_start_ = 1;
+  consecutive_outliers_ = 0;
+}
+
+void StateEstimator::predict(double dt) noexcept {
+  predict_ca(x_theta_, p_theta_, dt, settings_.q_angle);
+  predict_ca(x_phi_, p_phi_, dt, settings_.q_angle);
+  predict_cv(x_r_, p_r_, dt, settings_.q_r);
+  if (turn_active_) turn_predict(dt);
+}
+
+void StateEstimator::turn_start() noexcept {
+  // Initial turn state from the per-axis filter, eq. (2) and the rate magnitude.
+  const double ct = std::cos(x_theta_(0)), st = std::sin(x_theta_(0));
+  const double north = x_theta_(1), east = ct * x_phi_(1);
+  const double omega2 = north * north + east * east;
+  const double east_dot = ct * x_phi_(2) - st * north * x_phi_(1);
+  x_turn_ << x_theta_(0), x_phi_(0), std::atan2(east, north),
+      (north * east_dot - east * x_theta_(2)) / omega2, 0.0, std::sqrt(omega2);
+  const double var_rate = std::max(p_theta_(1, 1), p_phi_(1, 1));
+  p_turn_.setZero();
+  p_turn_(0, 0) = p_theta_(0, 0);
+  p_turn_(1, 1) = p_phi_(0, 0);
+  p_turn_(2, 2) = var_rate / omega2;
+  p_turn_(3, 3) = 1.0;
+  p_turn_(4, 4) = 4.0;
+  p_turn_(5, 5) = var_rate;
+  turn_active_ = true;
+  turn_nis_mean_ = 2.0;
+  ++est_.counters.turn_model_starts;
+}
+
+void StateEstimator::turn_predict(double dt) noexcept {
+  // Eq. (3b), (3c) with omega = v/r, heading at the midpoint of the step; the heading itself
+  // follows a constant-turn-acceleration model.
+  const auto& s = settings_;
+  const double th = x_turn_(0), g = x_turn_(2), gd = x_turn_(3), gdd = x_turn_(4),
+               w = x_turn_(5);
+  const double dt2 = dt * dt;
+  const double gm = g + 0.5 * dt * gd + 0.125 * dt2 * gdd;
+  const double cg = std::cos(gm), sg = std::sin(gm), ct = std::cos(th);
+  Mat6 f = Mat6::Identity();
+  f(0, 2) = -dt * w * sg;
+  f(0, 3) = 0.5 * dt * f(0, 2);
+  f(0, 4) = 0.125 * dt2 * f(0, 2);
+  f(0, 5) = dt * cg;
+  f(1, 0) = dt * w * sg * std::sin(th) / (ct * ct);
+  f(1, 2) = dt * w * cg / ct;
+  f(1, 3) = 0.5 * dt * f(1, 2);
+  f(1, 4) = 0.125 * dt2 * f(1, 2);
+  f(1, 5) = dt * sg / ct;
+  f(2, 3) = dt;
+  f(2, 4) = 0.5 * dt2;
+  f(3, 4) = dt;
+  x_turn_(0) += dt * w * cg;
+  x_turn_(1) += dt * w * sg / ct;
+  x_turn_(2) = model::wrap_pi(g + dt * gd + 0.5 * dt2 * gdd);
+  x_turn_(3) += dt * gdd;
+  const double dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
+  Mat6 q = Mat6::Zero();
+  q(0, 0) = q(1, 1) = s.q_position * dt;
+  Mat3 qg;
+  qg << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,  //
+      dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,     //
+      dt3 / 6.0, dt2 / 2.0, dt;
+  q.block<3, 3>(2, 2) = s.q_turn * qg;
+  q(5, 5) = s.q_speed * dt;
+  p_turn_ = f * p_turn_ * f.transpose() + q;
+}
+
+void StateEstimator::turn_correct(const MeasurementSample& m) noexcept {
+  const double z[2] = {m.theta, m.phi};
+  const double r[2] = {settings_.sigma_theta * settings_.sigma_theta,
+                       settings_.sigma_phi * settings_.sigma_phi};
+  double nis = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const double sv = p_turn_(i, i) + r[i];
+    const double nu = z[i] - x_turn_(i);
+    nis += nu * nu / sv;
+    const Vec6 k = p_turn_.col(i) / sv;
+    x_turn_ += k * nu;
+    p_turn_ -= k * k.transpose() * sv;
+  }
+  p_turn_ = 0.5 * (p_turn_ + p_turn_.transpose()).eval();
+  x_turn_(2) = model::wrap_pi(x_turn_(2));
+  if (x_turn_(5) < 0.0) {
+    // (gamma, -omega) and (gamma + pi, omega) are the same motion: keep omega >= 0.
+    x_turn_(5) = -x_turn_(5);
+    x_turn_(2) = model::wrap_pi(x_turn_(2) + M_PI);
+    p_turn_.row(5) *= -1.0;
+    p_turn_.col(5) *= -1.0;
+  }
+  constexpr double kNisAlpha = 0.02;  // running mean over ~0.5 s at 100 Hz
+  turn_nis_mean_ += kNisAlpha * (nis - turn_nis_mean_);
+}
+
+void StateEstimator::turn_supervise() noexcept {
+  const auto& s = settings_;
+  if (!s.use_turn_model) return;
+  if (turn_active_) {
+    if (x_turn_(5) < s.omega_hold || turn_nis_mean_ > s.turn_nis_limit ||
+        !x_turn_.allFinite() || !p_turn_.allFinite()) {
+      turn_active_ = false;
+      ++est_.counters.turn_model_drops;
+    }
+    return;
+  }
+  const double omega = std::hypot(x_theta_(1), std::cos(x_theta_(0)) * x_phi_(1));
+  if (samples_since_start_ >= s.converge_samples && omega > s.omega_full) turn_start();
+}
+
+bool StateEstimator::gate(const MeasurementSample& m) const noexcept {
+  const double g = settings_.innovation_gate;
+  if (g <= 0.0) return true;
+  const double g2 = g * g;
+  return innovation_ratio2(x_theta_, p_theta_, m.theta, settings_.sigma_theta) <= g2 &&
+         innovation_ratio2(x_phi_, p_phi_, m.phi, settings_.sigma_phi) <= g2 &&
+         innovation_ratio2(x_r_, p_r_, m.r, settings_.sigma_r) <= g2;
+}
+
+void StateEstimator::correct(const MeasurementSample& m) noexcept {
+  correct_scalar(x_theta_, p_theta_, m.theta, settings_.sigma_theta);
+  correct_scalar(x_phi_, p_phi_, m.phi, settings_.sigma_phi);
+  correct_scalar(x_r_, p_r_, m.r, settings_.sigma_r);
+  if (turn_active_) turn_correct(m);
+}
+
+const KiteStateEstimate& StateEstimator::update(const MeasurementSample& m) noexcept {
+  auto& c = est_.counters;
+  const auto& s = settings_;
+
+  // Sequence gaps are counted whatever the sample's content.
+  if (seen_seq_ && m.seq > last_seq_ + 1) c.missing += m.seq - last_seq_ - 1;
+  if (!seen_seq_ || m.seq > last_seq_) last_seq_ = m.seq;
+  seen_seq_ = true;
+
+  if (started_ && m.stamp_ns <= last_stamp_ns_) {
+    ++c.rejected_stamp;
+    publish(m, false);
+    return est_;
+  }
+  const bool finite = m.theta_valid && m.phi_valid && m.r_valid && std::isfinite(m.theta) &&
+                      std::isfinite(m.phi) && std::isfinite(m.r);
+  const bool in_range = finite_in(m.theta, s.theta_min, s.theta_max) &&
+                        finite_in(m.phi, s.phi_min, s.phi_max) && finite_in(m.r, s.r_min, s.r_max);
+  if (!finite || !in_range) {
+    ++(finite ? c.rejected_range : c.rejected_nan);
+    // The stamp is plausible: predict to it, so that the output refers to this instant and
+    // the next dt is measured from here.
+    if (started_) {
+      const double dt = static_cast<double>(m.stamp_ns - last_stamp_ns_) * kNsToS;
+      if (dt <= s.max_gap_s) {
+        predict(dt);
+        last_stamp_ns_ = m.stamp_ns;
+      }
+    }
+    publish(m, false);
+    return est_;
+  }
+
+  if (!started_) {
+    start(m);
+    publish(m, true);
+    return est_;
+  }
+  const double dt = static_cast<double>(m.stamp_ns - last_stamp_ns_) * kNsToS;
+  if (dt > s.max_gap_s) {
+    ++c.resets;
+    start(m);
+    publish(m, true);
+    return est_;
+  }
+  predict(dt);
+  last_stamp_ns_ = m.stamp_ns;
+  if (!gate(m)) {
+    ++c.rejected_outlier;
+    if (++consecutive_outliers_ >= s.max_consecutive_outliers) {
+      // The measurements moved away for good (e.g. a sensor re-zeroed): follow them.
+      ++c.resets;
+      start(m);
+      publish(m, true);
+      return est_;
+    }
+    publish(m, false);
+    return est_;
+  }
+  consecutive_outliers_ = 0;
+  correct(m);
+  ++samples_since_start_;
+  turn_supervise();
+  publish(m, true);
+  return est_;
+}
+
+void StateEstimator::publish(const MeasurementSample& m, bool accepted) noexcept {
+  const auto& s = settings_;
+  est_.last_sample_accepted = accepted;
+  if (accepted) ++est_.counters.accepted;
+  if (!started_) {
+    est_.status = EstimateStatus::kInvalid;
+    est_.quality = 0.0F;
+    return;
+  }
+  // A sample with a bad stamp says nothing about time: keep the last stamp.
+  if (m.stamp_ns == last_stamp_ns_) {
+    est_.stamp_ns = m.stamp_ns;
+    est_.seq = m.seq;
+  }
+  est_.theta = x_theta_(0);
+  est_.theta_dot = x_theta_(1);
+  est_.theta_ddot = x_theta_(2);
+  est_.phi = x_phi_(0);
+  est_.phi_dot = x_phi_(1);
+  est_.phi_ddot = x_phi_(2);
+  est_.r = x_r_(0);
+  est_.r_dot = x_r_(1);
+
+  // Heading, eq. (2). The direction of the velocity is undefined at rest: below omega_hold the
+  // last heading is held, up to omega_full the new direction is blended in, so neither noise
+  // at low speed nor the return to speed makes the heading jump.
+  const double ct = std::cos(est_.theta), st = std::sin(est_.theta);
+  est_.turn_model_active = turn_active_;
+  if (turn_active_) {
+    const double omega = x_turn_(5);
+    const double w =
+        std::clamp((omega - s.omega_hold) / (s.omega_full - s.omega_hold), 0.0, 1.0);
+    const double gamma =
+        model::wrap_pi(gamma_held_ + w * model::wrap_pi(x_turn_(2) - gamma_held_));
+    gamma_held_ = gamma;
+    est_.gamma = gamma;
+    est_.heading_weight = w;
+    est_.theta_dot = omega * std::cos(x_turn_(2));
+    est_.phi_dot = omega * std::sin(x_turn_(2)) / ct;
+    est_.gamma_dot = w * x_turn_(3);
+    est_.v_theta_phi = est_.r * omega;
+    est_.gamma_std = w > 0.0 ? std::min(std::sqrt(p_turn_(2, 2)), M_PI) : M_PI;
+  } else {
+    heading_from_rates(ct, st);
+  }
+  const double q = est_.heading_weight * std::max(0.0, 1.0 - est_.gamma_std / 0.3);
+
+  if (samples_since_start_ < s.converge_samples) {
+    est_.status = EstimateStatus::kInitializing;
+    est_.quality = 0.0F;
+  } else {
+    est_.status = (accepted && est_.heading_weight >= 1.0) ? EstimateStatus::kOk
+                                                           : EstimateStatus::kDegraded;
+    est_.quality = static_cast<float>(accepted ? q : 0.5 * q);
+  }
+}
+
+void StateEstimator::heading_from_rates(double ct, double st) noexcept {
+  const auto& s = settings_;
+  const double east = ct * est_.phi_dot;  // [rad/s] eastward angular rate on the sphere
+  const double north = est_.theta_dot;
+  const double omega2 = east * east + north * north;
+  const double omega = std::sqrt(omega2);
+  const double w = std::clamp((omega - s.omega_hold) / (s.omega_full - s.omega_hold), 0.0, 1.0);
+  const double gamma_raw = model::heading(est_.theta, north, est_.phi_dot, gamma_held_, 1e-12);
+  const double gamma = model::wrap_pi(gamma_held_ + w * model::wrap_pi(gamma_raw - gamma_held_));
+  gamma_held_ = gamma;
+  est_.gamma = gamma;
+  est_.heading_weight = w;
+  est_.v_theta_phi = est_.r * omega;
+  if (w > 0.0) {
+    // d/dt atan2(east, north) with d(east)/dt = cos(theta) phi_ddot - sin(theta) theta_dot phi_dot.
+    const double east_dot = ct * est_.phi_ddot - st * north * est_.phi_dot;
+    est_.gamma_dot = w * (north * east_dot - east * est_.theta_ddot) / omega2;
+    const double var = (east * east * p_theta_(1, 1) + ct * ct * north * north * p_phi_(1, 1)) /
+                       (omega2 * omega2);
+    est_.gamma_std = std::min(std::sqrt(var), M_PI);
+  } else {
+    est_.gamma_dot = 0.0;
+    est_.gamma_std = M_PI;
+  }
+}
+
+}  // namespace kite::estimation
