@@ -1,0 +1,632 @@
+#include "config/config_reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace kite::config {
+
+namespace {
+
+constexpr std::size_t kMaxShownValue = 80;  // long values are cut in messages
+
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char c : key) {
+    if (c == '.') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(c);
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+bool valid_segment(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+  });
+}
+
+std::string format_node(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  if (n.IsScalar()) return n.Scalar();
+  std::string out;
+  if (n.IsSequence()) {
+    out = "[";
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (i > 0) out += ", ";
+      out += format_node(n[i]);
+    }
+    out += "]";
+  } else if (n.IsMap()) {
+    out = "{";
+    bool first = true;
+    for (const auto& kv : n) {
+      if (!first) out += ", ";
+      first = false;
+      out += format_node(kv.first) + ": " + format_node(kv.second);
+    }
+    out += "}";
+  }
+  if (out.size() > kMaxShownValue) out = out.substr(0, kMaxShownValue - 3) + "...";
+  return out;
+}
+
+std::string kind_of(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a section";
+  if (n.IsNull()) return "nothing";
+  return "a scalar";
+}
+
+bool parse_bool(const std::string& s, bool* out) {
+  if (s == "true" || s == "True" || s == "TRUE") {
+    *out = true;
+    return true;
+  }
+  if (s == "false" || s == "False" || s == "FALSE") {
+    *out = false;
+    return true;
+  }
+  return false;
+}
+
+template <class T>
+bool parse_number(const YAML::Node& n, T* out) {
+  if (!n.IsScalar()) return false;
+  try {
+    *out = n.as<T>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1);
+  std::vector<std::size_t> cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+template <class T>
+std::string format_value(T v) {
+  return std::to_string(v);
+}
+template <>
+std::string format_value<double>(double v) {
+  return format_number(v);
+}
+
+template <class T>
+std::string describe_impl(const Range<T>& r, const std::string& unit, const char* any) {
+  std::string s;
+  if (r.has_min() && r.has_max()) {
+    s = std::string(r.min_open ? "(" : "[") + format_value(r.min) + ", " + format_value(r.max) +
+        (r.max_open ? ")" : "]");
+  } else if (r.has_min()) {
+    s = std::string(r.min_open ? "> " : ">= ") + format_value(r.min);
+  } else if (r.has_max()) {
+    s = std::string(r.max_open ? "< " : "<= ") + format_value(r.max);
+  } else {
+    s = any;
+  }
+  if (!unit.empty()) s += " " + unit;
+  return s;
+}
+
+}  // namespace
+
+namespace {
+
+template <class T>
+const char* number_kind() {
+  return std::is_same<T, double>::value ? "a number" : "an integer";
+}
+
+// Type, finiteness and range of one scalar number; returns the error message or "".
+template <class T>
+std::string check_number(const YAML::Node& n, const Range<T>& range, const std::string& unit,
+                         T* v) {
+  if (!parse_number(n, v)) {
+    return std::string("expected ") + number_kind<T>() +
+           (n.IsScalar() ? "" : ", found " + kind_of(n)) + ", allowed " + describe(range, unit);
+  }
+  if constexpr (std::is_same<T, double>::value) {
+    if (!std::isfinite(*v)) return "not a finite number, allowed " + describe(range, unit);
+  }
+  if (!range.contains(*v)) return "out of range, allowed " + describe(range, unit);
+  return "";
+}
+
+std::string describe_size(const SizeRange& s, const char* what) {
+  if (s.min == s.max) return "a list of exactly " + std::to_string(s.min) + " " + what;
+  if (s.max == std::numeric_limits<std::size_t>::max()) {
+    return "a list of at least " + std::to_string(s.min) + " " + what;
+  }
+  return "a list of " + std::to_string(s.min) + " to " + std::to_string(s.max) + " " + what;
+}
+
+template <class T>
+std::string format_list(const std::vector<T>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) s += ", ";
+    if constexpr (std::is_same<T, std::string>::value) {
+      s += v[i];
+    } else {
+      s += format_value(v[i]);
+    }
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+struct ConfigReader::Impl {
+  YAML::Node root{YAML::NodeType::Map};
+
+  enum class Found { kMissing, kYes, kBadParent };
+
+  // Walks the dotted path without creating nodes. On kBadParent, *bad is the path of the
+  // ancestor that is not a section and *out that ancestor.
+  Found find(const std::string& key, YAML::Node* out, std::string* bad) const {
+    const std::vector<std::string> segs = split_key(key);
+    YAML::Node cur;
+    cur.reset(root);
+    std::string path;
+    for (const auto& seg : segs) {
+      if (!cur.IsMap()) {
+        *bad = path;
+        out->reset(cur);
+        return Found::kBadParent;
+      }
+      const YAML::Node& ccur = cur;
+      const YAML::Node next = ccur[seg];
+      if (!next.IsDefined()) return Found::kMissing;
+      cur.reset(next);
+      path = join_key(path, seg);
+    }
+    out->reset(cur);
+    return Found::kYes;
+  }
+
+  enum class Lookup { kFound, kMissing, kError };
+
+  // Front part of every get(): marks the key consumed, finds its node, records the default
+  // when missing, and reports a non-section ancestor or an empty value.
+  Lookup lookup(ConfigReader* self, const std::string& key, const std::string& default_value,
+                const std::string& expected, YAML::Node* n) const {
+    self->consumed_.insert(key);
+    std::string bad;
+    const Found f = find(key, n, &bad);
+    if (f == Found::kBadParent) {
+      self->add_error(bad, format_node(*n),
+                      "expected a section containing '" + key + "', found " + kind_of(*n));
+      return Lookup::kError;
+    }
+    if (f == Found::kMissing) {
+      self->record(key, default_value, false);
+      return Lookup::kMissing;
+    }
+    if (n->IsNull()) {
+      self->add_error(key, "", "no value given" + expected);
+      return Lookup::kError;
+    }
+    return Lookup::kFound;
+  }
+
+  template <class T>
+  bool get_number(ConfigReader* self, const std::string& key, T* out, const Range<T>& range,
+                  const std::string& unit) const {
+    YAML::Node n;
+    const Lookup l = lookup(self, key, format_value(*out),
+                            std::string(", expected ") + number_kind<T>() + " in " +
+                                describe(range, unit),
+                            &n);
+    if (l != Lookup::kFound) return l == Lookup::kMissing;
+    T v{};
+    const std::string err = check_number(n, range, unit, &v);
+    if (!err.empty()) {
+      self->add_error(key, format_node(n), err);
+      return false;
+    }
+    *out = v;
+    self->record(key, format_value(v), true);
+    return true;
+  }
+
+  template <class T>
+  bool get_list(ConfigReader* self, const std::string& key, std::vector<T>* out,
+                const SizeRange& size, const Range<T>& range, const std::string& unit) const {
+    const std::string expected =
+        "expected " + describe_size(size, std::is_same<T, double>::value ? "numbers" : "integers") +
+        " in " + describe(range, unit);
+    YAML::Node n;
+    const Lookup l = lookup(self, key, format_list(*out), ", " + expected, &n);
+    if (l != Lookup::kFound) return l == Lookup::kMissing;
+    if (!n.IsSequence() || n.size() < size.min || n.size() > size.max) {
+      self->add_error(key, format_node(n), expected);
+      return false;
+    }
+    std::vector<T> v(n.size());
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string err = check_number(n[i], range, unit, &v[i]);
+      if (!err.empty()) {
+        self->add_error(key + "[" + std::to_string(i) + "]", format_node(n[i]), err);
+        ok = false;
+      }
+    }
+    if (!ok) return false;
+    *out = v;
+    self->record(key, format_list(v), true);
+    return true;
+  }
+};
+
+std::string ConfigError::to_string() const {
+  std::string s;
+  if (!key.empty()) {
+    s = key;
+    if (!value.empty()) s += " = " + value;
+    s += ": ";
+  } else if (!value.empty()) {
+    s = value + ": ";
+  }
+  return s + message;
+}
+
+std::string format_errors(const std::vector<ConfigError>& errors) {
+  std::string out;
+  for (const auto& e : errors) {
+    out += e.to_string();
+    out += '\n';
+  }
+  return out;
+}
+
+std::string join_key(const std::string& prefix, const std::string& name) {
+  if (prefix.empty()) return name;
+  if (name.empty()) return prefix;
+  return prefix + "." + name;
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  int prec = 1;
+  for (; prec < 17; ++prec) {
+    std::snprintf(buf, sizeof(buf), "%.*g", prec, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  // Plain notation for everyday magnitudes: 100000 rather than 1e+05.
+  const double mag = std::fabs(v);
+  if (mag >= 1e-4 && mag < 1e15) {
+    const int exponent = static_cast<int>(std::floor(std::log10(mag)));
+    prec = std::max(prec, exponent + 1);
+  }
+  std::snprintf(buf, sizeof(buf), "%.*g", prec, v);
+  return buf;
+}
+
+std::string describe(const Range<int>& r, const std::string& unit) {
+  return describe_impl(r, unit, "any integer");
+}
+std::string describe(const Range<std::int64_t>& r, const std::string& unit) {
+  return describe_impl(r, unit, "any integer");
+}
+std::string describe(const Range<double>& r, const std::string& unit) {
+  return describe_impl(r, unit, "any finite number");
+}
+
+ConfigReader::ConfigReader() : impl_(std::make_unique<Impl>()) {}
+ConfigReader::~ConfigReader() = default;
+ConfigReader::ConfigReader(ConfigReader&&) noexcept = default;
+ConfigReader& ConfigReader::operator=(ConfigReader&&) noexcept = default;
+
+bool ConfigReader::load_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    add_error("--config", path, "config file not found");
+    return false;
+  }
+  if (fs::is_directory(path, ec)) {
+    add_error("--config", path, "is a directory, expected a YAML file");
+    return false;
+  }
+  std::ifstream in(path);
+  if (!in) {
+    add_error("--config", path, "cannot open config file");
+    return false;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_string(ss.str(), path);
+}
+
+bool ConfigReader::load_string(const std::string& yaml, const std::string& origin) {
+  origin_ = origin;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    add_error("", origin, std::string("malformed YAML: ") + e.what());
+    return false;
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    impl_->root = YAML::Node(YAML::NodeType::Map);
+    return true;
+  }
+  if (!root.IsMap()) {
+    add_error("", origin, "the top level must be a map of sections, found " + kind_of(root));
+    return false;
+  }
+  impl_->root = root;
+  return true;
+}
+
+bool ConfigReader::apply_override(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    add_error("--set", assignment, "expected key.path=value");
+    return false;
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const std::vector<std::string> segs = split_key(key);
+  for (const auto& s : segs) {
+    if (!valid_segment(s)) {
+      add_error(key, text, "--set: malformed key (segments of letters, digits, '_', '-')");
+      return false;
+    }
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    add_error(key, text, std::string("--set: value is not valid YAML: ") + e.what());
+    return false;
+  }
+  if (!value.IsDefined() || value.IsNull()) {
+    add_error(key, text, "--set: empty value");
+    return false;
+  }
+  if (value.IsMap()) {
+    add_error(key, text, "--set: value must be a scalar or a [list]; set section keys one by one");
+    return false;
+  }
+  YAML::Node cur;
+  cur.reset(impl_->root);
+  std::string path;
+  for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+    path = join_key(path, segs[i]);
+    YAML::Node child = cur[segs[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      child = YAML::Node(YAML::NodeType::Map);
+    } else if (!child.IsMap()) {
+      add_error(key, text, "--set: '" + path + "' is not a section");
+      return false;
+    }
+    cur.reset(child);
+  }
+  const YAML::Node& ccur = cur;
+  const YAML::Node existing = ccur[segs.back()];
+  if (existing.IsDefined() && existing.IsMap()) {
+    add_error(key, text, "--set: '" + key + "' is a section; set its keys one by one");
+    return false;
+  }
+  cur[segs.back()] = value;
+  overridden_.insert(key);
+  return true;
+}
+
+bool ConfigReader::apply_overrides(const std::vector<std::string>& assignments) {
+  bool ok = true;
+  for (const auto& a : assignments) ok = apply_override(a) && ok;
+  return ok;
+}
+
+std::string ConfigReader::source_of(const std::string& key) const {
+  // An override of "a.b" also covers "a.b[1]"; overrides never target a section.
+  for (const auto& o : overridden_) {
+    if (key == o || key.rfind(o + "[", 0) == 0) return " (from --set)";
+  }
+  return "";
+}
+
+void ConfigReader::record(const std::string& key, const std::string& value, bool from_tree) {
+  std::string source = "default";
+  if (from_tree) source = overridden_.count(key) != 0 ? "--set" : "file";
+  values_.push_back(BoundValue{key, value, source});
+}
+
+void ConfigReader::add_error(const std::string& key, const std::string& value,
+                             const std::string& message) {
+  const std::string full = message + source_of(key);
+  for (const auto& e : errors_) {
+    if (e.key == key && e.value == value && e.message == full) return;  // once per problem
+  }
+  errors_.push_back(ConfigError{key, value, full});
+}
+
+void ConfigReader::add_validation(const std::string& key, const std::string& message) {
+  if (!message.empty()) add_error(key, "", message);
+}
+
+void ConfigReader::consume(const std::string& key) { consumed_.insert(key); }
+
+bool ConfigReader::has(const std::string& key) const {
+  YAML::Node n;
+  std::string bad;
+  return impl_->find(key, &n, &bad) == Impl::Found::kYes;
+}
+
+bool ConfigReader::get(const std::string& key, bool* out) {
+  YAML::Node n;
+  const auto l = impl_->lookup(this, key, *out ? "true" : "false", ", expected true or false", &n);
+  if (l != Impl::Lookup::kFound) return l == Impl::Lookup::kMissing;
+  bool v = false;
+  if (!n.IsScalar() || !parse_bool(n.Scalar(), &v)) {
+    add_error(key, format_node(n), "expected true or false");
+    return false;
+  }
+  *out = v;
+  record(key, v ? "true" : "false", true);
+  return true;
+}
+
+bool ConfigReader::get(const std::string& key, int* out, const Range<int>& range,
+                       const std::string& unit) {
+  return impl_->get_number(this, key, out, range, unit);
+}
+bool ConfigReader::get(const std::string& key, std::int64_t* out,
+                       const Range<std::int64_t>& range, const std::string& unit) {
+  return impl_->get_number(this, key, out, range, unit);
+}
+bool ConfigReader::get(const std::string& key, double* out, const Range<double>& range,
+                       const std::string& unit) {
+  return impl_->get_number(this, key, out, range, unit);
+}
+
+bool ConfigReader::get(const std::string& key, std::string* out) {
+  YAML::Node n;
+  const auto l = impl_->lookup(this, key, *out, ", expected a string", &n);
+  if (l != Impl::Lookup::kFound) return l == Impl::Lookup::kMissing;
+  if (!n.IsScalar()) {
+    add_error(key, format_node(n), "expected a string, found " + kind_of(n));
+    return false;
+  }
+  *out = n.Scalar();
+  record(key, *out, true);
+  return true;
+}
+
+bool ConfigReader::get(const std::string& key, std::string* out, const OneOf& allowed) {
+  std::string names;
+  for (const auto& a : allowed.values) names += (names.empty() ? "" : ", ") + a;
+  const std::string allowed_text = "allowed one of {" + names + "}";
+  YAML::Node n;
+  const auto l = impl_->lookup(this, key, *out, ", " + allowed_text, &n);
+  if (l != Impl::Lookup::kFound) return l == Impl::Lookup::kMissing;
+  if (!n.IsScalar() ||
+      std::find(allowed.values.begin(), allowed.values.end(), n.Scalar()) == allowed.values.end()) {
+    add_error(key, format_node(n), "not an allowed value, " + allowed_text);
+    return false;
+  }
+  *out = n.Scalar();
+  record(key, *out, true);
+  return true;
+}
+
+bool ConfigReader::get(const std::string& key, std::vector<double>* out, const SizeRange& size,
+                       const Range<double>& range, const std::string& unit) {
+  return impl_->get_list(this, key, out, size, range, unit);
+}
+bool ConfigReader::get(const std::string& key, std::vector<int>* out, const SizeRange& size,
+                       const Range<int>& range, const std::string& unit) {
+  return impl_->get_list(this, key, out, size, range, unit);
+}
+
+bool ConfigReader::get(const std::string& key, std::vector<std::string>* out,
+                       const SizeRange& size) {
+  const std::string expected = "expected " + describe_size(size, "strings");
+  YAML::Node n;
+  const auto l = impl_->lookup(this, key, format_list(*out), ", " + expected, &n);
+  if (l != Impl::Lookup::kFound) return l == Impl::Lookup::kMissing;
+  if (!n.IsSequence() || n.size() < size.min || n.size() > size.max) {
+    add_error(key, format_node(n), expected);
+    return false;
+  }
+  std::vector<std::string> v;
+  bool ok = true;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      add_error(key + "[" + std::to_string(i) + "]", format_node(n[i]),
+                "expected a string, found " + kind_of(n[i]));
+      ok = false;
+    } else {
+      v.push_back(n[i].Scalar());
+    }
+  }
+  if (!ok) return false;
+  *out = v;
+  record(key, format_list(v), true);
+  return true;
+}
+
+void ConfigReader::check_unknown_keys() {
+  // Recursion over the tree; a node is fine when consumed itself, is walked into when some
+  // consumed key lies below it, and is reported (once, at its highest level) otherwise.
+  struct Walker {
+    ConfigReader* self;
+    bool has_consumed_below(const std::string& path) const {
+      const std::string p = path + ".";
+      const auto it = self->consumed_.lower_bound(p);
+      return it != self->consumed_.end() && it->compare(0, p.size(), p) == 0;
+    }
+    std::string suggestion(const std::string& parent, const std::string& name) const {
+      const std::string p = parent.empty() ? "" : parent + ".";
+      std::string best;
+      std::size_t best_d = 3;  // only close typos are worth a hint
+      for (const auto& c : self->consumed_) {
+        if (c.compare(0, p.size(), p) != 0) continue;
+        std::string rest = c.substr(p.size());
+        rest = rest.substr(0, rest.find('.'));
+        const std::size_t d = edit_distance(rest, name);
+        if (d < best_d) {
+          best_d = d;
+          best = p + rest;
+        }
+      }
+      return best.empty() ? "" : " (did you mean '" + best + "'?)";
+    }
+    void walk(const YAML::Node& map, const std::string& path) {
+      std::set<std::string> seen;
+      for (const auto& kv : map) {
+        if (!kv.first.IsScalar()) {
+          self->add_error(path, format_node(kv.first), "keys must be plain names");
+          continue;
+        }
+        const std::string name = kv.first.Scalar();
+        const std::string full = join_key(path, name);
+        if (!seen.insert(name).second) {
+          self->add_error(full, "", "duplicate key");
+          continue;
+        }
+        if (self->consumed_.count(full) != 0) continue;
+        if (has_consumed_below(full)) {
+          if (kv.second.IsMap()) walk(kv.second, full);
+          continue;  // not a section: get() already reported it
+        }
+        self->add_error(full, format_node(kv.second), "unknown key" + suggestion(path, name));
+      }
+    }
+  };
+  Walker w{this};
+  w.walk(impl_->root, "");
+}
+
+}  // namespace kite::config

@@ -1,0 +1,105 @@
+// The configuration of the whole ground station: one plain struct per section, each with
+// the paper's defaults, bound from config/default.yaml (+ --set overrides) and validated
+// once at start-up, before any DDS entity exists.
+//
+// Adding a section (e.g. the simulator) is one struct + one bind function:
+//   1. `struct SimConfig { double wind_mps = 10.0; ... };` (or reuse a core's settings struct)
+//   2. `void bind(ConfigReader& r, const std::string& prefix, SimConfig* c);` in a .cpp next
+//      to this file, with r.get(join_key(prefix, "wind_mps"), &c->wind_mps, range, "m/s")
+//      per field and r.add_validation(prefix, c->validate()) for cross-field rules;
+//   3. a member `SimConfig sim;` in SystemConfig and one line in bind(..., SystemConfig*);
+//   4. the keys with their defaults in config/default.yaml.
+// Keys name their unit (ts_s, lm_rad); the unit of each range is printed in errors.
+#pragma once
+
+#include "config/config_reader.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace kite::config {
+
+// Sampling and the deadline that periodic 100 Hz topics carry (DESIGN rule 4).
+struct TimingConfig {
+  double ts_s = 0.01;         // [s] control period T_s (paper section 4)
+  double deadline_ms = 15.0;  // [ms] DEADLINE QoS period of 100 Hz topics, in (Ts, 2 Ts)
+};
+
+// Path-following MPC, paper eq. (10) and section 4.
+struct MpcConfig {
+  int horizon = 30;                    // [steps] H
+  std::array<double, 2> q_diag{1, 2};  // [1/rad^2] Q = diag(q_theta, q_phi)
+  double qh_scale = 5.0;               // [-] Q_H = qh_scale * Q
+  double r = 5.0e-3;                   // [1/rad^2] R on the heading input
+  double s_scale = 1.0e5;              // [-] S = s_scale * Q (soft state bound slack)
+  double sh_scale = 1.0e5;             // [-] S_H = sh_scale * Q_H
+  double lm_rad = 2.5;                 // [rad] l_m, |gamma_cmd| <= l_m < pi
+  // Soft bounds xi_min, xi_max of the line angles. Not given in the paper: ours.
+  double theta_min_rad = 0.15;  // [rad] elevation, keeps the kite off the ground
+  double theta_max_rad = 1.40;  // [rad]
+  double phi_min_rad = -1.0;    // [rad] azimuth
+  double phi_max_rad = 1.0;     // [rad]
+
+  std::array<double, 2> qh_diag() const { return {qh_scale * q_diag[0], qh_scale * q_diag[1]}; }
+  std::array<double, 2> s_diag() const { return {s_scale * q_diag[0], s_scale * q_diag[1]}; }
+  std::array<double, 2> sh_diag() const {
+    const auto qh = qh_diag();
+    return {sh_scale * qh[0], sh_scale * qh[1]};
+  }
+};
+
+// Robust tracking limits of the Smith predictor, paper section 2.2 and appendix A.
+// l_m is shared with the MPC (mpc.lm_rad): the performance weight W_p uses the same bound.
+struct RobustConfig {
+  double dk_rel = 0.2;      // [-] delta K / K, relative uncertainty of the steering gain
+  double dtd_rel = 0.2;     // [-] delta t_d / t_d, relative uncertainty of the dead time
+  double be_rad = 0.8;      // [rad] b_e, largest allowed shifted tracking error
+  double c0_margin = 0.95;  // [-] C0 = c0_margin * largest robustly stable C0 (paper: 1)
+};
+
+struct SystemConfig {
+  TimingConfig timing;
+  MpcConfig mpc;
+  RobustConfig robust;
+};
+
+void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c);
+void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c);
+void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c);
+// Binds every section of SystemConfig under prefix ("" for the top level).
+void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
+
+// The outcome of loading one configuration file.
+template <class Config>
+struct Loaded {
+  Config config;                    // defaults where the file says nothing
+  std::vector<ConfigError> errors;  // empty when the configuration is valid
+  std::vector<BoundValue> values;   // every bound key and its effective value
+  bool ok() const { return errors.empty(); }
+};
+
+// Loads `path`, applies the --set `overrides`, binds with bind(r, "", &config) (found by
+// argument-dependent lookup, so any struct with a bind function works) and rejects unknown
+// keys. Never throws; all problems are in .errors.
+template <class Config>
+Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  Loaded<Config> out;
+  ConfigReader r;
+  if (r.load_file(path)) {
+    r.apply_overrides(overrides);
+    bind(r, "", &out.config);
+    r.check_unknown_keys();
+  }
+  out.errors = r.errors();
+  out.values = r.values();
+  return out;
+}
+
+Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overrides);
+
+// "key: value" per line, for logs and --version style summaries.
+std::string format_values(const std::vector<BoundValue>& values);
+
+}  // namespace kite::config

@@ -1,0 +1,3 @@
+add_executable(kite-version main.cpp)
+target_link_libraries(kite-version PRIVATE kite_service kite_warnings)
+install(TARGETS kite-version RUNTIME DESTINATION bin)
