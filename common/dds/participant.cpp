@@ -1,0 +1,257 @@
+#include "dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+namespace kite::dds {
+
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+using eprosima::fastrtps::Duration_t;
+using rtps::IPLocator;
+using rtps::Locator_t;
+
+namespace {
+
+Locator_t udp_locator(const std::string& address, uint32_t port) {
+  Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+Duration_t seconds(double s) {
+  const auto sec = static_cast<int32_t>(s);
+  const auto nsec = static_cast<uint32_t>((s - sec) * 1e9);
+  return Duration_t(sec, nsec);
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+// Checks one locator list; `what` names the list in the message.
+std::string check_locators(const rtps::LocatorList_t& list, const char* what,
+                           const std::vector<std::string>& allowed) {
+  for (const Locator_t& l : list) {
+    if (l.kind == LOCATOR_KIND_SHM) continue;  // shared memory never leaves the host
+    if (l.kind != LOCATOR_KIND_UDPv4) {
+      std::ostringstream e;
+      e << what << ": locator of kind " << l.kind << " (" << l
+        << ") refused: only UDPv4 and SHM are allowed";
+      return e.str();
+    }
+    if (IPLocator::isMulticast(l)) {
+      std::ostringstream e;
+      e << what << ": multicast locator " << IPLocator::ip_to_string(l) << ":" << l.port
+        << " refused";
+      return e.str();
+    }
+    const std::string ip = IPLocator::ip_to_string(l);
+    if (!contains(allowed, ip)) {
+      std::ostringstream e;
+      e << what << ": address " << ip << " is not in the allowed list";
+      return e.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+fdds::DomainParticipantQos build_participant_qos(const DdsSettings& s, const std::string& name) {
+  fdds::DomainParticipantQos q;
+  q.name(name);
+
+  auto& t = q.transport();
+  t.use_builtin_transports = false;
+  t.user_transports.clear();
+  if (s.shared_memory) {
+    auto shm = std::make_shared<SharedMemTransportDescriptor>();
+    t.user_transports.push_back(shm);
+  }
+  auto udp = std::make_shared<UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = s.allowed_addresses;
+  udp->maxInitialPeersRange = s.max_initial_peers_range;
+  t.user_transports.push_back(udp);
+
+  auto& w = q.wire_protocol();
+  auto& b = w.builtin;
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficMulticastLocatorList.clear();
+  b.initialPeersList.clear();
+  w.default_unicast_locator_list.clear();
+  w.default_multicast_locator_list.clear();
+  for (const auto& a : s.allowed_addresses) {
+    // Port 0: Fast DDS assigns the standard metatraffic unicast port of this
+    // participant (7400 + 250 domain + 10 + 2 participant_id) and expands initial
+    // peers over participant ids 0..maxInitialPeersRange-1.
+    b.metatrafficUnicastLocatorList.push_back(udp_locator(a, 0));
+    b.initialPeersList.push_back(udp_locator(a, 0));
+  }
+  b.discovery_config.leaseDuration = seconds(s.lease_duration_s);
+  b.discovery_config.leaseDuration_announcementperiod = seconds(s.announcement_period_s);
+
+  if (s.discovery_server.enabled) {
+    const auto& ds = s.discovery_server;
+    b.discovery_config.discoveryProtocol =
+        ds.super_client ? rtps::DiscoveryProtocol_t::SUPER_CLIENT : rtps::DiscoveryProtocol_t::CLIENT;
+    rtps::RemoteServerAttributes server;
+    rtps::get_server_client_default_guidPrefix(static_cast<int>(ds.server_id), server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(udp_locator(ds.address, ds.port));
+    b.discovery_config.m_DiscoveryServers.push_back(server);
+    // Clients talk to the server only.
+    b.initialPeersList.clear();
+  } else {
+    b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+  }
+  return q;
+}
+
+std::string check_participant_qos(const fdds::DomainParticipantQos& q,
+                                  const std::vector<std::string>& allowed) {
+  const auto& t = q.transport();
+  if (t.use_builtin_transports) {
+    return "transport.use_builtin_transports is true: the builtin UDPv4 transport binds every "
+           "interface and uses multicast; the project profile turns it off";
+  }
+  bool has_udp = false;
+  for (const auto& d : t.user_transports) {
+    if (dynamic_cast<const SharedMemTransportDescriptor*>(d.get()) != nullptr) continue;
+    const auto* udp = dynamic_cast<const UDPv4TransportDescriptor*>(d.get());
+    if (udp == nullptr) {
+      return "transport.user_transports: a transport other than SHM and UDPv4 is present";
+    }
+    has_udp = true;
+    if (udp->interfaceWhiteList.empty()) {
+      return "UDPv4 transport: interfaceWhiteList is empty (that means every interface); "
+             "it must list the allowed addresses";
+    }
+    for (const auto& a : udp->interfaceWhiteList) {
+      if (!contains(allowed, a)) {
+        return "UDPv4 transport: interfaceWhiteList entry '" + a + "' is not in the allowed list";
+      }
+    }
+  }
+  if (!has_udp) return "transport.user_transports: no UDPv4 transport (discovery needs it)";
+
+  const auto& w = q.wire_protocol();
+  const auto& b = w.builtin;
+  if (!b.metatrafficMulticastLocatorList.empty()) {
+    return "builtin.metatrafficMulticastLocatorList is not empty: multicast discovery refused";
+  }
+  if (!w.default_multicast_locator_list.empty()) {
+    return "default_multicast_locator_list is not empty: multicast user traffic refused";
+  }
+  if (b.metatrafficUnicastLocatorList.empty()) {
+    return "builtin.metatrafficUnicastLocatorList is empty: Fast DDS would add its default "
+           "multicast discovery locator";
+  }
+  std::string e;
+  if (!(e = check_locators(b.metatrafficUnicastLocatorList, "builtin.metatrafficUnicastLocatorList",
+                           allowed)).empty()) {
+    return e;
+  }
+  if (!(e = check_locators(w.default_unicast_locator_list, "default_unicast_locator_list", allowed))
+           .empty()) {
+    return e;
+  }
+  if (!(e = check_locators(b.initialPeersList, "builtin.initialPeersList", allowed)).empty()) {
+    return e;
+  }
+  const auto proto = b.discovery_config.discoveryProtocol;
+  if (proto == rtps::DiscoveryProtocol_t::SIMPLE && b.initialPeersList.empty()) {
+    return "builtin.initialPeersList is empty with simple discovery: Fast DDS would add the "
+           "multicast initial peer 239.255.0.1";
+  }
+  for (const auto& server : b.discovery_config.m_DiscoveryServers) {
+    if (!server.metatrafficMulticastLocatorList.empty()) {
+      return "discovery server with a multicast locator refused";
+    }
+    if (!(e = check_locators(server.metatrafficUnicastLocatorList, "discovery server locator",
+                             allowed)).empty()) {
+      return e;
+    }
+  }
+  return {};
+}
+
+Result<fdds::DomainParticipant*> create_participant(const DdsSettings& s, const std::string& name) {
+  if (const std::string e = s.validate(); !e.empty()) return Error{e};
+  if (const char* env = std::getenv("ROS_DISCOVERY_SERVER"); env != nullptr) {
+    return Error{std::string("environment ROS_DISCOVERY_SERVER='") + env +
+                 "' is set: it would turn participants into discovery clients behind the "
+                 "project profile; unset it and configure dds.discovery_server instead"};
+  }
+  const fdds::DomainParticipantQos qos = build_participant_qos(s, name);
+  if (const std::string e = check_participant_qos(qos, s.allowed_addresses); !e.empty()) {
+    return Error{"participant '" + name + "': project profile refused (bug): " + e};
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* p = factory->create_participant(s.domain_id, qos);
+  if (p == nullptr) {
+    return Error{"participant '" + name + "': Fast DDS could not create it on domain " +
+                 std::to_string(s.domain_id)};
+  }
+  // Check what the participant actually holds, not what we meant to give it.
+  const std::string e = check_participant_qos(p->get_qos(), s.allowed_addresses);
+  if (!e.empty()) {
+    destroy_participant(p);
+    return Error{"participant '" + name + "' refused: " + e};
+  }
+  return p;
+}
+
+void destroy_participant(fdds::DomainParticipant* p) {
+  if (p == nullptr) return;
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+}
+
+Participant::Participant(const DdsSettings& s, std::string name, fdds::DomainParticipant* p)
+    : settings_(s), name_(std::move(name)), participant_(p) {}
+
+Result<std::unique_ptr<Participant>> Participant::create(const DdsSettings& s,
+                                                         const std::string& name) {
+  auto p = create_participant(s, name);
+  if (!p) return Error{p.error()};
+  std::unique_ptr<Participant> out(new Participant(s, name, *p));
+  out->publisher_ = (*p)->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  out->subscriber_ = (*p)->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (out->publisher_ == nullptr || out->subscriber_ == nullptr) {
+    return Error{"participant '" + name + "': could not create publisher/subscriber"};
+  }
+  return out;
+}
+
+Participant::~Participant() { destroy_participant(participant_); }
+
+Result<fdds::Topic*> Participant::topic(const TopicSpec& spec, fdds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (type.get_type_name() != spec.type_name) {
+    return Error{std::string("topic '") + spec.name + "' carries " + spec.type_name +
+                 ", not " + type.get_type_name()};
+  }
+  auto it = topics_.find(spec.name);
+  if (it != topics_.end()) return it->second;
+  if (participant_->find_type(spec.type_name).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      return Error{std::string("could not register type ") + spec.type_name};
+    }
+  }
+  fdds::Topic* t = participant_->create_topic(spec.name, spec.type_name, topic_qos(spec));
+  if (t == nullptr) return Error{std::string("could not create topic '") + spec.name + "'"};
+  topics_.emplace(spec.name, t);
+  return t;
+}
+
+}  // namespace kite::dds

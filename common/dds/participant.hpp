@@ -1,0 +1,101 @@
+// The only way the project creates DDS participants: from the project profile, built in
+// code from DdsSettings, and checked after creation (DESIGN.md "DDS stays on loopback").
+//
+// Profile: builtin transports off; SHM + UDPv4 with interfaceWhiteList = allowed
+// addresses; metatraffic unicast locators and initial peers on those addresses (port 0:
+// Fast DDS fills the standard RTPS ports per domain and participant id, initial peers
+// for participant ids 0..max_initial_peers_range-1), hence no multicast locator at all;
+// optional discovery-server client; participant lease 3 s / announcement 1 s.
+// deploy/dds/kite_loopback.xml is the same profile as XML, for external tools.
+//
+// Example (a service shell):
+//
+//   kite::dds::DdsSettings s;                        // or from config
+//   auto p = kite::dds::Participant::create(s, "estimator");
+//   if (!p) { spdlog::error("{}", p.error()); return 1; }
+//   auto meas = kite::dds::Reader<kite_msgs::Measurement,
+//                                 kite_msgs::MeasurementPubSubType>::create(**p, kite::dds::kMeasurement);
+//   auto state = kite::dds::Writer<kite_msgs::KiteState,
+//                                  kite_msgs::KiteStatePubSubType>::create(**p, kite::dds::kKiteState);
+//   // ... destroy readers/writers before the Participant (declare the Participant first).
+#pragma once
+
+#include "dds/result.hpp"
+#include "dds/settings.hpp"
+#include "dds/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace kite::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// The project profile as a DomainParticipantQos (pure: no entity is created).
+// `settings` must be valid (settings.validate() empty).
+fdds::DomainParticipantQos build_participant_qos(const DdsSettings& settings,
+                                                 const std::string& name);
+
+// Pure check of a participant QoS against the confinement rules. Returns an empty string
+// when the QoS is acceptable, else a message naming what is wrong: builtin transports on;
+// a transport other than SHM/UDPv4; a UDPv4 transport with an empty whitelist (= every
+// interface) or a whitelist entry outside `allowed`; any multicast locator (metatraffic,
+// default or initial peer); an empty metatraffic unicast list (Fast DDS would then add
+// multicast defaults) or empty initial peers in simple discovery (multicast peer added);
+// any UDP locator / discovery-server locator whose address is not in `allowed`.
+std::string check_participant_qos(const fdds::DomainParticipantQos& qos,
+                                  const std::vector<std::string>& allowed);
+
+// Validates the settings, refuses a ROS_DISCOVERY_SERVER environment (it would change
+// discovery behind the QoS; configure DdsSettings::discovery_server instead), creates
+// the participant on settings.domain_id, reads back its QoS and checks it with
+// check_participant_qos. On any failure nothing is left behind and the error names the
+// culprit. The caller owns the participant (delete with destroy_participant).
+Result<fdds::DomainParticipant*> create_participant(const DdsSettings& settings,
+                                                    const std::string& name);
+// Deletes everything the participant contains, then the participant. nullptr is fine.
+void destroy_participant(fdds::DomainParticipant* p);
+
+// RAII owner of a participant with one publisher and one subscriber and the topics
+// created on it (each topic and type once). Readers and writers refer to it and must be
+// destroyed before it. Setup-time only; not thread-safe against concurrent teardown.
+class Participant {
+ public:
+  static Result<std::unique_ptr<Participant>> create(const DdsSettings& settings,
+                                                     const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant* raw() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  const DdsSettings& settings() const { return settings_; }
+  const std::string& name() const { return name_; }
+
+  // The topic `spec` with type `type` (registered on first use). Refuses a type whose
+  // name differs from spec.type_name, so a topic can never carry the wrong type.
+  Result<fdds::Topic*> topic(const TopicSpec& spec, fdds::TypeSupport type);
+
+ private:
+  Participant(const DdsSettings& s, std::string name, fdds::DomainParticipant* p);
+  DdsSettings settings_;
+  std::string name_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace kite::dds

@@ -1,0 +1,48 @@
+// Settings of the DDS layer: the network confinement, discovery and deadline timing.
+// Plain struct with defaults (the project profile, see docs/dds.md) and validate().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kite::dds {
+
+// Optional discovery-server client mode (fast-discovery-server / `fastdds discovery`).
+struct DiscoveryServerSettings {
+  bool enabled = false;             // false: simple discovery over unicast initial peers
+  std::string address = "127.0.0.1";  // IPv4 address of the server; must be an allowed address
+  uint16_t port = 11811;            // [-] UDP port of the server, 1024..65535
+  uint32_t server_id = 0;           // [-] server id of `fastdds discovery -i <id>`, 0..255
+  bool super_client = false;        // true: SUPER_CLIENT (sees every topic, e.g. the recorder)
+};
+
+struct DdsSettings {
+  uint32_t domain_id = 0;  // [-] DDS domain, 0..232 (RTPS port formula must stay < 65536)
+  // IPv4 addresses DDS may bind to and talk to: the UDP whitelist, the metatraffic
+  // unicast locators and the initial peers. 127.0.0.1 on a single host; add the
+  // addresses of the network namespaces / hosts of a multi-host deployment.
+  std::vector<std::string> allowed_addresses{"127.0.0.1"};
+  bool shared_memory = true;             // also add the SHM transport (same host only)
+  uint32_t max_initial_peers_range = 32;  // [-] participants per host reachable by unicast discovery, 1..120
+  double lease_duration_s = 3.0;         // [s] participant lease: a dead peer is dropped after this, 0.5..60
+  double announcement_period_s = 1.0;    // [s] participant announcement period, < lease_duration_s
+  // Periodic (100 Hz) topics: nominal period and the DEADLINE requested by readers and
+  // offered by writers. Fast DDS counts deadlines in whole milliseconds: deadline_s is
+  // rounded to 1 ms and must lie strictly between period_s and 2 * period_s, so that
+  // one missing sample (gap 2 period) fires while jitter below deadline - period does not.
+  double period_s = 0.01;     // [s] 0.001..1
+  double deadline_s = 0.015;  // [s] period_s < deadline_s < 2 period_s
+  DiscoveryServerSettings discovery_server;
+
+  // Empty when fine; otherwise names the field, its value and the allowed range.
+  std::string validate() const;
+  // deadline_s rounded to whole milliseconds, as Fast DDS applies it.
+  uint32_t deadline_ms() const;
+};
+
+// True if `a` is a dotted-quad IPv4 unicast address usable for binding (not 0.0.0.0,
+// not multicast, not broadcast).
+bool is_bindable_ipv4(const std::string& a);
+
+}  // namespace kite::dds
