@@ -1,0 +1,70 @@
+# Process-level tests of the configuration path and of the common service main: each bad
+# configuration must exit with code 2 and name the culprit key; the lifecycle must map
+# stop and failure to the documented exit codes.
+if(NOT KITE_BUILD_TESTS)
+  return()
+endif()
+
+add_executable(kite-service-probe probe.cpp)
+target_link_libraries(kite-service-probe PRIVATE kite_service kite_warnings)
+set_target_properties(kite-service-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
+set(_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# kite_cli_test(NAME RC "REGEX;REGEX" ARGS...): kite-version ARGS exits RC, output matches.
+function(kite_cli_test name rc regexes)
+  add_test(NAME config_cli.${name}
+           COMMAND bash ${_expect} ${rc} ${regexes} -- $<TARGET_FILE:kite-version> ${ARGN})
+  set_tests_properties(config_cli.${name} PROPERTIES LABELS integration TIMEOUT 60)
+endfunction()
+
+kite_cli_test(missing_file 2 "--config = /nonexistent/kite.yaml: config file not found"
+              --config /nonexistent/kite.yaml)
+kite_cli_test(wrong_type 2 "mpc\\.horizon = thirty: expected an integer, allowed \\[1, 200\\] steps"
+              --config ${_data}/wrong_type.yaml)
+kite_cli_test(out_of_range 2 "mpc\\.horizon = 500: out of range, allowed \\[1, 200\\] steps"
+              --config ${_data}/out_of_range.yaml)
+kite_cli_test(unknown_key 2 "mpc\\.horizn = 31: unknown key \\(did you mean 'mpc\\.horizon'\\?\\)"
+              --config ${_data}/unknown_key.yaml)
+kite_cli_test(non_finite 2 "timing\\.ts_s = \\.nan: not a finite number"
+              --config ${_data}/non_finite.yaml)
+kite_cli_test(malformed_yaml 2 "malformed.yaml: malformed YAML"
+              --config ${_data}/malformed.yaml)
+kite_cli_test(set_wrong_type 2 "mpc\\.horizon = 3\\.5: expected an integer.*\\(from --set\\)"
+              --set mpc.horizon=3.5)
+kite_cli_test(set_out_of_range 2 "robust\\.be_rad = 4: out of range, allowed \\(0, 3\\.14159[0-9]*\\) rad"
+              --set robust.be_rad=4)
+kite_cli_test(set_unknown_key 2 "mpc\\.nosuch = 1: unknown key \\(from --set\\)"
+              --set mpc.nosuch=1)
+kite_cli_test(all_errors_listed 2 "3 errors;mpc\\.horizon = 0;mpc\\.q_diag = \\[1\\];timing\\.bogus"
+              --set mpc.horizon=0 --set mpc.q_diag=[1] --set timing.bogus=1)
+kite_cli_test(bad_option 2 "--bogus" --bogus)
+kite_cli_test(default_ok 0 "^kite_guidance [0-9]+\\.[0-9]+\\.[0-9]+;mpc\\.horizon: 30$;mpc\\.q_diag: \\[1, 2\\]")
+kite_cli_test(set_ok 0 "mpc\\.horizon: 40  # --set;mpc\\.q_diag: \\[3, 4\\]"
+              --set mpc.horizon=40 --set "mpc.q_diag=[3, 4]")
+kite_cli_test(check_config 0 "^robust\\.be_rad: 0\\.8$" --check-config)
+kite_cli_test(help 0 "--set KEY=VALUE;Exit codes: 0 clean stop, 1 runtime failure, 2 bad" --help)
+kite_cli_test(version 0 "^kite-version [0-9]+\\.[0-9]+\\.[0-9]+" --version)
+
+# Lifecycle of run_service through the probe node.
+function(kite_probe_test name rc regexes)
+  add_test(NAME service_lifecycle.${name}
+           COMMAND bash ${_expect} ${rc} ${regexes} -- $<TARGET_FILE:kite-service-probe> ${ARGN})
+  set_tests_properties(service_lifecycle.${name} PROPERTIES LABELS integration TIMEOUT 60)
+endfunction()
+kite_probe_test(finishes 0 "probe deactivated after 3 steps" --steps 3)
+kite_probe_test(configure_fails 1 "configure failed: probe asked to fail in configure"
+                --fail-at configure)
+kite_probe_test(activate_fails 1 "activate failed" --fail-at activate)
+kite_probe_test(step_fails 1 "step failed;probe deactivated" --fail-at step)
+kite_probe_test(exception 1 "unexpected exception: probe asked to throw;probe deactivated"
+                --fail-at throw)
+kite_probe_test(config_error_before_configure 2 "mpc\\.horizon = -1" --set mpc.horizon=-1
+                --fail-at configure)
+foreach(sig TERM INT)
+  add_test(NAME service_lifecycle.sig${sig}
+           COMMAND bash ${_expect} 0 "PASS: SIG${sig}" -- bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop.sh
+                   $<TARGET_FILE:kite-service-probe> ${sig})
+  set_tests_properties(service_lifecycle.sig${sig} PROPERTIES LABELS integration TIMEOUT 60)
+endforeach()

@@ -1,0 +1,2 @@
+timing:
+  ts_s: .nan

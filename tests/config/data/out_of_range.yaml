@@ -1,0 +1,4 @@
+mpc:
+  horizon: 500
+robust:
+  be_rad: 0.8

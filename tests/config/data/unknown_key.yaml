@@ -1,0 +1,3 @@
+mpc:
+  horizon: 30
+  horizn: 31
