@@ -1,4 +1,5 @@
 # kite_estimation: state estimator (eq. 2) and online identifier of eq. (3a).
-kite_library(NAME kite_estimation SOURCES state_estimator.cpp DEPS kite_model Eigen3::Eigen)
-kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp DEPS kite_estimation
-          LABELS unit)
+kite_library(NAME kite_estimation SOURCES state_estimator.cpp identifier.cpp
+             DEPS kite_model Eigen3::Eigen)
+kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp test/identifier_test.cpp
+          DEPS kite_estimation LABELS unit)

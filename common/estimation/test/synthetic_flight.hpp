@@ -30,7 +30,7 @@ struct FlightConfig {
   double r_dot = 0.0;       // [m/s] reel-out speed
   double period = 8.0;      // [s] figure-of-eight cycle
   double theta0 = 0.5;      // [rad] elevation at t = 0
-  double perturb = 0.15;    // [m] third-harmonic steering perturbation amplitude
+  double perturb = 0.1;     // [rad] amplitude of a third-harmonic heading perturbation
   double duration = 60.0;   // [s]
   double straight_until = 0.0;  // [s] delta = 0 (straight flight) before this time
   // Low-speed dip: v scaled down to slow_factor around [slow_from, slow_to] (sin^2 shape).
@@ -77,7 +77,7 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
     const double t = k * ts;
     if (c.straight_until > 0.0 && t < c.straight_until) return 0.0;
     const double dg = gamma_des(t + c.t_d + ts) - gamma_des(t + c.t_d);
-    return dg / (c.K * ts) + c.perturb * std::sin(3.0 * omega * t + 0.7);
+    return (dg + c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) / (c.K * ts);
   };
   auto speed = [&](double t, double g) {
     double s = 1.0;
