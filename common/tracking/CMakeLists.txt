@@ -1,0 +1,3 @@
+# Smith-predictor heading tracking loop (paper eq. 4-6).
+kite_library(NAME kite_tracking SOURCES smith_predictor.cpp DEPS kite_model)
+kite_test(NAME tracking_test SOURCES test/smith_predictor_test.cpp DEPS kite_tracking LABELS unit)
