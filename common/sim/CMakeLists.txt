@@ -4,5 +4,4 @@ kite_test(NAME sim_test SOURCES test/plant_test.cpp DEPS kite_sim LABELS unit)
 # Quick figures run (not a test): r(t) over the paper scenario with a test-local pilot,
 # and the cost of one integration sub-step.
 add_executable(kite-sim-check demo/sim_check.cpp)
-target_include_directories(kite-sim-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kite-sim-check PRIVATE kite_sim kite_warnings)

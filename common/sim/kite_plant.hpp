@@ -74,6 +74,7 @@ struct Truth {
   double t_d_eff = 0.0;        // [s] dead time + lag time constant: the t_d of eq. (3a)
   double energy_j = 0.0;       // [J] kinetic + potential energy of the lumped kite
   bool crashed = false;        // touched the ground or left the valid state space
+  double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }  // [s]
 };
 
 struct PlantStats {

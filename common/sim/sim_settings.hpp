@@ -129,10 +129,12 @@ struct SensorSettings {
 // Initial condition: position on the sphere, heading (eq. 2 convention: 0 towards the
 // zenith, +pi/2 towards +phi) and tangential speed.
 struct InitialSettings {
-  double theta_rad = 0.5;
+  // Default: up the middle of the wind window, the safe start (unsteered, the kite climbs
+  // to the zenith region for ~10 s; crosswind starts turn down under gravity at once).
+  double theta_rad = 0.4;
   double phi_rad = 0.0;
   double r_m = 124.0;
-  double heading_rad = 1.5707963267948966;
+  double heading_rad = 0.0;
   double speed_mps = 25.0;       // [m/s] v_theta_phi
   double reel_speed_mps = 0.0;   // [m/s]
   double delta_m = 0.0;          // [m] steering already applied (fills the dead time)

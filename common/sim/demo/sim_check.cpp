@@ -3,7 +3,7 @@
 // cost of one RK4 sub-step measured on a plant-only run.
 //   kite-sim-check [duration_s]
 #include "sim/kite_plant.hpp"
-#include "test/figure_eight_pilot.hpp"
+#include "sim/test/figure_eight_pilot.hpp"
 
 #include <chrono>
 #include <cstdio>
