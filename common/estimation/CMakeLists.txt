@@ -3,3 +3,6 @@ kite_library(NAME kite_estimation SOURCES state_estimator.cpp identifier.cpp
              DEPS kite_model Eigen3::Eigen)
 kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp test/identifier_test.cpp
           DEPS kite_estimation LABELS unit)
+# Separate binary: it replaces the global operator new to count allocations.
+kite_test(NAME estimation_alloc_test SOURCES test/alloc_test.cpp DEPS kite_estimation
+          LABELS unit)

@@ -11,6 +11,7 @@ namespace kite::estimation {
 namespace {
 
 constexpr double kNsToS = 1e-9;
+constexpr double kMinCosTheta = 0.05;  // theta within 2.9 deg of the zenith
 
 bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
@@ -166,7 +167,8 @@ void StateEstimator::turn_predict(double dt) noexcept {
                w = x_turn_(5);
   const double dt2 = dt * dt;
   const double gm = g + 0.5 * dt * gd + 0.125 * dt2 * gdd;
-  const double cg = std::cos(gm), sg = std::sin(gm), ct = std::cos(th);
+  // cos(theta) bounded away from 0: the azimuth rate of (3c) is singular at the zenith.
+  const double cg = std::cos(gm), sg = std::sin(gm), ct = std::max(std::cos(th), kMinCosTheta);
   Mat6 f = Mat6::Identity();
   f(0, 2) = -dt * w * sg;
   f(0, 3) = 0.5 * dt * f(0, 2);
@@ -358,7 +360,7 @@ void StateEstimator::publish(const MeasurementSample& m, bool accepted) noexcept
     est_.gamma = gamma;
     est_.heading_weight = w;
     est_.theta_dot = omega * std::cos(x_turn_(2));
-    est_.phi_dot = omega * std::sin(x_turn_(2)) / ct;
+    est_.phi_dot = omega * std::sin(x_turn_(2)) / std::max(ct, kMinCosTheta);
     est_.gamma_dot = w * x_turn_(3);
     est_.v_theta_phi = est_.r * omega;
     est_.gamma_std = w > 0.0 ? std::min(std::sqrt(p_turn_(2, 2)), M_PI) : M_PI;

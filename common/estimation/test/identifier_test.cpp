@@ -239,6 +239,44 @@ TEST(Identifier, RejectsBadSamplesWithoutNaN) {
   EXPECT_NEAR(id.parameters().p.K, c.K, 0.1 * std::abs(c.K));
 }
 
+TEST(Identifier, TurnRateBiasIsAbsorbed) {
+  // A constant turn rate not caused by delta (steering trim, gravity) must not bias K or t_d.
+  FlightConfig c;
+  c.turn_bias = 0.15;  // [rad/s]
+  const RunResult r = fly(generate_flight(c));
+  ASSERT_GE(r.updates.size(), 10U);
+  for (const auto& u : r.updates) {
+    EXPECT_NEAR(u.p.K, c.K, 0.1 * std::abs(c.K));
+    EXPECT_NEAR(u.p.t_d, c.t_d, 0.1 * c.t_d);
+    EXPECT_NEAR(u.last.bias, c.turn_bias, 0.03);
+  }
+}
+
+TEST(Identifier, ReelOutWindowAverages) {
+  // Paper scenario: the line pays out at ~0.3 m/s; v and r are window averages.
+  FlightConfig c;
+  c.r0 = 124.0;
+  c.r_dot = 0.3;
+  c.duration = 80.0;
+  const auto f = generate_flight(c);
+  StateEstimator est;
+  OnlineIdentifier id;
+  int n = 0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const auto ev = id.update(to_sample(est.update(f[k].m), f[k].delta));
+    if (ev != IdentifierEvent::kUpdated) continue;
+    ++n;
+    const auto& p = id.parameters();
+    // Mean true r over the fit window ~ r at its middle.
+    const double t_mid = static_cast<double>(f[k].m.stamp_ns) * 1e-9 - 0.5 * p.last.window_s;
+    EXPECT_NEAR(p.p.r, c.r0 + c.r_dot * t_mid, 0.5);
+    EXPECT_NEAR(p.p.v, c.v0, 0.1 * c.v0);
+    EXPECT_NEAR(p.p.K, c.K, 0.1 * std::abs(c.K));
+    EXPECT_NEAR(p.p.t_d, c.t_d, 0.1 * c.t_d);
+  }
+  EXPECT_GE(n, 10);
+}
+
 TEST(Identifier, CostOfOneIdentification) {
   // Not a timing assertion: prints the cost, checks the work done (delays x rows).
   FlightConfig c;

@@ -33,6 +33,7 @@ struct FlightConfig {
   double perturb = 0.1;     // [rad] amplitude of a third-harmonic heading perturbation
   double duration = 60.0;   // [s]
   double straight_until = 0.0;  // [s] delta = 0 (straight flight) before this time
+  double turn_bias = 0.0;  // [rad/s] gamma_dot = K delta(t - t_d) + turn_bias (trim, gravity)
   // Low-speed dip: v scaled down to slow_factor around [slow_from, slow_to] (sin^2 shape).
   double slow_from = -1.0, slow_to = -1.0, slow_factor = 0.02;
   // Sensor model.
@@ -77,7 +78,8 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
     const double t = k * ts;
     if (c.straight_until > 0.0 && t < c.straight_until) return 0.0;
     const double dg = gamma_des(t + c.t_d + ts) - gamma_des(t + c.t_d);
-    return (dg + c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) / (c.K * ts);
+    return (dg - c.turn_bias * ts + c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) /
+           (c.K * ts);
   };
   auto speed = [&](double t, double g) {
     double s = 1.0;
@@ -121,7 +123,7 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
     for (int j = 0; j < sub; ++j) {
       const long t_ms = k * sub + j;
       const long kd = static_cast<long>(std::floor(static_cast<double>(t_ms - td_ms) / sub));
-      const double gdot = c.K * delta_at(kd);
+      const double gdot = c.K * delta_at(kd) + c.turn_bias;
       const double tj = t_ms * 1e-3;
       // Midpoint rule for (theta, phi); gamma is exactly linear over the 1 ms step.
       const double gm = gamma + 0.5 * h * gdot;
