@@ -1,0 +1,2 @@
+#include <gtest/gtest.h>
+TEST(KiteMsgsCdr, Placeholder) { GTEST_SKIP() << "written later"; }
