@@ -1,7 +1,7 @@
 kite_library(NAME kite_sim SOURCES sim_settings.cpp wind.cpp kite_plant.cpp DEPS kite_model Eigen3::Eigen)
-kite_test(NAME sim_test SOURCES test/plant_test.cpp DEPS kite_sim LABELS unit)
+kite_test(NAME sim_test SOURCES test/plant_test.cpp DEPS kite_sim yaml-cpp LABELS unit)
 
 # Quick figures run (not a test): r(t) over the paper scenario with a test-local pilot,
 # and the cost of one integration sub-step.
 add_executable(kite-sim-check demo/sim_check.cpp)
-target_link_libraries(kite-sim-check PRIVATE kite_sim kite_warnings)
+target_link_libraries(kite-sim-check PRIVATE kite_sim yaml-cpp kite_warnings)

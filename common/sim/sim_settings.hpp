@@ -157,4 +157,77 @@ struct SimSettings {
   std::string validate() const;
 };
 
+// Calls f(key, field) for every field of SimSettings, key being the dotted path under the
+// scenario's `sim:` section ("wind.shear.model"), field a (const) reference of type
+// double, bool, int, std::uint64_t or std::string. One generic loop binds a scenario file
+// 1:1 (the system config loader, the sim tests) without a hand-written line per key.
+template <class Settings, class F>
+void for_each_field(Settings& s, F&& f) {
+  f("seed", s.seed);
+  f("duration_s", s.duration_s);
+  f("step_s", s.step_s);
+  f("environment.air_density_kgpm3", s.environment.air_density_kgpm3);
+  f("environment.gravity_mps2", s.environment.gravity_mps2);
+  f("wind.speed_mps", s.wind.speed_mps);
+  f("wind.direction_rad", s.wind.direction_rad);
+  f("wind.shear.model", s.wind.shear.model);
+  f("wind.shear.reference_height_m", s.wind.shear.reference_height_m);
+  f("wind.shear.exponent", s.wind.shear.exponent);
+  f("wind.shear.roughness_length_m", s.wind.shear.roughness_length_m);
+  f("wind.shear.min_height_m", s.wind.shear.min_height_m);
+  f("wind.gusts.enabled", s.wind.gusts.enabled);
+  f("wind.gusts.mean_interval_s", s.wind.gusts.mean_interval_s);
+  f("wind.gusts.amplitude_mps", s.wind.gusts.amplitude_mps);
+  f("wind.gusts.duration_s", s.wind.gusts.duration_s);
+  f("wind.turbulence.enabled", s.wind.turbulence.enabled);
+  f("wind.turbulence.intensity", s.wind.turbulence.intensity);
+  f("wind.turbulence.time_constant_s", s.wind.turbulence.time_constant_s);
+  f("wind.turbulence.knot_interval_s", s.wind.turbulence.knot_interval_s);
+  f("kite.mass_kg", s.kite.mass_kg);
+  f("kite.area_m2", s.kite.area_m2);
+  f("kite.lift_coefficient", s.kite.lift_coefficient);
+  f("kite.drag_coefficient", s.kite.drag_coefficient);
+  f("kite.steering_lever_m", s.kite.steering_lever_m);
+  f("kite.max_roll_rad", s.kite.max_roll_rad);
+  f("kite.steering_drag_factor", s.kite.steering_drag_factor);
+  f("tether.lines", s.tether.lines);
+  f("tether.diameter_m", s.tether.diameter_m);
+  f("tether.drag_coefficient", s.tether.drag_coefficient);
+  f("tether.density_kgpm3", s.tether.density_kgpm3);
+  f("tether.drag_lumping_factor", s.tether.drag_lumping_factor);
+  f("tether.gravity_mass_fraction", s.tether.gravity_mass_fraction);
+  f("tether.inertia_mass_fraction", s.tether.inertia_mass_fraction);
+  f("actuator.dead_time_base_s", s.actuator.dead_time_base_s);
+  f("actuator.wave_speed_mps", s.actuator.wave_speed_mps);
+  f("actuator.lag_time_constant_s", s.actuator.lag_time_constant_s);
+  f("actuator.max_delta_m", s.actuator.max_delta_m);
+  f("actuator.max_rate_mps", s.actuator.max_rate_mps);
+  f("winch.enabled", s.winch.enabled);
+  f("winch.model", s.winch.model);
+  f("winch.force_offset_n", s.winch.force_offset_n);
+  f("winch.linear_gain_mps_per_n", s.winch.linear_gain_mps_per_n);
+  f("winch.sqrt_gain_mps_per_sqrt_n", s.winch.sqrt_gain_mps_per_sqrt_n);
+  f("winch.max_speed_mps", s.winch.max_speed_mps);
+  f("winch.time_constant_s", s.winch.time_constant_s);
+  f("winch.force_filter_time_constant_s", s.winch.force_filter_time_constant_s);
+  f("winch.max_line_length_m", s.winch.max_line_length_m);
+  f("sensors.noise_enabled", s.sensors.noise_enabled);
+  f("sensors.theta_noise_rad", s.sensors.theta_noise_rad);
+  f("sensors.phi_noise_rad", s.sensors.phi_noise_rad);
+  f("sensors.line_length_noise_m", s.sensors.line_length_noise_m);
+  f("sensors.force_noise_n", s.sensors.force_noise_n);
+  f("sensors.reel_speed_noise_mps", s.sensors.reel_speed_noise_mps);
+  f("sensors.angle_counts_per_rev", s.sensors.angle_counts_per_rev);
+  f("sensors.line_length_lsb_m", s.sensors.line_length_lsb_m);
+  f("sensors.force_lsb_n", s.sensors.force_lsb_n);
+  f("sensors.reel_speed_lsb_mps", s.sensors.reel_speed_lsb_mps);
+  f("initial.theta_rad", s.initial.theta_rad);
+  f("initial.phi_rad", s.initial.phi_rad);
+  f("initial.r_m", s.initial.r_m);
+  f("initial.heading_rad", s.initial.heading_rad);
+  f("initial.speed_mps", s.initial.speed_mps);
+  f("initial.reel_speed_mps", s.initial.reel_speed_mps);
+  f("initial.delta_m", s.initial.delta_m);
+}
+
 }  // namespace kite::sim

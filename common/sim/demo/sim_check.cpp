@@ -1,11 +1,13 @@
 // Quick figures run of the plant (not a test): flies the test-local figure-eight pilot
 // for the scenario duration, prints r, speed, force, K_eff and t_d every 10 s, then the
 // cost of one RK4 sub-step measured on a plant-only run.
-//   kite-sim-check [duration_s]
+//   kite-sim-check [scenario.yaml [duration_s]]   (default config/scenarios/paper_reelout.yaml)
 #include "sim/kite_plant.hpp"
 #include "sim/test/figure_eight_pilot.hpp"
+#include "sim/test/scenario_yaml.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -13,7 +15,13 @@
 int main(int argc, char** argv) {
   using kite::sim::KitePlant;
   kite::sim::SimSettings s;
-  if (argc > 1) s.duration_s = std::atof(argv[1]);
+  const std::string path = argc > 1 ? argv[1] : "config/scenarios/paper_reelout.yaml";
+  const std::string load_err = kite::sim::testing::load_scenario(path, &s);
+  if (!load_err.empty()) {
+    std::fprintf(stderr, "%s\n", load_err.c_str());
+    return 2;
+  }
+  if (argc > 2) s.duration_s = std::atof(argv[2]);
   const std::string err = s.validate();
   if (!err.empty()) {
     std::fprintf(stderr, "invalid settings: %s\n", err.c_str());
@@ -53,15 +61,19 @@ int main(int argc, char** argv) {
   // Plant-only cost: the same flight again, the pilot's commands replayed.
   KitePlant bench(s);
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (int k = 0; k < cycles; ++k) {
     bench.set_command(commands[static_cast<size_t>(k)]);
     bench.step(0.01);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   if (bench.crashed()) std::printf("plant-only run crashed at %.1f s\n", bench.time_s());
-  std::printf("plant only: %.0f s simulated in %.3f s wall: %.3f us per sub-step, %.0fx real time\n",
-              s.duration_s, wall, 1e6 * wall / static_cast<double>(bench.stats().substeps),
-              s.duration_s / wall);
+  const double n_sub = static_cast<double>(bench.stats().substeps);
+  std::printf("plant only: %.0f s simulated, %lld sub-steps, wall %.3f s (%.3f us/sub-step, "
+              "%.0fx real time), cpu %.3f s (%.3f us/sub-step)\n",
+              s.duration_s, static_cast<long long>(bench.stats().substeps), wall,
+              1e6 * wall / n_sub, s.duration_s / wall, cpu, 1e6 * cpu / n_sub);
   return 0;
 }

@@ -4,6 +4,7 @@
 #include "sim/kite_plant.hpp"
 #include "sim/wind.hpp"
 #include "sim/test/figure_eight_pilot.hpp"
+#include "sim/test/scenario_yaml.hpp"
 
 #include <gtest/gtest.h>
 
@@ -397,6 +398,55 @@ TEST(WindField, ShearGustsTurbulence) {
   }
   EXPECT_GT(max_dev, 0.5 * w.gusts.amplitude_mps * 0.5);
   EXPECT_LE(max_dev, w.gusts.amplitude_mps + 1e-12);
+}
+
+std::string scenario(const char* name) {
+  return std::string(KITE_SOURCE_DIR) + "/config/scenarios/" + name;
+}
+
+TEST(Scenarios, EveryFileBindsOneToOneAndValidates) {
+  for (const char* name : {"paper_reelout.yaml", "constant_line.yaml", "gusty.yaml"}) {
+    SimSettings s;
+    int keys = 0;
+    EXPECT_EQ(testing::load_scenario(scenario(name), &s, &keys), "") << name;
+    EXPECT_EQ(s.validate(), "") << name;
+    EXPECT_GT(keys, 10) << name;
+  }
+  SimSettings bad;
+  const std::string path = std::string(KITE_BINARY_DIR) + "/sim_bad_scenario.yaml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("sim:\n  wind:\n    speed_mps: 10\n    sped_mps: 3\n", f);
+    std::fclose(f);
+  }
+  EXPECT_NE(testing::load_scenario(path, &bad).find("sim.wind.sped_mps"), std::string::npos);
+}
+
+TEST(Scenarios, PaperScenarioIsTheDefaultsWrittenOut) {
+  SimSettings s;
+  int keys = 0;
+  ASSERT_EQ(testing::load_scenario(scenario("paper_reelout.yaml"), &s, &keys), "");
+  const auto file = testing::to_text(s), defaults = testing::to_text(SimSettings{});
+  EXPECT_EQ(keys, static_cast<int>(defaults.size()));  // every key written out
+  for (const auto& kv : defaults) EXPECT_EQ(file.at(kv.first), kv.second) << kv.first;
+}
+
+TEST(Scenarios, PaperReelOutWithTheTestPilot) {
+  // The winch law is tuned so that figure-eight flight reels out 124 m -> ~216 m in 300 s.
+  SimSettings s;
+  ASSERT_EQ(testing::load_scenario(scenario("paper_reelout.yaml"), &s), "");
+  KitePlant plant(s);
+  testing::FigureEightPilot pilot;
+  for (int k = 0; k < 30000; ++k) {
+    const Truth tr = plant.truth();
+    ASSERT_FALSE(tr.crashed) << "at " << tr.t_s();
+    plant.set_command(pilot.command(tr.theta_rad, tr.phi_rad, tr.gamma_rad));
+    plant.step(0.01);
+  }
+  const Truth end = plant.truth();
+  EXPECT_NEAR(end.r_m, 216.0, 15.0);
+  EXPECT_NEAR(end.t_d_eff, 0.61, 0.03);
 }
 
 }  // namespace
