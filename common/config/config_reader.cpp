@@ -34,8 +34,8 @@ std::vector<std::string> split_key(const std::string& key) {
 bool valid_segment(const std::string& s) {
   if (s.empty()) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
   });
 }
 
@@ -240,10 +240,9 @@ struct ConfigReader::Impl {
   bool get_number(ConfigReader* self, const std::string& key, T* out, const Range<T>& range,
                   const std::string& unit) const {
     YAML::Node n;
-    const Lookup l = lookup(self, key, format_value(*out),
-                            std::string(", expected ") + number_kind<T>() + " in " +
-                                describe(range, unit),
-                            &n);
+    const Lookup l =
+        lookup(self, key, format_value(*out),
+               std::string(", expected ") + number_kind<T>() + " in " + describe(range, unit), &n);
     if (l != Lookup::kFound) return l == Lookup::kMissing;
     T v{};
     const std::string err = check_number(n, range, unit, &v);
@@ -502,8 +501,8 @@ bool ConfigReader::get(const std::string& key, int* out, const Range<int>& range
                        const std::string& unit) {
   return impl_->get_number(this, key, out, range, unit);
 }
-bool ConfigReader::get(const std::string& key, std::int64_t* out,
-                       const Range<std::int64_t>& range, const std::string& unit) {
+bool ConfigReader::get(const std::string& key, std::int64_t* out, const Range<std::int64_t>& range,
+                       const std::string& unit) {
   return impl_->get_number(this, key, out, range, unit);
 }
 bool ConfigReader::get(const std::string& key, double* out, const Range<double>& range,

@@ -19,8 +19,8 @@ void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c) {
   if (ts_ok && dl_ok && !(c->deadline_ms > ts_ms && c->deadline_ms < 2.0 * ts_ms)) {
     r.add_error(deadline_key, format_number(c->deadline_ms),
                 "out of range, allowed (" + format_number(ts_ms) + ", " +
-                    format_number(2.0 * ts_ms) + ") ms, i.e. between 1 and 2 periods " +
-                    ts_key + " so that one missing sample is detected and jitter is not");
+                    format_number(2.0 * ts_ms) + ") ms, i.e. between 1 and 2 periods " + ts_key +
+                    " so that one missing sample is detected and jitter is not");
   }
 }
 

@@ -1,14 +1,14 @@
 #include "service/service.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <csignal>
 #include <exception>
 #include <filesystem>
-#include <unistd.h>
 
 #ifndef KITE_VERSION
 #define KITE_VERSION "unknown"
@@ -94,8 +94,7 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   app.add_flag("--check-config", check_only,
                "Validate the configuration, print every key's effective value, exit");
   app.set_version_flag("--version", spec.name + " " + version());
-  app.footer(
-      "Exit codes: 0 clean stop, 1 runtime failure, 2 bad configuration or command line.");
+  app.footer("Exit codes: 0 clean stop, 1 runtime failure, 2 bad configuration or command line.");
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);

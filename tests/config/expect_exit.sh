@@ -16,7 +16,7 @@ shift
 here=$(cd "$(dirname "$0")" && pwd)
 wrapper="$here/../netns/run_in_netns.sh"
 if [ -f "$wrapper" ]; then
-  out=$(bash "$wrapper" "$@" 2>&1)
+  out=$(sh "$wrapper" "$@" 2>&1)
 else
   out=$("$@" 2>&1)
 fi

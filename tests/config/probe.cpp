@@ -2,8 +2,8 @@
 // the tests check the lifecycle of run_service (signals, exit codes) as a real process.
 #include "service/service.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <memory>

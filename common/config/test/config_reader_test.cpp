@@ -154,8 +154,7 @@ TEST(ConfigReader, FixedSizeVector) {
   EXPECT_FALSE(r.get("scalar", &q));
   EXPECT_EQ(q[1], 2.5);
   ASSERT_EQ(r.errors().size(), 3u) << format_errors(r.errors());
-  EXPECT_EQ(r.errors()[0].to_string(),
-            "short = [1]: expected a list of exactly 2 numbers in > 0");
+  EXPECT_EQ(r.errors()[0].to_string(), "short = [1]: expected a list of exactly 2 numbers in > 0");
   EXPECT_EQ(r.errors()[1].to_string(), "bad[1] = -3: out of range, allowed > 0 1/rad^2");
 }
 

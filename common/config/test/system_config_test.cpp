@@ -17,10 +17,10 @@ TEST(SystemConfig, DefaultYamlIsValidAndHoldsThePaperValues) {
   EXPECT_EQ(c.mpc.horizon, 30);
   EXPECT_EQ(c.mpc.q_diag[0], 1.0);
   EXPECT_EQ(c.mpc.q_diag[1], 2.0);
-  EXPECT_EQ(c.mpc.qh_diag()[1], 10.0);     // Q_H = 5 Q
+  EXPECT_EQ(c.mpc.qh_diag()[1], 10.0);  // Q_H = 5 Q
   EXPECT_EQ(c.mpc.r, 5.0e-3);
-  EXPECT_EQ(c.mpc.s_diag()[1], 2.0e5);     // S = 1e5 Q
-  EXPECT_EQ(c.mpc.sh_diag()[0], 5.0e5);    // S_H = 1e5 Q_H
+  EXPECT_EQ(c.mpc.s_diag()[1], 2.0e5);   // S = 1e5 Q
+  EXPECT_EQ(c.mpc.sh_diag()[0], 5.0e5);  // S_H = 1e5 Q_H
   EXPECT_EQ(c.mpc.lm_rad, 2.5);
   EXPECT_EQ(c.robust.dk_rel, 0.2);
   EXPECT_EQ(c.robust.dtd_rel, 0.2);
