@@ -183,7 +183,7 @@ TEST(Identifier, LowSpeedSegmentNeverGivesNaN) {
   EXPECT_GE(r.updates.size(), 4U);
 }
 
-TEST(Identifier, EstimatedHeadingSourceIncludesFilterLag) {
+TEST(Identifier, EstimatedHeadingSourceIncludesFilterPhase) {
   FlightConfig c;
   c.t_d = 0.5;
   IdentifierSettings is;
@@ -194,8 +194,9 @@ TEST(Identifier, EstimatedHeadingSourceIncludesFilterLag) {
   std::printf("  estimate heading: K %.3f t_d %.3f (true %.2f, %.2f)\n", l.p.K, l.p.t_d, c.K,
               c.t_d);
   EXPECT_NEAR(l.p.K, c.K, 0.2 * std::abs(c.K));
-  EXPECT_GE(l.p.t_d, c.t_d - 0.02);  // the causal filter can only add lag
-  EXPECT_LT(l.p.t_d, c.t_d + 0.15);
+  // The causal filter's phase error ends up in t_d (a few samples either way); the chord
+  // heading (default) has none.
+  EXPECT_NEAR(l.p.t_d, c.t_d, 0.1);
 }
 
 TEST(Identifier, DeterministicBitForBit) {
