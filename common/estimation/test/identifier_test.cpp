@@ -79,6 +79,7 @@ TEST_P(IdentifierRecovers, KAndDelayWithinTenPercent) {
   c.K = GetParam().K;
   c.t_d = GetParam().t_d;
   c.duration = 60.0;
+  c.seed = static_cast<std::uint64_t>(1000.0 * c.t_d + 10.0 * std::abs(c.K) + (c.K > 0 ? 7 : 0));
   const auto f = generate_flight(c);
   const RunResult r = fly(f);
   // 60 s of 8 s cycles: ~15 crossings; the first two only see part of a cycle.

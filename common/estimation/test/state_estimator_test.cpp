@@ -157,6 +157,8 @@ TEST(StateEstimator, LowSpeedSingularityNeverNaNAndRecovers) {
     degraded_seen |= e.status == EstimateStatus::kDegraded;
   }
   EXPECT_EQ(min_weight, 0.0);  // the heading was held
+  EXPECT_GE(est.estimate().counters.turn_model_drops, 1U);
+  EXPECT_GE(est.estimate().counters.turn_model_starts, 2U);
   EXPECT_TRUE(degraded_seen);
   // Before the dip and from 3 s after it the heading is as good as in normal flight.
   const Errors e = run(f, 2.0, c.duration, {}, 19.0, 29.0);
@@ -254,6 +256,7 @@ TEST(StateEstimator, MissingSamplesUseStampsForDt) {
     }
   }
   EXPECT_EQ(est.estimate().counters.missing, dropped);
+  std::printf("  20 %% dropped: gamma rms %.4f rad\n", std::sqrt(err2 / n));
   EXPECT_LT(std::sqrt(err2 / n), kHeadingRmsBound * 1.2);
 }
 
