@@ -179,8 +179,7 @@ void KitePlant::substep(std::int64_t h_ns) {
   ++stats_.substeps;
 
   // Steering motor (saturation, rate limit), then the line dead time.
-  const double target =
-      std::clamp(cmd_, -s_.actuator.max_delta_m, s_.actuator.max_delta_m);
+  const double target = std::clamp(cmd_, -s_.actuator.max_delta_m, s_.actuator.max_delta_m);
   const double max_step = s_.actuator.max_rate_mps * h;
   motor_ += std::clamp(target - motor_, -max_step, max_step);
   delay_.push(motor_);
@@ -199,8 +198,7 @@ void KitePlant::substep(std::int64_t h_ns) {
   deriv(x_ + (0.5 * h) * k2, t + 0.5 * h, delayed_, &k3, nullptr);
   deriv(x_ + h * k3, t + h, delayed_, &k4, nullptr);
   // Tether force at the last stage (state x + h k3), from the force filter equation.
-  const double last_force =
-      x_[kFf] + h * k3[kFf] + s_.winch.force_filter_time_constant_s * k4[kFf];
+  const double last_force = x_[kFf] + h * k3[kFf] + s_.winch.force_filter_time_constant_s * k4[kFf];
   x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   t_ns_ += h_ns;
   if (last_force < 0.0) ++stats_.slack_substeps;

@@ -54,26 +54,26 @@ struct SensorSample {
 
 struct Truth {
   std::int64_t stamp_ns = 0;
-  double theta_rad = 0.0, phi_rad = 0.0, r_m = 0.0;  // [rad, rad, m]
+  double theta_rad = 0.0, phi_rad = 0.0, r_m = 0.0;    // [rad, rad, m]
   double theta_dot = 0.0, phi_dot = 0.0, r_dot = 0.0;  // [rad/s, rad/s, m/s]
-  double gamma_rad = 0.0;      // [rad] heading, eq. (2) from the true rates
-  double gamma_dot = 0.0;      // [rad/s] its rate (from the equations of motion)
-  double v_theta_phi = 0.0;    // [m/s] speed tangential to the sphere
-  Vec3 p_GK_G = Vec3::Zero();  // [m] kite position, eq. (1)
-  Vec3 v_GK_G = Vec3::Zero();  // [m/s] kite velocity
-  Vec3 v_w_G = Vec3::Zero();   // [m/s] wind at the kite
-  double v_apparent = 0.0;     // [m/s] |v_w - v_kite|
-  double tether_force_n = 0.0; // [N] line force (radial constraint force), < 0 means slack
-  double delta_cmd_m = 0.0;    // [m] last accepted command
-  double delta_motor_m = 0.0;  // [m] after saturation and rate limit
+  double gamma_rad = 0.0;                              // [rad] heading, eq. (2) from the true rates
+  double gamma_dot = 0.0;        // [rad/s] its rate (from the equations of motion)
+  double v_theta_phi = 0.0;      // [m/s] speed tangential to the sphere
+  Vec3 p_GK_G = Vec3::Zero();    // [m] kite position, eq. (1)
+  Vec3 v_GK_G = Vec3::Zero();    // [m/s] kite velocity
+  Vec3 v_w_G = Vec3::Zero();     // [m/s] wind at the kite
+  double v_apparent = 0.0;       // [m/s] |v_w - v_kite|
+  double tether_force_n = 0.0;   // [N] line force (radial constraint force), < 0 means slack
+  double delta_cmd_m = 0.0;      // [m] last accepted command
+  double delta_motor_m = 0.0;    // [m] after saturation and rate limit
   double delta_delayed_m = 0.0;  // [m] after the dead time (input of the lag)
   double delta_applied_m = 0.0;  // [m] at the kite (after the lag)
-  double roll_rad = 0.0;       // [rad] roll of the lift vector
-  double K_eff = 0.0;          // [rad/(s m)] d gamma_dot / d delta_applied at this state
-  double dead_time_s = 0.0;    // [s] actuator dead time at the current line length
-  double t_d_eff = 0.0;        // [s] dead time + lag time constant: the t_d of eq. (3a)
-  double energy_j = 0.0;       // [J] kinetic + potential energy of the lumped kite
-  bool crashed = false;        // touched the ground or left the valid state space
+  double roll_rad = 0.0;         // [rad] roll of the lift vector
+  double K_eff = 0.0;            // [rad/(s m)] d gamma_dot / d delta_applied at this state
+  double dead_time_s = 0.0;      // [s] actuator dead time at the current line length
+  double t_d_eff = 0.0;          // [s] dead time + lag time constant: the t_d of eq. (3a)
+  double energy_j = 0.0;         // [J] kinetic + potential energy of the lumped kite
+  bool crashed = false;          // touched the ground or left the valid state space
   double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }  // [s]
 };
 

@@ -16,8 +16,8 @@ class Checker {
     if (!ok) {
       std::ostringstream os;
       os.precision(12);
-      os << "sim." << field << " = " << v << ": must be in " << (open_lo ? "(" : "[") << lo
-         << ", " << hi << "]";
+      os << "sim." << field << " = " << v << ": must be in " << (open_lo ? "(" : "[") << lo << ", "
+         << hi << "]";
       err_ = os.str();
     }
   }
@@ -25,8 +25,8 @@ class Checker {
               const char* c = nullptr) {
     if (!err_.empty()) return;
     if (v == a || v == b || (c != nullptr && v == c)) return;
-    err_ = std::string("sim.") + field + " = \"" + v + "\": must be one of \"" + a + "\", \"" +
-           b + "\"" + (c != nullptr ? std::string(", \"") + c + "\"" : std::string());
+    err_ = std::string("sim.") + field + " = \"" + v + "\": must be one of \"" + a + "\", \"" + b +
+           "\"" + (c != nullptr ? std::string(", \"") + c + "\"" : std::string());
   }
   void fail(const std::string& msg) {
     if (err_.empty()) err_ = msg;
@@ -101,8 +101,7 @@ std::string SimSettings::validate() const {
   c.range("winch.sqrt_gain_mps_per_sqrt_n", winch.sqrt_gain_mps_per_sqrt_n, 0.0, 10.0);
   c.range("winch.max_speed_mps", winch.max_speed_mps, 0.0, 20.0);
   c.range("winch.time_constant_s", winch.time_constant_s, 0.01, 60.0);
-  c.range("winch.force_filter_time_constant_s", winch.force_filter_time_constant_s, 0.01,
-          60.0);
+  c.range("winch.force_filter_time_constant_s", winch.force_filter_time_constant_s, 0.01, 60.0);
   c.range("winch.max_line_length_m", winch.max_line_length_m, 10.0, 2000.0);
 
   c.range("sensors.theta_noise_rad", sensors.theta_noise_rad, 0.0, 0.5);

@@ -23,7 +23,7 @@ struct EnvironmentSettings {
 //   model "log":   ln(z / roughness_length_m) / ln(reference_height_m / roughness_length_m)
 // with z clamped below at min_height_m.
 struct ShearSettings {
-  std::string model = "none";       // "none" | "power" | "log"
+  std::string model = "none";        // "none" | "power" | "log"
   double reference_height_m = 10.0;  // [m] height where the factor is 1
   double exponent = 0.14;            // [-] power law exponent (1/7 law)
   double roughness_length_m = 0.03;  // [m] log law roughness length
@@ -44,9 +44,9 @@ struct GustSettings {
 // not depend on the integration step.
 struct TurbulenceSettings {
   bool enabled = false;
-  double intensity = 0.1;          // [-] sigma / speed_mps (horizontal; vertical is half)
-  double time_constant_s = 2.0;    // [s] correlation time
-  double knot_interval_s = 0.05;   // [s] grid of the process (>= sim step_s)
+  double intensity = 0.1;         // [-] sigma / speed_mps (horizontal; vertical is half)
+  double time_constant_s = 2.0;   // [s] correlation time
+  double knot_interval_s = 0.05;  // [s] grid of the process (>= sim step_s)
 };
 
 struct WindSettings {
@@ -59,15 +59,15 @@ struct WindSettings {
 
 // Point-mass kite (a two-line ground-steered traction kite of ~14 m^2).
 struct KiteSettings {
-  double mass_kg = 3.0;               // [kg] wing mass incl. bridles
-  double area_m2 = 14.0;              // [m^2] projected area
-  double lift_coefficient = 0.9;      // [-] C_L at the flying angle of attack
-  double drag_coefficient = 0.2;      // [-] C_D of the wing and bridles
+  double mass_kg = 3.0;           // [kg] wing mass incl. bridles
+  double area_m2 = 14.0;          // [m^2] projected area
+  double lift_coefficient = 0.9;  // [-] C_L at the flying angle of attack
+  double drag_coefficient = 0.2;  // [-] C_D of the wing and bridles
   // Roll of the lift vector: psi = asin(delta / steering_lever_m). Tuned (see docs): the
   // point mass has no yaw dynamics, so the lever is an effective value that yields the
   // observed steering gain K ~ -2 rad/(s m), not the geometric span.
-  double steering_lever_m = 36.0;     // [m]
-  double max_roll_rad = 0.35;         // [rad] |psi| limit
+  double steering_lever_m = 36.0;  // [m]
+  double max_roll_rad = 0.35;      // [rad] |psi| limit
   // Extra drag while steering, C_D *= 1 + f (delta / max_delta_m)^2 (KPS3 has 0.6 |u_s|).
   // Off by default: on a point mass this drag acts along the side-slipping apparent wind
   // and makes the steering gain depend on the flight direction (see docs).
@@ -76,23 +76,23 @@ struct KiteSettings {
 
 // Two straight lines from the ground station to the kite.
 struct TetherSettings {
-  int lines = 2;                       // [-] number of lines (each carries drag and mass)
-  double diameter_m = 0.0025;          // [m] per line
-  double drag_coefficient = 0.958;     // [-] cylinder in cross flow (KPS3 value)
-  double density_kgpm3 = 724.0;        // [kg/m^3] effective line density (KPS3 value)
-  double drag_lumping_factor = 0.25;   // [-] share of the line drag acting at the kite
-  double gravity_mass_fraction = 0.5;  // [-] share of the line weight carried by the kite
+  int lines = 2;                             // [-] number of lines (each carries drag and mass)
+  double diameter_m = 0.0025;                // [m] per line
+  double drag_coefficient = 0.958;           // [-] cylinder in cross flow (KPS3 value)
+  double density_kgpm3 = 724.0;              // [kg/m^3] effective line density (KPS3 value)
+  double drag_lumping_factor = 0.25;         // [-] share of the line drag acting at the kite
+  double gravity_mass_fraction = 0.5;        // [-] share of the line weight carried by the kite
   double inertia_mass_fraction = 1.0 / 3.0;  // [-] share of the line mass in the inertia
 };
 
 // Steering actuator: command -> saturation -> rate limit (motor) -> dead time
 // t_dead = dead_time_base_s + r / wave_speed_mps -> first-order lag -> applied delta.
 struct ActuatorSettings {
-  double dead_time_base_s = 0.1;     // [s] processing and motor delay
-  double wave_speed_mps = 600.0;     // [m/s] apparent propagation speed along the lines
-  double lag_time_constant_s = 0.15; // [s] first-order lag of the steering response
-  double max_delta_m = 1.0;          // [m] |delta| saturation
-  double max_rate_mps = 3.0;         // [m/s] |d delta/dt| limit
+  double dead_time_base_s = 0.1;      // [s] processing and motor delay
+  double wave_speed_mps = 600.0;      // [m/s] apparent propagation speed along the lines
+  double lag_time_constant_s = 0.15;  // [s] first-order lag of the steering response
+  double max_delta_m = 1.0;           // [m] |delta| saturation
+  double max_rate_mps = 3.0;          // [m/s] |d delta/dt| limit
 };
 
 // Winch: reel-out speed set from the low-pass filtered line force,
@@ -102,14 +102,14 @@ struct ActuatorSettings {
 // first-order lag time_constant_s.
 struct WinchSettings {
   bool enabled = true;
-  std::string model = "linear";            // "linear" | "sqrt"
-  double force_offset_n = 4000.0;          // [N] force below which the winch holds
-  double linear_gain_mps_per_n = 5.0e-5;   // [m/(s N)]
-  double sqrt_gain_mps_per_sqrt_n = 0.01;  // [m/(s sqrt(N))]
-  double max_speed_mps = 2.0;              // [m/s]
-  double time_constant_s = 0.5;            // [s] speed loop of the drive
+  std::string model = "linear";               // "linear" | "sqrt"
+  double force_offset_n = 4000.0;             // [N] force below which the winch holds
+  double linear_gain_mps_per_n = 5.0e-5;      // [m/(s N)]
+  double sqrt_gain_mps_per_sqrt_n = 0.01;     // [m/(s sqrt(N))]
+  double max_speed_mps = 2.0;                 // [m/s]
+  double time_constant_s = 0.5;               // [s] speed loop of the drive
   double force_filter_time_constant_s = 1.0;  // [s] low-pass of the force feedback
-  double max_line_length_m = 400.0;        // [m] the drum stops reeling out here
+  double max_line_length_m = 400.0;           // [m] the drum stops reeling out here
 };
 
 // Ground sensors: Gaussian noise (seeded) then quantisation to the LSB of each channel.
@@ -135,15 +135,15 @@ struct InitialSettings {
   double phi_rad = 0.0;
   double r_m = 124.0;
   double heading_rad = 0.0;
-  double speed_mps = 25.0;       // [m/s] v_theta_phi
-  double reel_speed_mps = 0.0;   // [m/s]
-  double delta_m = 0.0;          // [m] steering already applied (fills the dead time)
+  double speed_mps = 25.0;      // [m/s] v_theta_phi
+  double reel_speed_mps = 0.0;  // [m/s]
+  double delta_m = 0.0;         // [m] steering already applied (fills the dead time)
 };
 
 struct SimSettings {
-  std::uint64_t seed = 1;    // every random source of the plant derives from it
-  double duration_s = 300.0; // [s] scenario length (used by the runner, not the plant)
-  double step_s = 0.001;     // [s] RK4 sub-step, well below the 10 ms control period
+  std::uint64_t seed = 1;     // every random source of the plant derives from it
+  double duration_s = 300.0;  // [s] scenario length (used by the runner, not the plant)
+  double step_s = 0.001;      // [s] RK4 sub-step, well below the 10 ms control period
   EnvironmentSettings environment;
   WindSettings wind;
   KiteSettings kite;

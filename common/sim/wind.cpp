@@ -80,8 +80,7 @@ double WindField::shear_factor(double z) const {
       return std::pow(std::max(z, s_.shear.min_height_m) / s_.shear.reference_height_m,
                       s_.shear.exponent);
     case Shear::kLog:
-      return std::log(std::max(z, s_.shear.min_height_m) / s_.shear.roughness_length_m) /
-             log_den_;
+      return std::log(std::max(z, s_.shear.min_height_m) / s_.shear.roughness_length_m) / log_den_;
     case Shear::kNone:
       break;
   }
@@ -93,8 +92,8 @@ Vec3 WindField::at(double t, double z) const {
   if (s_.gusts.enabled) along += gust(gusts_[0], t) + gust(gusts_[1], t);
   Vec3 v = along * dir_;
   if (s_.turbulence.enabled) {
-    const double u = std::clamp(t / s_.turbulence.knot_interval_s - static_cast<double>(knot0_),
-                                0.0, 2.0);
+    const double u =
+        std::clamp(t / s_.turbulence.knot_interval_s - static_cast<double>(knot0_), 0.0, 2.0);
     const int i = u < 1.0 ? 0 : 1;
     const double f = u - i;
     const Vec3 k = knots_[i] + f * (knots_[i + 1] - knots_[i]);

@@ -42,13 +42,13 @@ class WindField {
   WindSettings s_;
   Shear shear_ = Shear::kNone;
   double log_den_ = 1.0;
-  Vec3 dir_ = Vec3::UnitX();     // mean wind direction
+  Vec3 dir_ = Vec3::UnitX();      // mean wind direction
   Vec3 lateral_ = Vec3::UnitY();  // horizontal, perpendicular to dir_
   Rng gust_rng_;
   Rng turb_rng_;
   Gust gusts_[2];
-  long knot0_ = 0;   // index of knots_[0]
-  Vec3 knots_[3];    // (along, lateral, vertical) turbulence at knots knot0_..knot0_+2
+  long knot0_ = 0;  // index of knots_[0]
+  Vec3 knots_[3];   // (along, lateral, vertical) turbulence at knots knot0_..knot0_+2
   double turb_a_ = 0.0, turb_b_ = 0.0, sigma_ = 0.0;
 };
 

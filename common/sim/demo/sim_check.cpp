@@ -7,9 +7,10 @@
 #include "sim/test/scenario_yaml.hpp"
 
 #include <chrono>
-#include <ctime>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 int main(int argc, char** argv) {
@@ -31,17 +32,17 @@ int main(int argc, char** argv) {
   std::vector<double> commands;
   commands.reserve(static_cast<size_t>(s.duration_s / 0.01) + 2);
   kite::sim::testing::FigureEightPilot pilot;
-  const int cycles = static_cast<int>(s.duration_s / 0.01 + 0.5);
+  const int cycles = static_cast<int>(std::lround(s.duration_s / 0.01));
   double k_sum = 0, td_sum = 0, v_sum = 0, f_sum = 0;
   int n = 0;
-  std::printf("%7s %8s %7s %7s %7s %8s %7s %6s %6s\n", "t_s", "r_m", "theta", "phi", "v_mps",
-              "F_N", "K_eff", "t_d", "vreel");
+  std::printf("%7s %8s %7s %7s %7s %8s %7s %6s %6s\n", "t_s", "r_m", "theta", "phi", "v_mps", "F_N",
+              "K_eff", "t_d", "vreel");
   for (int k = 0; k <= cycles; ++k) {
     const kite::sim::Truth tr = plant.truth();
     if (k % 1000 == 0 || tr.crashed) {
-      std::printf("%7.1f %8.2f %7.3f %7.3f %7.2f %8.1f %7.3f %6.3f %6.3f\n", plant.time_s(),
-                  tr.r_m, tr.theta_rad, tr.phi_rad, tr.v_theta_phi, tr.tether_force_n, tr.K_eff,
-                  tr.t_d_eff, tr.r_dot);
+      std::printf("%7.1f %8.2f %7.3f %7.3f %7.2f %8.1f %7.3f %6.3f %6.3f\n", plant.time_s(), tr.r_m,
+                  tr.theta_rad, tr.phi_rad, tr.v_theta_phi, tr.tether_force_n, tr.K_eff, tr.t_d_eff,
+                  tr.r_dot);
       if (tr.crashed) return 1;
     }
     if (k > 200) {
@@ -66,14 +67,14 @@ int main(int argc, char** argv) {
     bench.set_command(commands[static_cast<size_t>(k)]);
     bench.step(0.01);
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   if (bench.crashed()) std::printf("plant-only run crashed at %.1f s\n", bench.time_s());
   const double n_sub = static_cast<double>(bench.stats().substeps);
-  std::printf("plant only: %.0f s simulated, %lld sub-steps, wall %.3f s (%.3f us/sub-step, "
-              "%.0fx real time), cpu %.3f s (%.3f us/sub-step)\n",
-              s.duration_s, static_cast<long long>(bench.stats().substeps), wall,
-              1e6 * wall / n_sub, s.duration_s / wall, cpu, 1e6 * cpu / n_sub);
+  std::printf(
+      "plant only: %.0f s simulated, %lld sub-steps, wall %.3f s (%.3f us/sub-step, "
+      "%.0fx real time), cpu %.3f s (%.3f us/sub-step)\n",
+      s.duration_s, static_cast<long long>(bench.stats().substeps), wall, 1e6 * wall / n_sub,
+      s.duration_s / wall, cpu, 1e6 * cpu / n_sub);
   return 0;
 }

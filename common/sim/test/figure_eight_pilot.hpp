@@ -43,8 +43,7 @@ class FigureEightPilot {
       const double s = s_now_ + 0.01 * i;
       double th, ph;
       curve(s, &th, &ph);
-      const double d = (th - theta) * (th - theta) +
-                       std::pow(std::cos(theta) * (ph - phi), 2);
+      const double d = (th - theta) * (th - theta) + std::pow(std::cos(theta) * (ph - phi), 2);
       if (d < best) {
         best = d;
         best_s = s;

@@ -2,9 +2,9 @@
 // zenith region, turn rate ~ K_eff delta), actuator dead time, winch, sensors,
 // determinism for a seed and the convergence order of the integration.
 #include "sim/kite_plant.hpp"
-#include "sim/wind.hpp"
 #include "sim/test/figure_eight_pilot.hpp"
 #include "sim/test/scenario_yaml.hpp"
+#include "sim/wind.hpp"
 
 #include <gtest/gtest.h>
 
@@ -168,8 +168,8 @@ TEST(KitePlant, ConstantSteeringTurnsAtKeffTimesDelta) {
     // Point-mass estimate: lateral lift L delta / lever over m v.
     const double q = 0.5 * s.environment.air_density_kgpm3 * b.v_apparent * b.v_apparent;
     const double m = s.kite.mass_kg + s.tether.inertia_mass_fraction * s.tether.lines *
-                                          s.tether.density_kgpm3 * M_PI *
-                                          s.tether.diameter_m * s.tether.diameter_m / 4 * b.r_m;
+                                          s.tether.density_kgpm3 * M_PI * s.tether.diameter_m *
+                                          s.tether.diameter_m / 4 * b.r_m;
     const double k_est = -q * s.kite.area_m2 * s.kite.lift_coefficient /
                          (s.kite.steering_lever_m * m * b.v_theta_phi);
     EXPECT_NEAR(b.K_eff / k_est, 1.0, 0.3);

@@ -19,7 +19,10 @@ inline void flatten(const YAML::Node& n, const std::string& prefix,
   if (n.IsMap()) {
     for (const auto& kv : n) {
       const std::string k = kv.first.as<std::string>();
-      flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out);
+      std::string key = prefix;
+      if (!key.empty()) key += '.';
+      key += k;
+      flatten(kv.second, key, out);
     }
   } else {
     (*out)[prefix] = n;
