@@ -1,0 +1,63 @@
+// Settings of the path-following guidance (paper section 3, eq. 10) and its delay
+// compensation (section 3.1). Plain struct with the paper's defaults (section 4) and a
+// validate() naming the offending field.
+#pragma once
+
+#include "model/kinematics.hpp"
+#include "qp/riccati_ipm.hpp"
+
+#include <string>
+
+namespace kite::mpc {
+
+inline constexpr int kMaxHorizon = 128;       // capacity of the horizon arrays
+inline constexpr int kMaxDelaySteps = 255;    // capacity of the delay predictor (2.55 s at 10 ms)
+
+struct MpcSettings {
+  double ts = 0.01;  // [s] sampling time Ts of f_d, of the horizon and of the reference path
+  int horizon = 30;  // H, paper section 4
+
+  // Cost weights of (10), paper section 4. Q, QH, S, SH diagonal on chi = (theta, phi)
+  // deviations [rad]; R on u [rad]. The cost has no 1/2 factor, as in the paper.
+  model::Vec2 q = model::Vec2(1.0, 2.0);        // Q = diag(1, 2)
+  model::Vec2 q_terminal = model::Vec2(5.0, 10.0);   // QH = 5 Q
+  double r = 5e-3;                                   // R
+  model::Vec2 s = model::Vec2(1e5, 2e5);             // S = 1e5 Q   (quadratic slack weight)
+  model::Vec2 s_terminal = model::Vec2(5e5, 1e6);    // SH = 1e5 QH
+  double s_linear = 0.0;  // [1/rad] optional linear slack weight (0 = paper: quadratic only)
+
+  // Command limits (section 3.2): |gamma_cmd| <= l_m, |d gamma_cmd / dt| <= l_r.
+  double l_m = 2.5;   // [rad], l_m < pi
+  double l_r = 0.99;  // [rad/s], paper Fig. 5/6 value; normally set online via set_limits
+
+  // Soft position bounds xi_min <= xi <= xi_max [rad] (section 3.2).
+  double theta_min = 0.2;
+  double theta_max = 1.3;
+  double phi_min = -1.4;
+  double phi_max = 1.4;
+
+  // Lobe-aware closest reference point search (see docs/mpc.md).
+  int search_back = 25;            // [steps] window behind l_prev + elapsed
+  int search_forward = 50;         // [steps] window ahead of l_prev + elapsed
+  double relock_distance = 0.3;    // [rad] window minimum farther than this -> global search
+  double heading_weight = 0.01;    // [rad^2/rad^2] heading mismatch penalty of the global search
+
+  // Interior-point solver settings. The gap tolerance is tighter than the solver default:
+  // with R = 5e-3 a complementarity of 1e-8 still moves u by ~1e-5 rad.
+  qp::IpmSettings ipm = default_ipm();
+  static qp::IpmSettings default_ipm() {
+    qp::IpmSettings s;
+    s.tol_gap = 1e-10;
+    return s;
+  }
+
+  // Ablation switches.
+  bool constrained = true;          // false: predecessor's unconstrained guidance (no bounds)
+  bool delay_compensation = true;   // false: d = 0, the MPC starts from xi_k
+  bool reference_residual = false;  // true: c_i = f_d(xi*_i, gamma*_i) - xi*_{i+1} in the QP
+
+  // Empty when valid, else "<field> = <value>: must be <range>".
+  std::string validate() const;
+};
+
+}  // namespace kite::mpc
