@@ -345,45 +345,109 @@ ConfigReader::~ConfigReader() = default;
 ConfigReader::ConfigReader(ConfigReader&&) noexcept = default;
 ConfigReader& ConfigReader::operator=(ConfigReader&&) noexcept = default;
 
-bool ConfigReader::load_file(const std::string& path) {
+namespace {
+
+// Reads a whole file, or says why not (as a ConfigError naming the command-line option).
+bool read_file(const std::string& path, const std::string& option, std::string* text,
+               ConfigError* err) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
-    add_error("--config", path, "config file not found");
+    *err = ConfigError{option, path, "config file not found"};
     return false;
   }
   if (fs::is_directory(path, ec)) {
-    add_error("--config", path, "is a directory, expected a YAML file");
+    *err = ConfigError{option, path, "is a directory, expected a YAML file"};
     return false;
   }
   std::ifstream in(path);
   if (!in) {
-    add_error("--config", path, "cannot open config file");
+    *err = ConfigError{option, path, "cannot open config file"};
     return false;
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_string(ss.str(), path);
+  *text = ss.str();
+  return true;
+}
+
+// Parses a document whose top level must be a map (or empty).
+bool parse_document(const std::string& yaml, const std::string& origin, YAML::Node* out,
+                    ConfigError* err) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    *err = ConfigError{"", origin, std::string("malformed YAML: ") + e.what()};
+    return false;
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    *out = YAML::Node(YAML::NodeType::Map);
+    return true;
+  }
+  if (!root.IsMap()) {
+    *err =
+        ConfigError{"", origin, "the top level must be a map of sections, found " + kind_of(root)};
+    return false;
+  }
+  *out = root;
+  return true;
+}
+
+void merge_into(YAML::Node dst, const YAML::Node& src) {
+  for (const auto& kv : src) {
+    const std::string key = kv.first.Scalar();
+    YAML::Node d = dst[key];
+    if (d.IsDefined() && d.IsMap() && kv.second.IsMap()) {
+      merge_into(d, kv.second);
+    } else {
+      dst[key] = YAML::Clone(kv.second);
+    }
+  }
+}
+
+}  // namespace
+
+bool ConfigReader::load_file(const std::string& path) {
+  std::string text;
+  ConfigError err;
+  if (!read_file(path, "--config", &text, &err)) {
+    add_error(err.key, err.value, err.message);
+    return false;
+  }
+  return load_string(text, path);
 }
 
 bool ConfigReader::load_string(const std::string& yaml, const std::string& origin) {
   origin_ = origin;
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    add_error("", origin, std::string("malformed YAML: ") + e.what());
-    return false;
-  }
-  if (!root.IsDefined() || root.IsNull()) {
-    impl_->root = YAML::Node(YAML::NodeType::Map);
-    return true;
-  }
-  if (!root.IsMap()) {
-    add_error("", origin, "the top level must be a map of sections, found " + kind_of(root));
+  ConfigError err;
+  if (!parse_document(yaml, origin, &root, &err)) {
+    add_error(err.key, err.value, err.message);
     return false;
   }
   impl_->root = root;
+  return true;
+}
+
+bool ConfigReader::merge_file(const std::string& path) {
+  std::string text;
+  ConfigError err;
+  if (!read_file(path, "--overlay", &text, &err)) {
+    add_error(err.key, err.value, err.message);
+    return false;
+  }
+  return merge_string(text, path);
+}
+
+bool ConfigReader::merge_string(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  ConfigError err;
+  if (!parse_document(yaml, origin, &root, &err)) {
+    add_error(err.key, err.value, err.message);
+    return false;
+  }
+  merge_into(impl_->root, root);
   return true;
 }
 

@@ -115,6 +115,10 @@ class ConfigReader {
   bool load_file(const std::string& path);
   // Same from a string; `origin` names it in messages.
   bool load_string(const std::string& yaml, const std::string& origin = "<string>");
+  // Overlays a file on the tree loaded so far (e.g. a scenario over default.yaml): sections
+  // merge key by key, any other value replaces the earlier one. Same errors as load_file.
+  bool merge_file(const std::string& path);
+  bool merge_string(const std::string& yaml, const std::string& origin = "<string>");
 
   // "a.b.c=value": value parsed as a YAML scalar or flow sequence ("[1, 2]"), the path is
   // created if absent. A key that no binding consumes is later reported by

@@ -73,7 +73,13 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
 
 Loaded<SystemConfig> load_system_config(const std::string& path,
                                         const std::vector<std::string>& overrides) {
-  return load_config<SystemConfig>(path, overrides);
+  return load_config<SystemConfig>(path, {}, overrides);
+}
+
+Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overlays,
+                                        const std::vector<std::string>& overrides) {
+  return load_config<SystemConfig>(path, overlays, overrides);
 }
 
 std::string format_values(const std::vector<BoundValue>& values) {

@@ -82,11 +82,15 @@ struct Loaded {
 // Loads `path`, applies the --set `overrides`, binds with bind(r, "", &config) (found by
 // argument-dependent lookup, so any struct with a bind function works) and rejects unknown
 // keys. Never throws; all problems are in .errors.
+// `overlays` are merged over `path` in order (ConfigReader::merge_file) before the overrides.
 template <class Config>
-Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overrides) {
+Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overlays,
+                           const std::vector<std::string>& overrides) {
   Loaded<Config> out;
   ConfigReader r;
-  if (r.load_file(path)) {
+  bool files_ok = r.load_file(path);
+  for (const auto& o : overlays) files_ok = files_ok && r.merge_file(o);
+  if (files_ok) {
     r.apply_overrides(overrides);
     bind(r, "", &out.config);
     r.check_unknown_keys();
@@ -97,6 +101,9 @@ Loaded<Config> load_config(const std::string& path, const std::vector<std::strin
 }
 
 Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overrides);
+Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overlays,
                                         const std::vector<std::string>& overrides);
 
 // "key: value" per line, for logs and --version style summaries.

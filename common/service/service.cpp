@@ -80,10 +80,16 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   CLI::App app{spec.description.empty() ? spec.name : spec.name + ": " + spec.description,
                spec.name};
   std::string config_path = default_config_path();
+  std::vector<std::string> overlays;
   std::vector<std::string> overrides;
   std::string log_level = "info";
   bool check_only = false;
   app.add_option("-c,--config", config_path, "YAML configuration file")->capture_default_str();
+  app.add_option("--overlay", overlays,
+                 "YAML file merged over --config, e.g. a scenario (repeatable, in order)")
+      ->type_name("FILE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--set", overrides, "Override a config key: --set mpc.horizon=40 (repeatable)")
       ->type_name("KEY=VALUE")
       ->expected(1)
@@ -108,7 +114,7 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   spdlog::set_default_logger(logger);
 
   // Configuration first: nothing else exists until it is valid.
-  const auto loaded = config::load_system_config(config_path, overrides);
+  const auto loaded = config::load_system_config(config_path, overlays, overrides);
   if (!loaded.ok()) {
     logger->error("invalid configuration {} ({} error{}):", config_path, loaded.errors.size(),
                   loaded.errors.size() == 1 ? "" : "s");

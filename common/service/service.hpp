@@ -7,14 +7,16 @@
 //   }
 //
 // Command line: --config FILE (default: config/default.yaml of the install or the source
-// tree), --set a.b=value (repeatable), --log-level LEVEL, --check-config, --help, --version.
+// tree), --overlay FILE (repeatable: merged over it, e.g. a scenario), --set a.b=value
+// (repeatable), --log-level LEVEL, --check-config, --help, --version.
 //
 // Exit codes (kExit*):
 //   0  clean stop: SIGINT/SIGTERM, the node finished, --help, --version, --check-config
 //   1  runtime failure: configure/activate returned an error, step() failed, an exception
 //   2  bad input before start: a config error (missing file, wrong type, out of range,
-//      unknown key) or a command-line error. Every config error is printed, one per line,
-//      with key path, value and allowed range, and no node (hence no DDS entity) is created.
+//      unknown key; also in an --overlay file) or a command-line error. Every config error is
+//      printed, one per line, with key path, value and allowed range, and no node (hence no DDS
+//      entity) is created.
 #pragma once
 
 #include "config/system_config.hpp"

@@ -43,6 +43,11 @@ kite_cli_test(bad_option 2 "--bogus" --bogus)
 kite_cli_test(default_ok 0 "^kite_guidance [0-9]+\\.[0-9]+\\.[0-9]+;mpc\\.horizon: 30$;mpc\\.q_diag: \\[1, 2\\]")
 kite_cli_test(set_ok 0 "mpc\\.horizon: 40  # --set;mpc\\.q_diag: \\[3, 4\\]"
               --set mpc.horizon=40 --set "mpc.q_diag=[3, 4]")
+kite_cli_test(overlay_ok 0 "^mpc\\.horizon: 45$;^mpc\\.lm_rad: 2\\.5$" --overlay ${_data}/overlay.yaml)
+kite_cli_test(overlay_missing 2 "--overlay = /nonexistent/scenario.yaml: config file not found"
+              --overlay /nonexistent/scenario.yaml)
+kite_cli_test(overlay_unknown_key 2 "mpc\\.horizn = 31: unknown key"
+              --overlay ${_data}/unknown_key.yaml)
 kite_cli_test(check_config 0 "^robust\\.be_rad: 0\\.8$" --check-config)
 kite_cli_test(help 0 "--set KEY=VALUE;Exit codes: 0 clean stop, 1 runtime failure, 2 bad" --help)
 kite_cli_test(version 0 "^kite-version [0-9]+\\.[0-9]+\\.[0-9]+" --version)

@@ -284,6 +284,29 @@ TEST(ConfigReader, MalformedYamlAndNonMapTop) {
   EXPECT_TRUE(c.load_string("", "empty.yaml"));
 }
 
+TEST(ConfigReader, OverlayMergesSectionsAndReplacesValues) {
+  ConfigReader r = from("mpc: {horizon: 30, q_diag: [1, 2]}\ntiming: {ts_s: 0.01}");
+  EXPECT_TRUE(r.merge_string("mpc: {q_diag: [3]}\nsim: {seed: 7}", "scenario"));
+  int h = 0;
+  std::vector<double> q;
+  double ts = 0.0;
+  int seed = 0;
+  r.get("mpc.horizon", &h);
+  r.get("mpc.q_diag", &q, SizeRange{1, 2});
+  r.get("timing.ts_s", &ts);
+  r.get("sim.seed", &seed);
+  r.check_unknown_keys();
+  EXPECT_TRUE(r.ok()) << format_errors(r.errors());
+  EXPECT_EQ(h, 30);
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q[0], 3.0);
+  EXPECT_EQ(ts, 0.01);
+  EXPECT_EQ(seed, 7);
+  ConfigReader bad;
+  EXPECT_FALSE(bad.merge_file("/nonexistent/scenario.yaml"));
+  EXPECT_EQ(only_error(bad).key, "--overlay");
+}
+
 TEST(ConfigReader, CrossFieldErrorsAndValidation) {
   ConfigReader r = from("a: 1");
   r.add_validation("sim", "");

@@ -1,0 +1,2 @@
+mpc:
+  horizon: 45
