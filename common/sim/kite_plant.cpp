@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace kite::sim {
 namespace {
@@ -57,6 +58,15 @@ KitePlant::KitePlant(const SimSettings& settings)
     deriv(x_, 0.0, delayed_, &xd, &aux);
     x_[kFf] = aux.tether_force;
   }
+}
+
+std::optional<KitePlant> KitePlant::create(const SimSettings& settings, std::string* error) {
+  std::string err = settings.validate();
+  if (!err.empty()) {
+    if (error != nullptr) *error = std::move(err);
+    return std::nullopt;
+  }
+  return KitePlant(settings);
 }
 
 double KitePlant::dead_time_at(double r_m) const {

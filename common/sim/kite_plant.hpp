@@ -29,6 +29,8 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <optional>
+#include <string>
 
 namespace kite::sim {
 
@@ -88,6 +90,10 @@ class KitePlant {
   // `settings.validate()` must be empty: callers validate user input first; an invalid
   // struct here is a bug (asserted).
   explicit KitePlant(const SimSettings& settings);
+
+  // For callers holding unvalidated settings: the plant, or nullopt and *error set to the
+  // validate() message naming the field.
+  static std::optional<KitePlant> create(const SimSettings& settings, std::string* error);
 
   // Steering command [m], held until the next call. Non-finite values are rejected
   // (counted, the previous command stays); returns false then.

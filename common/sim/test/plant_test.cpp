@@ -42,6 +42,15 @@ TEST(SimSettings, ErrorNamesTheField) {
   EXPECT_NE(s.validate().find("sim.initial.r_m"), std::string::npos);
 }
 
+TEST(KitePlant, CreateRejectsInvalidSettings) {
+  SimSettings s;
+  s.actuator.lag_time_constant_s = 0.0;
+  std::string err;
+  EXPECT_FALSE(KitePlant::create(s, &err).has_value());
+  EXPECT_NE(err.find("sim.actuator.lag_time_constant_s"), std::string::npos) << err;
+  EXPECT_TRUE(KitePlant::create(SimSettings{}, &err).has_value());
+}
+
 TEST(KitePlant, FallsWithoutWind) {
   SimSettings s = quiet();
   s.wind.speed_mps = 0.0;
