@@ -18,8 +18,13 @@ inline std::string temp_path(const std::string& name) {
 }
 
 inline std::vector<uint8_t> read_file(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> out;
+  std::FILE* f = std::fopen(p.c_str(), "rb");
+  if (f == nullptr) return out;
+  uint8_t buf[65536];
+  for (size_t n; (n = std::fread(buf, 1, sizeof(buf), f)) > 0;) out.insert(out.end(), buf, buf + n);
+  std::fclose(f);
+  return out;
 }
 
 inline void write_file(const std::string& p, const std::vector<uint8_t>& b) {
