@@ -58,6 +58,7 @@ struct EndpointCounters {
   std::atomic<uint64_t> samples{0};           // written (writer) / taken valid (reader)
   std::atomic<uint64_t> lost{0};              // reader: samples lost (sample_lost status)
   std::atomic<int32_t> matched{0};            // currently matched remote endpoints
+  std::atomic<uint64_t> last_missed_deadline_ns{0};  // [ns] now_ns() at the latest deadline miss, 0: none
 };
 
 // Writer listener: counts deadline misses and matches. One per writer (2.9.1 bug).
@@ -66,6 +67,7 @@ class CountingWriterListener : public eprosima::fastdds::dds::DataWriterListener
   explicit CountingWriterListener(EndpointCounters& c) : c_(c) {}
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& s) override {
+    c_.last_missed_deadline_ns.store(now_ns(), std::memory_order_relaxed);
     c_.missed_deadlines.fetch_add(static_cast<uint64_t>(s.total_count_change),
                                   std::memory_order_relaxed);
   }
@@ -140,6 +142,10 @@ class ReaderBase {
   uint64_t received() const { return counters_.samples.load(std::memory_order_relaxed); }
   uint64_t lost() const { return counters_.lost.load(std::memory_order_relaxed); }
   int32_t matched_writers() const { return counters_.matched.load(std::memory_order_relaxed); }
+  // [ns] now_ns() of the latest requested-deadline miss, 0 if none yet.
+  uint64_t last_missed_deadline_ns() const {
+    return counters_.last_missed_deadline_ns.load(std::memory_order_relaxed);
+  }
   const TopicSpec& spec() const { return spec_; }
   ReaderMode mode() const { return mode_; }
   eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
@@ -169,10 +175,10 @@ class Reader : public ReaderBase {
       prepare(r->scratch_);
       r->box_.prepare(prepare);
     }
-    f::StatusMask mask = f::StatusMask::requested_deadline_missed() |
-                         f::StatusMask::subscription_matched() | f::StatusMask::sample_lost();
+    f::StatusMask mask = f::StatusMask::requested_deadline_missed();
+    mask << f::StatusMask::subscription_matched() << f::StatusMask::sample_lost();
     // In wait mode the data-available status must stay with the StatusCondition.
-    if (mode == ReaderMode::kLatestBox) mask |= f::StatusMask::data_available();
+    if (mode == ReaderMode::kLatestBox) mask << f::StatusMask::data_available();
     r->reader_ = p.subscriber()->create_datareader(*topic, reader_qos(spec, p.settings()),
                                                    &r->listener_, mask);
     if (r->reader_ == nullptr) {
@@ -232,6 +238,7 @@ class Reader : public ReaderBase {
     void on_requested_deadline_missed(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
+      r_.counters_.last_missed_deadline_ns.store(now_ns(), std::memory_order_relaxed);
       r_.counters_.missed_deadlines.fetch_add(static_cast<uint64_t>(s.total_count_change),
                                               std::memory_order_relaxed);
     }

@@ -54,10 +54,11 @@ std::string DdsSettings::validate() const {
     return e.str();
   }
   const double d = deadline_ms() * 1e-3;
-  if (!(d > period_s && d < 2.0 * period_s)) {
+  if (!(d - 1e-3 > period_s + 1e-12 && d < 2.0 * period_s - 1e-12)) {
     e << "dds.deadline_s = " << deadline_s << " (applied as " << deadline_ms()
-      << " ms): allowed range (period_s, 2 period_s) = (" << period_s << ", " << 2.0 * period_s
-      << ") s exclusive, after rounding to whole ms";
+      << " ms, effective " << (deadline_ms() > 0 ? deadline_ms() - 1 : 0) << ".." << deadline_ms()
+      << " ms): must satisfy period_s < deadline_s - 1 ms and deadline_s < 2 period_s, i.e. ("
+      << (period_s + 1e-3) << ", " << 2.0 * period_s << ") s for period_s = " << period_s;
     return e.str();
   }
   if (discovery_server.enabled) {

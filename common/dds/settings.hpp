@@ -28,16 +28,18 @@ struct DdsSettings {
   double lease_duration_s = 3.0;         // [s] participant lease: a dead peer is dropped after this, 0.5..60
   double announcement_period_s = 1.0;    // [s] participant announcement period, < lease_duration_s
   // Periodic (100 Hz) topics: nominal period and the DEADLINE requested by readers and
-  // offered by writers. Fast DDS counts deadlines in whole milliseconds: deadline_s is
-  // rounded to 1 ms and must lie strictly between period_s and 2 * period_s, so that
-  // one missing sample (gap 2 period) fires while jitter below deadline - period does not.
+  // offered by writers, rounded to whole milliseconds. Fast DDS 2.9 re-arms its deadline
+  // timer with the remaining time truncated to whole ms, so a requested D ms fires after
+  // (D-1, D] ms: 16 ms requested is 15 ms effective, midway between one period (normal
+  // jitter up to 5 ms must not fire) and two periods (one missing sample must fire).
+  // Allowed: period < D - 1 ms and D < 2 period.
   double period_s = 0.01;     // [s] 0.001..1
-  double deadline_s = 0.015;  // [s] period_s < deadline_s < 2 period_s
+  double deadline_s = 0.016;  // [s] see above
   DiscoveryServerSettings discovery_server;
 
   // Empty when fine; otherwise names the field, its value and the allowed range.
   std::string validate() const;
-  // deadline_s rounded to whole milliseconds, as Fast DDS applies it.
+  // deadline_s rounded to whole milliseconds (what the QoS carries).
   uint32_t deadline_ms() const;
 };
 

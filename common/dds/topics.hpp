@@ -12,8 +12,9 @@
 // | guidance/limits          | kite_msgs::TrackingLimits  | config   |                 "                    |
 // | system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last 10     |
 //
-// Periodic deadline: readers request DdsSettings::deadline_ms() (15 ms by default for a
-// 10 ms period), writers offer the same value (offered <= requested, so they match).
+// Periodic deadline: readers request DdsSettings::deadline_ms() (16 ms by default for a
+// 10 ms period: 15 ms effective, see settings.hpp), writers offer the same value
+// (offered <= requested, so they match).
 #pragma once
 
 #include "dds/settings.hpp"

@@ -8,18 +8,20 @@ namespace {
 TEST(DdsSettings, DefaultsAreValid) {
   DdsSettings s;
   EXPECT_EQ(s.validate(), "");
-  EXPECT_EQ(s.deadline_ms(), 15u);
+  EXPECT_EQ(s.deadline_ms(), 16u);
 }
 
 TEST(DdsSettings, DeadlineMustDetectOneMissingSample) {
   DdsSettings s;
   s.deadline_s = 0.020;  // == 2 periods: one missing sample would go unnoticed
   EXPECT_NE(s.validate().find("dds.deadline_s"), std::string::npos);
-  s.deadline_s = 0.010;  // == period: normal jitter would fire
+  s.deadline_s = 0.011;  // effective 10..11 ms: normal jitter would fire
   EXPECT_NE(s.validate().find("dds.deadline_s"), std::string::npos);
-  s.deadline_s = 0.0104;  // rounds to 10 ms
-  EXPECT_NE(s.validate().find("10 ms"), std::string::npos) << s.validate();
-  s.deadline_s = 0.018;
+  s.deadline_s = 0.0194;  // rounds to 19 ms: fine
+  EXPECT_EQ(s.validate(), "") << s.validate();
+  s.deadline_s = 0.0196;  // rounds to 20 ms
+  EXPECT_NE(s.validate().find("20 ms"), std::string::npos) << s.validate();
+  s.deadline_s = 0.012;
   EXPECT_EQ(s.validate(), "");
 }
 

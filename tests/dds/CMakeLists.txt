@@ -1,0 +1,19 @@
+# DDS tests: type round trips (unit) and the two-process deadline/latency/socket test
+# (integration, inside a fresh network namespace through tests/netns/run_in_netns.sh).
+kite_test(NAME dds_roundtrip_test SOURCES roundtrip_test.cpp DEPS kite_dds LABELS unit TIMEOUT 30)
+
+foreach(_p dds_test_writer dds_test_reader)
+  add_executable(${_p} ${_p}.cpp)
+  target_link_libraries(${_p} PRIVATE kite_dds kite_warnings)
+endforeach()
+
+if(KITE_BUILD_TESTS)
+  add_executable(dds_two_process_test two_process_test.cpp)
+  set_target_properties(dds_two_process_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(dds_two_process_test PRIVATE GTest::gtest GTest::gtest_main kite_warnings)
+  target_compile_definitions(dds_two_process_test PRIVATE KITE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(dds_two_process_test dds_test_writer dds_test_reader)
+  add_test(NAME dds_two_process
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:dds_two_process_test>)
+  set_tests_properties(dds_two_process PROPERTIES LABELS integration TIMEOUT 60)
+endif()
