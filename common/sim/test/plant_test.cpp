@@ -383,6 +383,42 @@ TEST(KitePlant, FlyableFigureEightsWithATestPilot) {
   EXPECT_GE(crossings, 6);  // >= 3 figure-eight cycles in 60 s
 }
 
+TEST(KitePlant, EquationThreeAFitOnFigureEightsSeesKeffAndTheDelay) {
+  // What an identifier of eq. (3a) sees: least squares of the true turn rate on the
+  // commanded steering over candidate delays, 50 s of figure-eights at r = 150 m.
+  SimSettings s = quiet();
+  const FlightLog run = fly(s, 60.0);
+  std::vector<double> cmd;
+  for (size_t k = 1; k < run.truths.size(); ++k) cmd.push_back(run.truths[k].delta_cmd_m);
+  double best = 1e300, k_best = 0.0, d_best = 0.0, k_true = 0.0;
+  for (int d = 20; d <= 100; ++d) {
+    double sxy = 0.0, sxx = 0.0, syy = 0.0;
+    for (size_t k = 1000; k < cmd.size(); ++k) {
+      // truths[k] is at t_k; cmd[j] was set at t_j and held for 10 ms.
+      const double x = cmd[k - static_cast<size_t>(d)], y = run.truths[k].gamma_dot;
+      sxy += x * y;
+      sxx += x * x;
+      syy += y * y;
+    }
+    const double res = syy - sxy * sxy / sxx;
+    if (res < best) {
+      best = res;
+      k_best = sxy / sxx;
+      d_best = 0.01 * d;
+    }
+  }
+  for (size_t k = 1000; k < run.truths.size(); ++k) k_true += run.truths[k].K_eff;
+  k_true /= static_cast<double>(run.truths.size() - 1000);
+  const double td = run.truths.back().t_d_eff;
+  EXPECT_NEAR(k_best / k_true, 1.0, 0.05) << k_best << " vs " << k_true;
+  // The turn-rate terms that (3a) lacks (gravity, apparent-wind direction) correlate with
+  // the steering and lengthen the fitted delay by up to ~0.1 s (docs/kite-model.md).
+  EXPECT_GE(d_best, td - 0.02);
+  EXPECT_LE(d_best, td + 0.15);
+  std::printf("eq. (3a) fit: K %.3f (mean K_eff %.3f), t_d %.2f s (t_d_eff %.3f s)\n", k_best,
+              k_true, d_best, td);
+}
+
 TEST(WindField, ShearGustsTurbulence) {
   WindSettings w;
   w.shear.model = "power";
