@@ -46,24 +46,30 @@ std::string IdentifierSettings::validate() const {
   positive("increment_horizon_s", increment_horizon_s);
   positive("min_chord_rate", min_chord_rate);
   positive("k_abs_max", k_abs_max);
-  if (!(delay_max > delay_min + 2.0 * ts))
+  if (!(delay_max > delay_min + 2.0 * ts)) {
     e << "delay_max must exceed delay_min by at least 2 ts (got " << delay_max << "); ";
-  if (!(window_max_s >= window_min_s && window_max_s <= 600.0))
+  }
+  if (!(window_max_s >= window_min_s && window_max_s <= 600.0)) {
     e << "window_max_s must be in [window_min_s, 600] (got " << window_max_s << "); ";
-  if (chord_half_span < 1 || chord_half_span > 100)
+  }
+  if (chord_half_span < 1 || chord_half_span > 100) {
     e << "chord_half_span must be in [1, 100] (got " << chord_half_span << "); ";
-  if (!(crossing_hysteresis >= 0.0 && crossing_hysteresis < 0.5))
+  }
+  if (!(crossing_hysteresis >= 0.0 && crossing_hysteresis < 0.5)) {
     e << "crossing_hysteresis must be in [0, 0.5) (got " << crossing_hysteresis << "); ";
-  if (!std::isfinite(center_azimuth) || std::abs(center_azimuth) > 1.6)
+  }
+  if (!std::isfinite(center_azimuth) || std::abs(center_azimuth) > 1.6) {
     e << "center_azimuth must be in [-1.6, 1.6] (got " << center_azimuth << "); ";
+  }
   if (!(fallback_period_s >= 0.0)) e << "fallback_period_s must be >= 0 (0 disables); ";
   if (!(min_delta_std >= 0.0)) e << "min_delta_std must be >= 0; ";
   if (!(min_speed >= 0.0)) e << "min_speed must be >= 0; ";
   if (!(min_r2 >= 0.0 && min_r2 <= 1.0)) e << "min_r2 must be in [0, 1]; ";
   if (!(max_sharpness > 0.0 && max_sharpness <= 1.0)) e << "max_sharpness must be in (0, 1]; ";
   if (!(k_abs_min >= 0.0 && k_abs_min < k_abs_max)) e << "k_abs_min must be in [0, k_abs_max); ";
-  if (!(initial.t_d > 0.0 && initial.v > 0.0 && initial.r > 0.0 && std::isfinite(initial.K)))
+  if (!(initial.t_d > 0.0 && initial.v > 0.0 && initial.r > 0.0 && std::isfinite(initial.K))) {
     e << "initial parameters must have t_d, v, r > 0 and a finite K; ";
+  }
   return e.str();
 }
 
@@ -72,8 +78,8 @@ OnlineIdentifier::OnlineIdentifier(const IdentifierSettings& settings) : setting
   lag_ = std::max(1, static_cast<int>(std::lround(s.increment_horizon_s / s.ts)));
   // Room for one window plus the history the delayed regressors reach back into, with 50 %
   // slack for stamps closer than ts.
-  const double span = s.window_max_s + s.delay_max + s.increment_horizon_s +
-                      (s.chord_half_span + 4) * s.ts + 1.0;
+  const double span =
+      s.window_max_s + s.delay_max + s.increment_horizon_s + (s.chord_half_span + 4) * s.ts + 1.0;
   const auto cap = static_cast<std::size_t>(std::ceil(1.5 * span / s.ts));
   ring_.resize(cap);
   t_.resize(cap);
@@ -104,8 +110,8 @@ IdentifierEvent OnlineIdentifier::update(const IdentifierSample& in) noexcept {
     ++rejected_samples_;
     return IdentifierEvent::kNone;
   }
-  Entry e{in.stamp_ns, in.seq, in.theta, in.phi, in.r, in.v_theta_phi, in.gamma, in.delta,
-          0.0, in.valid, false};
+  Entry e{in.stamp_ns, in.seq,   in.theta, in.phi,   in.r, in.v_theta_phi,
+          in.gamma,    in.delta, 0.0,      in.valid, false};
   const bool finite = std::isfinite(in.theta) && std::isfinite(in.phi) && std::isfinite(in.r) &&
                       std::isfinite(in.v_theta_phi) && std::isfinite(in.gamma) &&
                       std::isfinite(in.delta);
@@ -132,7 +138,8 @@ IdentifierEvent OnlineIdentifier::update(const IdentifierSample& in) noexcept {
     const double east = std::cos(mid.theta) * (c.phi - a.phi);
     const double dt = static_cast<double>(c.stamp_ns - a.stamp_ns) * kNsToS;
     mid.chord = std::atan2(east, north);
-    mid.chord_ok = a.valid && mid.valid && c.valid && std::hypot(north, east) >= s.min_chord_rate * dt;
+    mid.chord_ok =
+        a.valid && mid.valid && c.valid && std::hypot(north, east) >= s.min_chord_rate * dt;
   }
   if (last_attempt_ns_ == 0) last_attempt_ns_ = in.stamp_ns;
   last_stamp_ns_ = in.stamp_ns;
@@ -141,7 +148,8 @@ IdentifierEvent OnlineIdentifier::update(const IdentifierSample& in) noexcept {
   bool crossing = false;
   if (e.valid) {
     const double dphi = e.phi - s.center_azimuth;
-    const int side = dphi > s.crossing_hysteresis ? 1 : (dphi < -s.crossing_hysteresis ? -1 : side_);
+    const int side =
+        dphi > s.crossing_hysteresis ? 1 : (dphi < -s.crossing_hysteresis ? -1 : side_);
     crossing = side_ != 0 && side != side_;
     side_ = side;
   }
@@ -149,8 +157,7 @@ IdentifierEvent OnlineIdentifier::update(const IdentifierSample& in) noexcept {
   const std::uint64_t earliest = in.stamp_ns > window_ns ? in.stamp_ns - window_ns : 0;
   if (crossing) {
     ++crossings_;
-    const std::uint64_t from =
-        crossings_ >= 3 ? std::max(crossing_stamp_[0], earliest) : earliest;
+    const std::uint64_t from = crossings_ >= 3 ? std::max(crossing_stamp_[0], earliest) : earliest;
     crossing_stamp_[0] = crossing_stamp_[1];
     crossing_stamp_[1] = in.stamp_ns;
     last_attempt_ns_ = in.stamp_ns;
@@ -247,7 +254,8 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
   while (first + 1 < size_ && at(first).stamp_ns < copy_from) ++first;
   n_ = static_cast<int>(size_ - first);
   const std::uint64_t t0_ns = at(first).stamp_ns;
-  const int m = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(s.chord_half_span), size_));
+  const int m =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(s.chord_half_span), size_));
   double gam_prev = 0.0, raw_prev = 0.0;
   bool have_prev = false;
   d_cum_[0] = 0.0;
@@ -282,8 +290,8 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
   const double max_bracket = 5.0 * ts;
   const std::size_t cap = x_grid_.size();
   auto n_grid = static_cast<std::size_t>(std::floor(t_[static_cast<std::size_t>(n_ - 1)] / ts)) + 1;
-  const double tau0 = t_[static_cast<std::size_t>(n_ - 1)] -
-                      static_cast<double>(std::min(n_grid, cap) - 1) * ts;
+  const double tau0 =
+      t_[static_cast<std::size_t>(n_ - 1)] - static_cast<double>(std::min(n_grid, cap) - 1) * ts;
   n_grid = std::min(n_grid, cap);
   {
     int p = 0;
@@ -291,7 +299,7 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
     grid_inv_prefix_[0] = 0;
     for (std::size_t j = 0; j < n_grid; ++j) {
       const double tau = tau0 + static_cast<double>(j) * ts;
-      while (p + 2 < n_ && t_[static_cast<std::size_t>(p + 1)] <= tau) ++p;
+      while (p + 2 < n_ && t_[static_cast<std::size_t>(p) + 1] <= tau) ++p;
       const auto pu = static_cast<std::size_t>(p);
       const double span = t_[pu + 1] - t_[pu];
       const double f = std::clamp((tau - t_[pu]) / span, 0.0, 1.0);
@@ -302,8 +310,11 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
       grid_inv_prefix_[j + 1] = inv;
     }
   }
-  for (std::size_t j = 0; j < n_grid; ++j)
-    x_grid_[j] = j >= static_cast<std::size_t>(lag_) ? d_grid_[j] - d_grid_[j - static_cast<std::size_t>(lag_)] : 0.0;
+  for (std::size_t j = 0; j < n_grid; ++j) {
+    x_grid_[j] = j >= static_cast<std::size_t>(lag_)
+                     ? d_grid_[j] - d_grid_[j - static_cast<std::size_t>(lag_)]
+                     : 0.0;
+  }
 
   // 3. Regression rows: inside the window, a full increment with a heading at every grid
   //    point, and the delayed regressor defined for every candidate delay (+1 for the
@@ -361,10 +372,12 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
     st.mean_v = cnt > 0 ? sum_v / cnt : 0.0;
     st.mean_r = cnt > 0 ? sum_r / cnt : 0.0;
   }
-  const double syy_c = syy_ - (rows_count_ > 0 ? sy_ * sy_ / static_cast<double>(rows_count_) : 0.0);
+  const double syy_c =
+      syy_ - (rows_count_ > 0 ? sy_ * sy_ / static_cast<double>(rows_count_) : 0.0);
   if (rows_count_ < 10 || st.window_s < s.window_min_s ||
-      static_cast<double>(rows_count_) * ts < 0.5 * s.window_min_s)
+      static_cast<double>(rows_count_) * ts < 0.5 * s.window_min_s) {
     return reject(RejectReason::kTooFewSamples);
+  }
   if (st.mean_v < s.min_speed) return reject(RejectReason::kLowSpeed);
   if (st.excitation < s.min_delta_std) return reject(RejectReason::kLowExcitation);
 
@@ -402,8 +415,9 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
   if (st.r2 < s.min_r2) return reject(RejectReason::kPoorFit);
   if (st.sharpness > s.max_sharpness) return reject(RejectReason::kFlatMinimum);
   if (at_bound) return reject(RejectReason::kDelayAtBound);
-  if (std::abs(k) < s.k_abs_min || std::abs(k) > s.k_abs_max)
+  if (std::abs(k) < s.k_abs_min || std::abs(k) > s.k_abs_max) {
     return reject(RejectReason::kGainOutOfRange);
+  }
 
   const Entry& last = at(size_ - 1);
   est_.p.K = k;

@@ -86,15 +86,15 @@ struct IdentificationStats {
 };
 
 struct ModelParameterEstimate {
-  model::ModelParams p;            // identified values (initial values until the first update)
-  double quality = 0.0;            // [-] 0..1, R^2 x (1 - sharpness) of the accepted fit
-  bool valid = false;              // false until the first accepted identification
-  std::uint32_t update_count = 0;  // accepted identifications since start
-  std::uint32_t attempt_count = 0; // identification attempts (accepted + rejected)
-  std::uint64_t stamp_ns = 0;      // [ns] last sample of the accepted fit
-  std::uint64_t seq = 0;           // [-] its sequence number
+  model::ModelParams p;             // identified values (initial values until the first update)
+  double quality = 0.0;             // [-] 0..1, R^2 x (1 - sharpness) of the accepted fit
+  bool valid = false;               // false until the first accepted identification
+  std::uint32_t update_count = 0;   // accepted identifications since start
+  std::uint32_t attempt_count = 0;  // identification attempts (accepted + rejected)
+  std::uint64_t stamp_ns = 0;       // [ns] last sample of the accepted fit
+  std::uint64_t seq = 0;            // [-] its sequence number
   bool last_attempt_accepted = false;
-  IdentificationStats last;        // statistics of the last attempt
+  IdentificationStats last;  // statistics of the last attempt
 };
 
 struct IdentifierSettings {
@@ -105,19 +105,20 @@ struct IdentifierSettings {
   double window_min_s = 3.0;         // [s] shortest fit window
   double increment_horizon_s = 0.5;  // [s] L of the heading increments
   HeadingSource heading_source = HeadingSource::kChord;
-  int chord_half_span = 5;           // [samples] m of the chord heading
-  double min_chord_rate = 0.02;      // [rad/s] slower chords give no heading (singularity)
-  double center_azimuth = 0.0;       // [rad] phi_c of the figure-of-eight
-  double crossing_hysteresis = 0.03; // [rad]
-  double fallback_period_s = 20.0;   // [s] attempt anyway after this long without a crossing (0: never)
-  bool fit_bias = true;              // fit the turn-rate offset b
-  double min_delta_std = 0.02;       // [m]
-  double min_speed = 3.0;            // [m/s]
-  double min_r2 = 0.8;               // [-]
-  double max_sharpness = 0.5;        // [-]
-  double k_abs_min = 0.05;           // [rad/(s m)]
-  double k_abs_max = 50.0;           // [rad/(s m)]
-  model::ModelParams initial;        // reported until the first accepted identification
+  int chord_half_span = 5;            // [samples] m of the chord heading
+  double min_chord_rate = 0.02;       // [rad/s] slower chords give no heading (singularity)
+  double center_azimuth = 0.0;        // [rad] phi_c of the figure-of-eight
+  double crossing_hysteresis = 0.03;  // [rad]
+  double fallback_period_s =
+      20.0;                     // [s] attempt anyway after this long without a crossing (0: never)
+  bool fit_bias = true;         // fit the turn-rate offset b
+  double min_delta_std = 0.02;  // [m]
+  double min_speed = 3.0;       // [m/s]
+  double min_r2 = 0.8;          // [-]
+  double max_sharpness = 0.5;   // [-]
+  double k_abs_min = 0.05;      // [rad/(s m)]
+  double k_abs_max = 50.0;      // [rad/(s m)]
+  model::ModelParams initial;   // reported until the first accepted identification
 
   std::string validate() const;
 };
@@ -171,8 +172,8 @@ class OnlineIdentifier {
   std::size_t rows_count_ = 0;
   int row_lo_ = 0, row_hi_ = 0;
   double sy_ = 0.0, syy_ = 0.0;
-  int n_ = 0;   // samples copied into the scratch
-  int lag_ = 0; // L in samples
+  int n_ = 0;    // samples copied into the scratch
+  int lag_ = 0;  // L in samples
   int side_ = 0;
   std::uint32_t crossings_ = 0;
   std::uint64_t crossing_stamp_[2] = {0, 0};  // previous-but-one, previous

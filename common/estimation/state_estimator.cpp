@@ -97,8 +97,9 @@ std::string EstimatorSettings::validate() const {
   if (!(r_min < r_max) || !(r_min > 0.0)) e << "r_min must be in (0, r_max); ";
   if (!(innovation_gate >= 0.0)) e << "innovation_gate must be >= 0 (0 disables); ";
   if (max_consecutive_outliers < 1) e << "max_consecutive_outliers must be >= 1; ";
-  if (!(omega_hold >= 0.0 && omega_hold < omega_full))
+  if (!(omega_hold >= 0.0 && omega_hold < omega_full)) {
     e << "omega_hold must be in [0, omega_full); ";
+  }
   if (converge_samples < 1) e << "converge_samples must be >= 1; ";
   return e.str();
 }
@@ -163,8 +164,7 @@ void StateEstimator::turn_predict(double dt) noexcept {
   // Eq. (3b), (3c) with omega = v/r, heading at the midpoint of the step; the heading itself
   // follows a constant-turn-acceleration model.
   const auto& s = settings_;
-  const double th = x_turn_(0), g = x_turn_(2), gd = x_turn_(3), gdd = x_turn_(4),
-               w = x_turn_(5);
+  const double th = x_turn_(0), g = x_turn_(2), gd = x_turn_(3), gdd = x_turn_(4), w = x_turn_(5);
   const double dt2 = dt * dt;
   const double gm = g + 0.5 * dt * gd + 0.125 * dt2 * gdd;
   // cos(theta) bounded away from 0: the azimuth rate of (3c) is singular at the zenith.
@@ -228,8 +228,8 @@ void StateEstimator::turn_supervise() noexcept {
   const auto& s = settings_;
   if (!s.use_turn_model) return;
   if (turn_active_) {
-    if (x_turn_(5) < s.omega_hold || turn_nis_mean_ > s.turn_nis_limit ||
-        !x_turn_.allFinite() || !p_turn_.allFinite()) {
+    if (x_turn_(5) < s.omega_hold || turn_nis_mean_ > s.turn_nis_limit || !x_turn_.allFinite() ||
+        !p_turn_.allFinite()) {
       turn_active_ = false;
       ++est_.counters.turn_model_drops;
     }
@@ -352,10 +352,8 @@ void StateEstimator::publish(const MeasurementSample& m, bool accepted) noexcept
   est_.turn_model_active = turn_active_;
   if (turn_active_) {
     const double omega = x_turn_(5);
-    const double w =
-        std::clamp((omega - s.omega_hold) / (s.omega_full - s.omega_hold), 0.0, 1.0);
-    const double gamma =
-        model::wrap_pi(gamma_held_ + w * model::wrap_pi(x_turn_(2) - gamma_held_));
+    const double w = std::clamp((omega - s.omega_hold) / (s.omega_full - s.omega_hold), 0.0, 1.0);
+    const double gamma = model::wrap_pi(gamma_held_ + w * model::wrap_pi(x_turn_(2) - gamma_held_));
     gamma_held_ = gamma;
     est_.gamma = gamma;
     est_.heading_weight = w;
@@ -373,8 +371,8 @@ void StateEstimator::publish(const MeasurementSample& m, bool accepted) noexcept
     est_.status = EstimateStatus::kInitializing;
     est_.quality = 0.0F;
   } else {
-    est_.status = (accepted && est_.heading_weight >= 1.0) ? EstimateStatus::kOk
-                                                           : EstimateStatus::kDegraded;
+    est_.status =
+        (accepted && est_.heading_weight >= 1.0) ? EstimateStatus::kOk : EstimateStatus::kDegraded;
     est_.quality = static_cast<float>(accepted ? q : 0.5 * q);
   }
 }
@@ -396,8 +394,8 @@ void StateEstimator::heading_from_rates(double ct, double st) noexcept {
     // d/dt atan2(east, north) with d(east)/dt = cos(theta) phi_ddot - sin(theta) theta_dot phi_dot.
     const double east_dot = ct * est_.phi_ddot - st * north * est_.phi_dot;
     est_.gamma_dot = w * (north * east_dot - east * est_.theta_ddot) / omega2;
-    const double var = (east * east * p_theta_(1, 1) + ct * ct * north * north * p_phi_(1, 1)) /
-                       (omega2 * omega2);
+    const double var =
+        (east * east * p_theta_(1, 1) + ct * ct * north * north * p_phi_(1, 1)) / (omega2 * omega2);
     est_.gamma_std = std::min(std::sqrt(var), M_PI);
   } else {
     est_.gamma_dot = 0.0;

@@ -58,34 +58,34 @@ const char* to_string(EstimateStatus s);
 
 // Counters of the estimator; monotonically increasing since construction or reset().
 struct EstimatorCounters {
-  std::uint64_t accepted = 0;          // samples fused into the filter
-  std::uint64_t rejected_nan = 0;      // theta, phi or r not finite, or flagged invalid
-  std::uint64_t rejected_range = 0;    // a value outside the configured range
-  std::uint64_t rejected_stamp = 0;    // stamp not strictly after the last accepted stamp
-  std::uint64_t rejected_outlier = 0;  // innovation beyond the gate
-  std::uint64_t missing = 0;           // samples missing according to the sequence number
-  std::uint64_t resets = 0;            // filter restarts after a gap longer than max_gap_s
-  std::uint64_t turn_model_starts = 0; // heading turn-model (re)starts
-  std::uint64_t turn_model_drops = 0;  // turn model dropped (low speed / inconsistent)
+  std::uint64_t accepted = 0;           // samples fused into the filter
+  std::uint64_t rejected_nan = 0;       // theta, phi or r not finite, or flagged invalid
+  std::uint64_t rejected_range = 0;     // a value outside the configured range
+  std::uint64_t rejected_stamp = 0;     // stamp not strictly after the last accepted stamp
+  std::uint64_t rejected_outlier = 0;   // innovation beyond the gate
+  std::uint64_t missing = 0;            // samples missing according to the sequence number
+  std::uint64_t resets = 0;             // filter restarts after a gap longer than max_gap_s
+  std::uint64_t turn_model_starts = 0;  // heading turn-model (re)starts
+  std::uint64_t turn_model_drops = 0;   // turn model dropped (low speed / inconsistent)
 };
 
 struct KiteStateEstimate {
-  std::uint64_t stamp_ns = 0;  // [ns] stamp of the last sample handled (accepted or not)
-  std::uint64_t seq = 0;       // [-] its sequence number
-  double theta = 0.0;          // [rad] elevation
-  double phi = 0.0;            // [rad] azimuth
-  double r = 0.0;              // [m] line length
-  double theta_dot = 0.0;      // [rad/s]
-  double phi_dot = 0.0;        // [rad/s]
-  double r_dot = 0.0;          // [m/s] reel-out speed
-  double theta_ddot = 0.0;     // [rad/s^2]
-  double phi_ddot = 0.0;       // [rad/s^2]
-  double gamma = 0.0;          // [rad] heading, eq. (2), (-pi, pi], 0 towards the zenith
-  double gamma_dot = 0.0;      // [rad/s] heading rate (the left side of eq. 3a)
-  double v_theta_phi = 0.0;    // [m/s] tangential speed
-  double gamma_std = 0.0;      // [rad] 1-sigma heading uncertainty from the rate covariance
-  double heading_weight = 0.0; // [-] 1 = heading from the rates, 0 = held (low speed)
-  float quality = 0.0F;        // [-] 0 (useless) .. 1 (best)
+  std::uint64_t stamp_ns = 0;   // [ns] stamp of the last sample handled (accepted or not)
+  std::uint64_t seq = 0;        // [-] its sequence number
+  double theta = 0.0;           // [rad] elevation
+  double phi = 0.0;             // [rad] azimuth
+  double r = 0.0;               // [m] line length
+  double theta_dot = 0.0;       // [rad/s]
+  double phi_dot = 0.0;         // [rad/s]
+  double r_dot = 0.0;           // [m/s] reel-out speed
+  double theta_ddot = 0.0;      // [rad/s^2]
+  double phi_ddot = 0.0;        // [rad/s^2]
+  double gamma = 0.0;           // [rad] heading, eq. (2), (-pi, pi], 0 towards the zenith
+  double gamma_dot = 0.0;       // [rad/s] heading rate (the left side of eq. 3a)
+  double v_theta_phi = 0.0;     // [m/s] tangential speed
+  double gamma_std = 0.0;       // [rad] 1-sigma heading uncertainty from the rate covariance
+  double heading_weight = 0.0;  // [-] 1 = heading from the rates, 0 = held (low speed)
+  float quality = 0.0F;         // [-] 0 (useless) .. 1 (best)
   EstimateStatus status = EstimateStatus::kInvalid;
   bool last_sample_accepted = false;
   bool turn_model_active = false;  // heading and rates from the turn-model EKF

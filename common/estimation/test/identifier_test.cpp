@@ -93,10 +93,11 @@ TEST_P(IdentifierRecovers, KAndDelayWithinTenPercent) {
     EXPECT_GT(u.quality, 0.5);
   }
   const auto& l = r.updates.back();
-  std::printf("  K=%+.2f t_d=%.2f: %zu updates, %zu rejected; worst |dK|/K %.3f |dt_d|/t_d %.3f;"
-              " last K %.3f t_d %.3f v %.2f r %.2f R2 %.4f sharp %.3f q %.3f\n",
-              c.K, c.t_d, r.updates.size(), r.rejected.size(), worst_k, worst_td, l.p.K, l.p.t_d,
-              l.p.v, l.p.r, l.last.r2, l.last.sharpness, l.quality);
+  std::printf(
+      "  K=%+.2f t_d=%.2f: %zu updates, %zu rejected; worst |dK|/K %.3f |dt_d|/t_d %.3f;"
+      " last K %.3f t_d %.3f v %.2f r %.2f R2 %.4f sharp %.3f q %.3f\n",
+      c.K, c.t_d, r.updates.size(), r.rejected.size(), worst_k, worst_td, l.p.K, l.p.t_d, l.p.v,
+      l.p.r, l.last.r2, l.last.sharpness, l.quality);
   EXPECT_LT(worst_k, 0.10);
   EXPECT_LT(worst_td, 0.10);
 }
@@ -116,8 +117,9 @@ TEST(Identifier, TwoAttemptsPerCycle) {
   EXPECT_EQ(r.attempts, r.crossings);
   // All but the first (partial cycle) are accepted.
   EXPECT_GE(r.updates.size(), r.crossings - 2U);
-  for (std::size_t i = 1; i < r.updates.size(); ++i)
+  for (std::size_t i = 1; i < r.updates.size(); ++i) {
     EXPECT_EQ(r.updates[i].update_count, r.updates[i - 1].update_count + 1);
+  }
 }
 
 TEST(Identifier, StraightFlightGivesNoUpdate) {
@@ -172,9 +174,10 @@ TEST(Identifier, LowSpeedSegmentNeverGivesNaN) {
   c.slow_from = 20.0;
   c.slow_to = 26.0;
   const RunResult r = fly(generate_flight(c));
-  for (const auto& x : r.rejected)
+  for (const auto& x : r.rejected) {
     std::printf("  rejected: %s window %.1f s rows %d R2 %.3f sharp %.3f K %.3f t_d %.3f\n",
                 to_string(x.reason), x.window_s, x.rows, x.r2, x.sharpness, x.K, x.t_d);
+  }
   for (const auto& u : r.updates) {
     EXPECT_TRUE(std::isfinite(u.p.K) && std::isfinite(u.p.t_d) && std::isfinite(u.quality));
     EXPECT_NEAR(u.p.K, c.K, 0.15 * std::abs(c.K));
@@ -206,13 +209,19 @@ TEST(Identifier, DeterministicBitForBit) {
   const auto f = generate_flight(c);
   const RunResult a = fly(f), b = fly(f);
   ASSERT_EQ(a.updates.size(), b.updates.size());
+  auto bits = [](const ModelParameterEstimate& u) {
+    const double v[] = {u.p.K, u.p.t_d, u.p.v, u.p.r, u.quality, u.last.r2, u.last.sharpness};
+    std::vector<std::uint64_t> out;
+    for (double x : v) {
+      std::uint64_t w;
+      std::memcpy(&w, &x, sizeof w);
+      out.push_back(w);
+    }
+    out.push_back(u.stamp_ns);
+    return out;
+  };
   for (std::size_t i = 0; i < a.updates.size(); ++i) {
-    const double va[] = {a.updates[i].p.K, a.updates[i].p.t_d, a.updates[i].p.v,
-                         a.updates[i].p.r, a.updates[i].quality};
-    const double vb[] = {b.updates[i].p.K, b.updates[i].p.t_d, b.updates[i].p.v,
-                         b.updates[i].p.r, b.updates[i].quality};
-    EXPECT_EQ(std::memcmp(va, vb, sizeof va), 0);
-    EXPECT_EQ(a.updates[i].stamp_ns, b.updates[i].stamp_ns);
+    EXPECT_EQ(bits(a.updates[i]), bits(b.updates[i]));
   }
 }
 
@@ -307,8 +316,10 @@ TEST(Identifier, CostOfOneIdentification) {
     us[w] = (cpu_us() - t0) / reps;
   }
   const auto& st = id.parameters().last;
-  std::printf("  identification: %.0f us CPU per fit over 10 s, %.0f us over %.1f s (%d rows x %d delays)\n",
-              us[0], us[1], st.window_s, st.rows, st.delays);
+  std::printf(
+      "  identification: %.0f us CPU per fit over 10 s, %.0f us over %.1f s (%d rows x %d "
+      "delays)\n",
+      us[0], us[1], st.window_s, st.rows, st.delays);
   EXPECT_EQ(st.delays, 111);
   EXPECT_GT(st.rows, 3000);
 }

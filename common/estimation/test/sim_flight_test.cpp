@@ -98,10 +98,11 @@ void report_and_check(const SimRun& r, const char* name) {
   const double n = static_cast<double>(std::max<std::size_t>(1, r.updates.size()));
   if (!r.updates.empty()) {
     const auto& u = r.updates.back();
-    std::printf("  last: K %.3f (plant %.3f) t_d %.3f (plant %.3f) v %.1f r %.1f R2 %.3f"
-                " sharpness %.3f; rel rms error K %.3f t_d %.3f\n",
-                u.p.K, r.k_true.back(), u.p.t_d, r.td_true.back(), u.p.v, u.p.r, u.last.r2,
-                u.last.sharpness, std::sqrt(ek / n), std::sqrt(etd / n));
+    std::printf(
+        "  last: K %.3f (plant %.3f) t_d %.3f (plant %.3f) v %.1f r %.1f R2 %.3f"
+        " sharpness %.3f; rel rms error K %.3f t_d %.3f\n",
+        u.p.K, r.k_true.back(), u.p.t_d, r.td_true.back(), u.p.v, u.p.r, u.last.r2,
+        u.last.sharpness, std::sqrt(ek / n), std::sqrt(etd / n));
   }
   EXPECT_LT(r.gamma_rms, 0.05);
   EXPECT_LT(r.v_rel_rms, 0.05);

@@ -25,11 +25,12 @@ struct Errors {
 };
 
 bool all_finite(const KiteStateEstimate& e) {
-  const double v[] = {e.theta,      e.phi,      e.r,     e.theta_dot, e.phi_dot,
-                      e.r_dot,      e.theta_ddot, e.phi_ddot, e.gamma, e.gamma_dot,
-                      e.v_theta_phi, e.gamma_std, e.heading_weight};
-  for (double x : v)
+  const double v[] = {e.theta,         e.phi,      e.r,     e.theta_dot, e.phi_dot,     e.r_dot,
+                      e.theta_ddot,    e.phi_ddot, e.gamma, e.gamma_dot, e.v_theta_phi, e.gamma_std,
+                      e.heading_weight};
+  for (double x : v) {
     if (!std::isfinite(x)) return false;
+  }
   return std::isfinite(e.quality);
 }
 
@@ -298,9 +299,9 @@ TEST(StateEstimator, ReelOutSpeed) {
 }
 
 std::vector<std::uint64_t> bits_of(const KiteStateEstimate& e) {
-  const double v[] = {e.theta,      e.phi,        e.r,         e.theta_dot, e.phi_dot,
-                      e.r_dot,      e.theta_ddot, e.phi_ddot,  e.gamma,     e.gamma_dot,
-                      e.v_theta_phi, e.gamma_std, e.heading_weight};
+  const double v[] = {e.theta,         e.phi,      e.r,     e.theta_dot, e.phi_dot,     e.r_dot,
+                      e.theta_ddot,    e.phi_ddot, e.gamma, e.gamma_dot, e.v_theta_phi, e.gamma_std,
+                      e.heading_weight};
   std::vector<std::uint64_t> b;
   for (double x : v) {
     std::uint64_t u;
@@ -323,6 +324,7 @@ TEST(StateEstimator, DeterministicBitForBit) {
   // A reset estimator replays the same outputs.
   StateEstimator c2;
   std::vector<std::vector<std::uint64_t>> first;
+  first.reserve(f.size());
   for (const auto& fs : f) first.push_back(bits_of(c2.update(fs.m)));
   c2 = StateEstimator{};
   for (std::size_t k = 0; k < f.size(); ++k) ASSERT_EQ(bits_of(c2.update(f[k].m)), first[k]);

@@ -22,30 +22,30 @@
 namespace kite::estimation::test {
 
 struct FlightConfig {
-  double K = -2.0;          // [rad/(s m)]
-  double t_d = 0.5;         // [s], multiple of 1 ms
-  double v0 = 25.0;         // [m/s]
-  double a_v = 0.2;         // [-] speed modulation with heading
-  double r0 = 150.0;        // [m]
-  double r_dot = 0.0;       // [m/s] reel-out speed
-  double period = 8.0;      // [s] figure-of-eight cycle
-  double theta0 = 0.5;      // [rad] elevation at t = 0
-  double perturb = 0.1;     // [rad] amplitude of a third-harmonic heading perturbation
-  double duration = 60.0;   // [s]
+  double K = -2.0;              // [rad/(s m)]
+  double t_d = 0.5;             // [s], multiple of 1 ms
+  double v0 = 25.0;             // [m/s]
+  double a_v = 0.2;             // [-] speed modulation with heading
+  double r0 = 150.0;            // [m]
+  double r_dot = 0.0;           // [m/s] reel-out speed
+  double period = 8.0;          // [s] figure-of-eight cycle
+  double theta0 = 0.5;          // [rad] elevation at t = 0
+  double perturb = 0.1;         // [rad] amplitude of a third-harmonic heading perturbation
+  double duration = 60.0;       // [s]
   double straight_until = 0.0;  // [s] delta = 0 (straight flight) before this time
-  double turn_bias = 0.0;  // [rad/s] gamma_dot = K delta(t - t_d) + turn_bias (trim, gravity)
+  double turn_bias = 0.0;       // [rad/s] gamma_dot = K delta(t - t_d) + turn_bias (trim, gravity)
   // Low-speed dip: v scaled down to slow_factor around [slow_from, slow_to] (sin^2 shape).
   double slow_from = -1.0, slow_to = -1.0, slow_factor = 0.02;
   // Sensor model.
-  double sigma_angle = 0.002;          // [rad] Gaussian noise on theta, phi
+  double sigma_angle = 0.002;               // [rad] Gaussian noise on theta, phi
   double quant_angle = 0.1 * M_PI / 180.0;  // [rad] encoder step (0.1 deg)
-  double sigma_r = 0.05;               // [m]
-  double quant_r = 0.01;               // [m]
+  double sigma_r = 0.05;                    // [m]
+  double quant_r = 0.01;                    // [m]
   std::uint64_t seed = 1;
 };
 
 struct FlightSample {
-  MeasurementSample m;  // noisy measurement, stamp k * 10 ms, seq k
+  MeasurementSample m;                                 // noisy measurement, stamp k * 10 ms, seq k
   double theta, phi, r, theta_dot, phi_dot, gamma, v;  // truth at the stamp
   double delta;  // [m] steering applied from this stamp until the next one
 };
@@ -78,7 +78,8 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
     const double t = k * ts;
     if (c.straight_until > 0.0 && t < c.straight_until) return 0.0;
     const double dg = gamma_des(t + c.t_d + ts) - gamma_des(t + c.t_d);
-    return (dg - c.turn_bias * ts + c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) /
+    return (dg - c.turn_bias * ts +
+            c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) /
            (c.K * ts);
   };
   auto speed = [&](double t, double g) {
@@ -99,8 +100,8 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
   double theta = c.theta0, phi = 0.0;
   // Steering starts at straight_until (delta = 0 before); its first effect shows t_d later,
   // from the heading gamma_des(straight_until + t_d) the kite flew straight with until then.
-  double gamma = c.straight_until > 0.0 ? model::wrap_pi(gamma_des(c.straight_until + c.t_d))
-                                        : gamma_des(0.0);
+  double gamma =
+      c.straight_until > 0.0 ? model::wrap_pi(gamma_des(c.straight_until + c.t_d)) : gamma_des(0.0);
   for (long k = 0; k < n; ++k) {
     const double t = k * ts;
     const double r = c.r0 + c.r_dot * t;
