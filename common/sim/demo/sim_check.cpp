@@ -1,7 +1,9 @@
 // Quick figures run of the plant (not a test): flies the test-local figure-eight pilot
 // for the scenario duration, prints r, speed, force, K_eff and t_d every 10 s, then the
 // cost of one RK4 sub-step measured on a plant-only run.
-//   kite-sim-check [scenario.yaml [duration_s]]   (default config/scenarios/paper_reelout.yaml)
+//   kite-sim-check [scenario.yaml [duration_s [trace.csv]]]
+// (default config/scenarios/paper_reelout.yaml); trace.csv gets one row per 10 ms cycle
+// for common/sim/demo/plot_sim_check.py.
 #include "sim/kite_plant.hpp"
 #include "sim/test/figure_eight_pilot.hpp"
 #include "sim/test/scenario_yaml.hpp"
@@ -28,6 +30,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "invalid settings: %s\n", err.c_str());
     return 2;
   }
+  std::FILE* csv = argc > 3 ? std::fopen(argv[3], "w") : nullptr;
+  if (argc > 3 && csv == nullptr) {
+    std::fprintf(stderr, "cannot write %s\n", argv[3]);
+    return 2;
+  }
+  if (csv != nullptr) {
+    std::fprintf(csv,
+                 "t_s,theta_rad,phi_rad,r_m,gamma_rad,gamma_ref_rad,v_mps,force_n,K_eff,t_d_eff_s,"
+                 "delta_cmd_m,delta_applied_m,theta_meas_rad,phi_meas_rad\n");
+  }
   KitePlant plant(s);
   std::vector<double> commands;
   commands.reserve(static_cast<size_t>(s.duration_s / 0.01) + 2);
@@ -53,9 +65,17 @@ int main(int argc, char** argv) {
       ++n;
     }
     commands.push_back(pilot.command(tr.theta_rad, tr.phi_rad, tr.gamma_rad));
+    if (csv != nullptr) {
+      const kite::sim::SensorSample m = plant.sample();
+      std::fprintf(csv, "%.2f,%.6f,%.6f,%.4f,%.5f,%.5f,%.3f,%.1f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f\n",
+                   plant.time_s(), tr.theta_rad, tr.phi_rad, tr.r_m, tr.gamma_rad,
+                   pilot.gamma_ref(), tr.v_theta_phi, tr.tether_force_n, tr.K_eff, tr.t_d_eff,
+                   commands.back(), tr.delta_applied_m, m.theta_rad, m.phi_rad);
+    }
     plant.set_command(commands.back());
     plant.step(0.01);
   }
+  if (csv != nullptr) std::fclose(csv);
   std::printf("mean K_eff %.3f rad/(s m), t_d %.3f s, v %.2f m/s, F %.0f N\n", k_sum / n,
               td_sum / n, v_sum / n, f_sum / n);
 
