@@ -1,5 +1,7 @@
 #include "dds/participant.hpp"
 
+#include "dds/socket_check.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -202,8 +204,10 @@ Result<fdds::DomainParticipant*> create_participant(const DdsSettings& s, const 
     return Error{"participant '" + name + "': Fast DDS could not create it on domain " +
                  std::to_string(s.domain_id)};
   }
-  // Check what the participant actually holds, not what we meant to give it.
-  const std::string e = check_participant_qos(p->get_qos(), s.allowed_addresses);
+  // Check what the participant actually holds, not what we meant to give it...
+  std::string e = check_participant_qos(p->get_qos(), s.allowed_addresses);
+  // ... and the UDP sockets it (and this process) actually bound.
+  if (e.empty() && udp_sockets_of_this_process().ok()) e = check_udp_sockets(s.allowed_addresses);
   if (!e.empty()) {
     destroy_participant(p);
     return Error{"participant '" + name + "' refused: " + e};

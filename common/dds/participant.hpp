@@ -59,8 +59,11 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& qos,
 // Validates the settings, refuses a ROS_DISCOVERY_SERVER environment (it would change
 // discovery behind the QoS; configure DdsSettings::discovery_server instead), creates
 // the participant on settings.domain_id, reads back its QoS and checks it with
-// check_participant_qos. On any failure nothing is left behind and the error names the
-// culprit. The caller owns the participant (delete with destroy_participant).
+// check_participant_qos, then checks that every UDP socket of the process is bound to an
+// allowed address (/proc/self/net/udp; 0.0.0.0 is refused). On any failure nothing is
+// left behind and the error names the culprit. The caller owns the participant (delete
+// with destroy_participant). Create participants after the allowed interfaces are up:
+// Fast DDS reads the whitelist once and silently never communicates otherwise.
 Result<fdds::DomainParticipant*> create_participant(const DdsSettings& settings,
                                                     const std::string& name);
 // Deletes everything the participant contains, then the participant. nullptr is fine.

@@ -17,3 +17,14 @@ if(KITE_BUILD_TESTS)
            COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:dds_two_process_test>)
   set_tests_properties(dds_two_process PROPERTIES LABELS integration TIMEOUT 60)
 endif()
+
+# Several participants in one process (listener-mode reader, DataWaiter, late joiners,
+# sockets), also inside its own network namespace.
+if(KITE_BUILD_TESTS)
+  add_executable(dds_inprocess_test inprocess_test.cpp)
+  set_target_properties(dds_inprocess_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(dds_inprocess_test PRIVATE kite_dds GTest::gtest GTest::gtest_main kite_warnings)
+  add_test(NAME dds_inprocess
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:dds_inprocess_test>)
+  set_tests_properties(dds_inprocess PROPERTIES LABELS integration TIMEOUT 60)
+endif()
