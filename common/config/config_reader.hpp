@@ -15,7 +15,7 @@
 //
 // A bind function for a settings struct looks like
 //   void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
-//     r.get(join_key(prefix, "horizon"), &c->horizon, Range<int>{1, 200}, "steps");
+//     r.get(join_key(prefix, "horizon"), &c->horizon, Range<int>{1, 128}, "steps");
 //     r.get(join_key(prefix, "lm_rad"), &c->lm_rad, Range<double>::open(0.0, kPi), "rad");
 //   }
 #pragma once
@@ -39,7 +39,7 @@ struct ConfigError {
   std::string key;
   std::string value;
   std::string message;
-  std::string to_string() const;  // "mpc.horizon = 500: out of range, allowed [1, 200] steps"
+  std::string to_string() const;  // "mpc.horizon = 500: out of range, allowed [1, 128] steps"
 };
 
 // One error per line, in the order found.
@@ -58,7 +58,7 @@ std::string join_key(const std::string& prefix, const std::string& name);
 // Shortest decimal form that reads back to the same double ("0.01", "1e+05").
 std::string format_number(double v);
 
-// Allowed interval of a number, inclusive by default: Range<int>{1, 200}.
+// Allowed interval of a number, inclusive by default: Range<int>{1, 128}.
 template <class T>
 struct Range {
   T min = std::numeric_limits<T>::lowest();
@@ -85,7 +85,7 @@ struct Range {
   bool has_max() const { return max != std::numeric_limits<T>::max(); }
 };
 
-// "[1, 200] steps", "> 0 s", "any finite number rad".
+// "[1, 128] steps", "> 0 s", "any finite number rad".
 std::string describe(const Range<int>& r, const std::string& unit);
 std::string describe(const Range<std::int64_t>& r, const std::string& unit);
 std::string describe(const Range<double>& r, const std::string& unit);

@@ -1,7 +1,5 @@
 #include "config/system_config.hpp"
 
-#include <cmath>
-
 namespace kite::config {
 
 namespace {
@@ -9,24 +7,12 @@ constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c) {
-  const std::string ts_key = join_key(prefix, "ts_s");
-  const std::string deadline_key = join_key(prefix, "deadline_ms");
-  const bool ts_ok = r.get(ts_key, &c->ts_s, Range<double>::open_closed(0.0, 1.0), "s");
-  const bool dl_ok =
-      r.get(deadline_key, &c->deadline_ms, Range<double>::open_closed(0.0, 1000.0), "ms");
-  // One missing sample must be detected (deadline < 2 Ts), jitter must not (deadline > Ts).
-  const double ts_ms = 1e3 * c->ts_s;
-  if (ts_ok && dl_ok && !(c->deadline_ms > ts_ms && c->deadline_ms < 2.0 * ts_ms)) {
-    r.add_error(deadline_key, format_number(c->deadline_ms),
-                "out of range, allowed (" + format_number(ts_ms) + ", " +
-                    format_number(2.0 * ts_ms) + ") ms, i.e. between 1 and 2 periods " + ts_key +
-                    " so that one missing sample is detected and jitter is not");
-  }
+  r.get(join_key(prefix, "ts_s"), &c->ts_s, Range<double>::open_closed(0.0, 1.0), "s");
 }
 
 void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
   const auto positive = Range<double>::greater_than(0.0);
-  r.get(join_key(prefix, "horizon"), &c->horizon, Range<int>{1, 200}, "steps");
+  r.get(join_key(prefix, "horizon"), &c->horizon, Range<int>{1, 128}, "steps");
   r.get(join_key(prefix, "q_diag"), &c->q_diag, positive, "1/rad^2");
   r.get(join_key(prefix, "qh_scale"), &c->qh_scale, positive);
   r.get(join_key(prefix, "r"), &c->r, positive, "1/rad^2");
@@ -38,8 +24,8 @@ void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
   const std::string tmax = join_key(prefix, "theta_max_rad");
   const std::string pmin = join_key(prefix, "phi_min_rad");
   const std::string pmax = join_key(prefix, "phi_max_rad");
-  const auto theta_range = Range<double>::closed(0.0, kPi / 2);
-  const auto phi_range = Range<double>::closed(-kPi / 2, kPi / 2);
+  const auto theta_range = Range<double>::closed_open(0.0, kPi / 2);
+  const auto phi_range = Range<double>::closed(-kPi, kPi);
   // Each bound is read even when its partner failed, so that all errors are reported.
   const bool tmin_ok = r.get(tmin, &c->theta_min_rad, theta_range, "rad");
   const bool tmax_ok = r.get(tmax, &c->theta_max_rad, theta_range, "rad");
@@ -62,7 +48,6 @@ void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c) {
   r.get(join_key(prefix, "dk_rel"), &c->dk_rel, rel);
   r.get(join_key(prefix, "dtd_rel"), &c->dtd_rel, rel);
   r.get(join_key(prefix, "be_rad"), &c->be_rad, Range<double>::open(0.0, kPi), "rad");
-  r.get(join_key(prefix, "c0_margin"), &c->c0_margin, Range<double>::open_closed(0.0, 1.0));
 }
 
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {

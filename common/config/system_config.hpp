@@ -20,26 +20,27 @@
 
 namespace kite::config {
 
-// Sampling and the deadline that periodic 100 Hz topics carry (DESIGN rule 4).
+// Sampling of the control cascade. The DEADLINE of the 100 Hz topics is a DDS setting
+// (kite::dds::DdsSettings::deadline_s), not repeated here.
 struct TimingConfig {
-  double ts_s = 0.01;         // [s] control period T_s (paper section 4)
-  double deadline_ms = 15.0;  // [ms] DEADLINE QoS period of 100 Hz topics, in (Ts, 2 Ts)
+  double ts_s = 0.01;  // [s] control period T_s (paper section 4)
 };
 
 // Path-following MPC, paper eq. (10) and section 4.
 struct MpcConfig {
-  int horizon = 30;                    // [steps] H
+  int horizon = 30;                    // [steps] H, at most 128 (kite::mpc::kMaxHorizon)
   std::array<double, 2> q_diag{1, 2};  // [1/rad^2] Q = diag(q_theta, q_phi)
   double qh_scale = 5.0;               // [-] Q_H = qh_scale * Q
   double r = 5.0e-3;                   // [1/rad^2] R on the heading input
   double s_scale = 1.0e5;              // [-] S = s_scale * Q (soft state bound slack)
   double sh_scale = 1.0e5;             // [-] S_H = sh_scale * Q_H
   double lm_rad = 2.5;                 // [rad] l_m, |gamma_cmd| <= l_m < pi
-  // Soft bounds xi_min, xi_max of the line angles. Not given in the paper: ours.
-  double theta_min_rad = 0.15;  // [rad] elevation, keeps the kite off the ground
-  double theta_max_rad = 1.40;  // [rad]
-  double phi_min_rad = -1.0;    // [rad] azimuth
-  double phi_max_rad = 1.0;     // [rad]
+  // Soft bounds xi_min, xi_max of the line angles. Not given in the paper: the values of
+  // kite::mpc::MpcSettings.
+  double theta_min_rad = 0.2;  // [rad] elevation, keeps the kite off the ground
+  double theta_max_rad = 1.3;  // [rad]
+  double phi_min_rad = -1.4;   // [rad] azimuth
+  double phi_max_rad = 1.4;    // [rad]
 
   std::array<double, 2> qh_diag() const { return {qh_scale * q_diag[0], qh_scale * q_diag[1]}; }
   std::array<double, 2> s_diag() const { return {s_scale * q_diag[0], s_scale * q_diag[1]}; }
@@ -51,11 +52,11 @@ struct MpcConfig {
 
 // Robust tracking limits of the Smith predictor, paper section 2.2 and appendix A.
 // l_m is shared with the MPC (mpc.lm_rad): the performance weight W_p uses the same bound.
+// C0 and l_r are not configured: they are computed online from K and t_d (section 4).
 struct RobustConfig {
-  double dk_rel = 0.2;      // [-] delta K / K, relative uncertainty of the steering gain
-  double dtd_rel = 0.2;     // [-] delta t_d / t_d, relative uncertainty of the dead time
-  double be_rad = 0.8;      // [rad] b_e, largest allowed shifted tracking error
-  double c0_margin = 0.95;  // [-] C0 = c0_margin * largest robustly stable C0 (paper: 1)
+  double dk_rel = 0.2;   // [-] delta K / |K|, relative uncertainty of the steering gain
+  double dtd_rel = 0.2;  // [-] delta t_d / t_d, relative uncertainty of the dead time
+  double be_rad = 0.8;   // [rad] b_e, largest allowed shifted tracking error
 };
 
 struct SystemConfig {

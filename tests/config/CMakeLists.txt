@@ -21,9 +21,9 @@ endfunction()
 
 kite_cli_test(missing_file 2 "--config = /nonexistent/kite.yaml: config file not found"
               --config /nonexistent/kite.yaml)
-kite_cli_test(wrong_type 2 "mpc\\.horizon = thirty: expected an integer, allowed \\[1, 200\\] steps"
+kite_cli_test(wrong_type 2 "mpc\\.horizon = thirty: expected an integer, allowed \\[1, 128\\] steps"
               --config ${_data}/wrong_type.yaml)
-kite_cli_test(out_of_range 2 "mpc\\.horizon = 500: out of range, allowed \\[1, 200\\] steps"
+kite_cli_test(out_of_range 2 "mpc\\.horizon = 500: out of range, allowed \\[1, 128\\] steps"
               --config ${_data}/out_of_range.yaml)
 kite_cli_test(unknown_key 2 "mpc\\.horizn = 31: unknown key \\(did you mean 'mpc\\.horizon'\\?\\)"
               --config ${_data}/unknown_key.yaml)

@@ -33,9 +33,9 @@ TEST(SystemConfig, YamlAndStructDefaultsAgree) {
   ASSERT_TRUE(l.ok());
   for (const auto& v : l.values) EXPECT_EQ(v.source, "file") << v.key << " missing in default.yaml";
   const SystemConfig d;
-  EXPECT_EQ(l.config.timing.deadline_ms, d.timing.deadline_ms);
+  EXPECT_EQ(l.config.timing.ts_s, d.timing.ts_s);
   EXPECT_EQ(l.config.mpc.theta_max_rad, d.mpc.theta_max_rad);
-  EXPECT_EQ(l.config.robust.c0_margin, d.robust.c0_margin);
+  EXPECT_EQ(l.config.robust.be_rad, d.robust.be_rad);
 }
 
 TEST(SystemConfig, OverridesApply) {
@@ -50,21 +50,17 @@ TEST(SystemConfig, AllErrorsReportedAtOnce) {
       kDefault, {"mpc.horizon=0", "mpc.q_diag=[1]", "timing.ts_s=abc", "robust.nope=1"});
   ASSERT_EQ(l.errors.size(), 4u) << format_errors(l.errors);
   const std::string text = format_errors(l.errors);
-  EXPECT_NE(text.find("mpc.horizon = 0: out of range, allowed [1, 200] steps"), std::string::npos);
+  EXPECT_NE(text.find("mpc.horizon = 0: out of range, allowed [1, 128] steps"), std::string::npos);
   EXPECT_NE(text.find("mpc.q_diag = [1]"), std::string::npos);
   EXPECT_NE(text.find("timing.ts_s = abc"), std::string::npos);
   EXPECT_NE(text.find("robust.nope"), std::string::npos);
 }
 
 TEST(SystemConfig, CrossFieldChecks) {
-  const auto a = load_system_config(kDefault, {"timing.deadline_ms=25"});
-  ASSERT_EQ(a.errors.size(), 1u);
-  EXPECT_EQ(a.errors[0].key, "timing.deadline_ms");
-  EXPECT_NE(a.errors[0].message.find("(10, 20) ms"), std::string::npos) << a.errors[0].message;
   const auto b = load_system_config(kDefault, {"mpc.theta_min_rad=1.5"});
   ASSERT_EQ(b.errors.size(), 1u);
   EXPECT_EQ(b.errors[0].key, "mpc.theta_max_rad");
-  const auto c = load_system_config(kDefault, {"mpc.phi_min_rad=1.0"});
+  const auto c = load_system_config(kDefault, {"mpc.phi_min_rad=1.4"});
   ASSERT_EQ(c.errors.size(), 1u);
 }
 
