@@ -209,13 +209,14 @@ void KitePlant::substep(std::int64_t h_ns) {
   deriv(x_ + h * k3, t + h, delayed_, &k4, nullptr);
   // Tether force at the last stage (state x + h k3), from the force filter equation.
   const double last_force = x_[kFf] + h * k3[kFf] + s_.winch.force_filter_time_constant_s * k4[kFf];
+  const X x_prev = x_;
   x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   t_ns_ += h_ns;
   if (last_force < 0.0) ++stats_.slack_substeps;
 
   if (!x_.allFinite() || x_[kTh] > kMaxTheta) {
-    crashed_ = true;  // left the valid state space: freeze, report as crashed
-    if (!x_.allFinite()) x_.setZero();
+    crashed_ = true;                   // left the valid state space: freeze, report as crashed
+    if (!x_.allFinite()) x_ = x_prev;  // never hand out a NaN
     return;
   }
   if (x_[kTh] <= 0.0) {  // ground contact: the kite stays where it hit

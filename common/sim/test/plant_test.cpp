@@ -74,6 +74,25 @@ TEST(KitePlant, FallsWithoutWind) {
   EXPECT_EQ(plant.truth().theta_rad, 0.0);
 }
 
+TEST(KitePlant, OverTheZenithIsReportedAndNothingNonFinite) {
+  SimSettings s = quiet();
+  s.wind.speed_mps = 0.0;
+  s.initial.theta_rad = 1.35;
+  s.initial.heading_rad = 0.0;
+  s.initial.speed_mps = 80.0;  // coasts (almost no drag) over the pole of the coordinates
+  s.kite.lift_coefficient = 0.0;
+  s.kite.drag_coefficient = 1e-3;
+  s.tether.drag_coefficient = 0.0;
+  KitePlant plant(s);
+  plant.step(3.0);
+  EXPECT_TRUE(plant.crashed());
+  const Truth tr = plant.truth();
+  EXPECT_TRUE(std::isfinite(tr.theta_rad) && std::isfinite(tr.tether_force_n) &&
+              std::isfinite(tr.gamma_rad) && tr.p_GK_G.allFinite());
+  const SensorSample m = plant.sample();
+  EXPECT_TRUE(std::isfinite(m.theta_rad) && std::isfinite(m.force_n));
+}
+
 TEST(KitePlant, EnergyDoesNotIncreaseWithoutWind) {
   SimSettings s = quiet();
   s.wind.speed_mps = 0.0;
