@@ -41,9 +41,10 @@ bool valid_segment(const std::string& s) {
 
 std::string format_node(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "null";
-  if (n.IsScalar()) return n.Scalar();
   std::string out;
-  if (n.IsSequence()) {
+  if (n.IsScalar()) {
+    out = n.Scalar();
+  } else if (n.IsSequence()) {
     out = "[";
     for (std::size_t i = 0; i < n.size(); ++i) {
       if (i > 0) out += ", ";
@@ -255,12 +256,11 @@ struct ConfigReader::Impl {
     return true;
   }
 
-  template <class T>
+  // A list of `what` ("numbers") of `size` elements, each checked by check(node, &elem),
+  // which returns "" or the error of that element.
+  template <class T, class Check>
   bool get_list(ConfigReader* self, const std::string& key, std::vector<T>* out,
-                const SizeRange& size, const Range<T>& range, const std::string& unit) const {
-    const std::string expected =
-        "expected " + describe_size(size, std::is_same<T, double>::value ? "numbers" : "integers") +
-        " in " + describe(range, unit);
+                const SizeRange& size, const std::string& expected, Check check) const {
     YAML::Node n;
     const Lookup l = lookup(self, key, format_list(*out), ", " + expected, &n);
     if (l != Lookup::kFound) return l == Lookup::kMissing;
@@ -271,7 +271,7 @@ struct ConfigReader::Impl {
     std::vector<T> v(n.size());
     bool ok = true;
     for (std::size_t i = 0; i < n.size(); ++i) {
-      const std::string err = check_number(n[i], range, unit, &v[i]);
+      const std::string err = check(n[i], &v[i]);
       if (!err.empty()) {
         self->add_error(key + "[" + std::to_string(i) + "]", format_node(n[i]), err);
         ok = false;
@@ -281,6 +281,16 @@ struct ConfigReader::Impl {
     *out = v;
     self->record(key, format_list(v), true);
     return true;
+  }
+
+  template <class T>
+  bool get_number_list(ConfigReader* self, const std::string& key, std::vector<T>* out,
+                       const SizeRange& size, const Range<T>& range,
+                       const std::string& unit) const {
+    const char* what = std::is_same<T, double>::value ? "numbers" : "integers";
+    return get_list(self, key, out, size,
+                    "expected " + describe_size(size, what) + " in " + describe(range, unit),
+                    [&](const YAML::Node& e, T* v) { return check_number(e, range, unit, v); });
   }
 };
 
@@ -606,38 +616,21 @@ bool ConfigReader::get(const std::string& key, std::string* out, const OneOf& al
 
 bool ConfigReader::get(const std::string& key, std::vector<double>* out, const SizeRange& size,
                        const Range<double>& range, const std::string& unit) {
-  return impl_->get_list(this, key, out, size, range, unit);
+  return impl_->get_number_list(this, key, out, size, range, unit);
 }
 bool ConfigReader::get(const std::string& key, std::vector<int>* out, const SizeRange& size,
                        const Range<int>& range, const std::string& unit) {
-  return impl_->get_list(this, key, out, size, range, unit);
+  return impl_->get_number_list(this, key, out, size, range, unit);
 }
 
 bool ConfigReader::get(const std::string& key, std::vector<std::string>* out,
                        const SizeRange& size) {
-  const std::string expected = "expected " + describe_size(size, "strings");
-  YAML::Node n;
-  const auto l = impl_->lookup(this, key, format_list(*out), ", " + expected, &n);
-  if (l != Impl::Lookup::kFound) return l == Impl::Lookup::kMissing;
-  if (!n.IsSequence() || n.size() < size.min || n.size() > size.max) {
-    add_error(key, format_node(n), expected);
-    return false;
-  }
-  std::vector<std::string> v;
-  bool ok = true;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar()) {
-      add_error(key + "[" + std::to_string(i) + "]", format_node(n[i]),
-                "expected a string, found " + kind_of(n[i]));
-      ok = false;
-    } else {
-      v.push_back(n[i].Scalar());
-    }
-  }
-  if (!ok) return false;
-  *out = v;
-  record(key, format_list(v), true);
-  return true;
+  return impl_->get_list(this, key, out, size, "expected " + describe_size(size, "strings"),
+                         [](const YAML::Node& e, std::string* v) {
+                           if (!e.IsScalar()) return "expected a string, found " + kind_of(e);
+                           *v = e.Scalar();
+                           return std::string();
+                         });
 }
 
 void ConfigReader::check_unknown_keys() {
