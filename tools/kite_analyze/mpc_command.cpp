@@ -78,9 +78,12 @@ void load_yaml(const std::string& file, MpcOptions* o) {
   } catch (const std::exception& e) {
     throw CommandError(kExitBadArguments, "--config: " + std::string(e.what()));
   }
+  const YAML::Node& cy = y;  // const access: operator[] must not insert keys
   auto get = [&](const char* sec, const char* key, auto* dst) {
-    const YAML::Node n = y[sec] ? y[sec][key] : YAML::Node();
-    if (!n) return;
+    const YAML::Node s = cy[sec];
+    if (!s || !s.IsMap()) return;
+    const YAML::Node n = s[key];
+    if (!n || n.IsNull()) return;
     try {
       *dst = n.as<std::remove_pointer_t<decltype(dst)>>();
     } catch (const std::exception&) {
@@ -111,14 +114,14 @@ void load_yaml(const std::string& file, MpcOptions* o) {
   get("mpc", "theta_max", &o->m.theta_max);
   get("mpc", "phi_min", &o->m.phi_min);
   get("mpc", "phi_max", &o->m.phi_max);
-  if (y["history"]) {
+  if (cy["history"]) {
     try {
-      o->history = y["history"].as<std::vector<double>>();
+      o->history = cy["history"].as<std::vector<double>>();
     } catch (const std::exception&) {
       throw CommandError(kExitBadArguments, "--config " + file + ": history: not a list of numbers");
     }
   }
-  if (y["path_csv"]) o->path_csv = y["path_csv"].as<std::string>();
+  if (cy["path_csv"]) o->path_csv = cy["path_csv"].as<std::string>();
 }
 
 nlohmann::json dump_qp(const mpc::MpcQp& q) {
