@@ -11,6 +11,20 @@ namespace {
 constexpr double kNsToS = 1e-9;
 }  // namespace
 
+IdentifierSample make_identifier_sample(const KiteStateEstimate& e, double delta_applied) noexcept {
+  IdentifierSample s;
+  s.stamp_ns = e.stamp_ns;
+  s.seq = e.seq;
+  s.theta = e.theta;
+  s.phi = e.phi;
+  s.r = e.r;
+  s.v_theta_phi = e.v_theta_phi;
+  s.gamma = e.gamma;
+  s.delta = delta_applied;
+  s.valid = e.status == EstimateStatus::kOk || e.status == EstimateStatus::kDegraded;
+  return s;
+}
+
 const char* to_string(RejectReason r) {
   switch (r) {
     case RejectReason::kNone:

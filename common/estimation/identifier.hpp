@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "estimation/state_estimator.hpp"
 #include "model/kinematics.hpp"
 
 namespace kite::estimation {
@@ -46,6 +47,11 @@ struct IdentifierSample {
   double delta = 0.0;          // [m] steering input applied from stamp_ns until the next sample
   bool valid = true;           // estimate usable (status ok or degraded with a defined heading)
 };
+
+// The identifier sample of a state estimate and the steering input [m] applied from its stamp
+// until the next sample. Valid when the estimate is kOk or kDegraded (held headings are
+// excluded by the identifier's own chord-speed test).
+IdentifierSample make_identifier_sample(const KiteStateEstimate& e, double delta_applied) noexcept;
 
 enum class HeadingSource : std::uint8_t {
   kChord,    // zero-phase chord heading from the buffered theta, phi (default: no lag)

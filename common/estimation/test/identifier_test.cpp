@@ -20,17 +20,7 @@ using test::FlightSample;
 using test::generate_flight;
 
 IdentifierSample to_sample(const KiteStateEstimate& e, double delta) {
-  IdentifierSample s;
-  s.stamp_ns = e.stamp_ns;
-  s.seq = e.seq;
-  s.theta = e.theta;
-  s.phi = e.phi;
-  s.r = e.r;
-  s.v_theta_phi = e.v_theta_phi;
-  s.gamma = e.gamma;
-  s.delta = delta;
-  s.valid = e.status == EstimateStatus::kOk || e.status == EstimateStatus::kDegraded;
-  return s;
+  return make_identifier_sample(e, delta);
 }
 
 struct RunResult {

@@ -24,7 +24,7 @@ struct SimRun {
   std::uint32_t attempts = 0;
 };
 
-SimRun fly_sim(double duration, bool winch) {
+SimRun fly_sim(double duration, bool winch, bool pilot_on_estimate = false) {
   sim::SimSettings s;
   s.winch.enabled = winch;
   EXPECT_EQ(s.validate(), "");
@@ -47,18 +47,13 @@ SimRun fly_sim(double duration, bool winch) {
     m.phi = ss.phi_rad;
     m.r = ss.r_m;
     const auto& e = est.update(m);
-    const double delta = pilot.command(tr.theta_rad, tr.phi_rad, tr.gamma_rad);
+    // The pilot steers on the truth, or (as the real loop does) on the estimate, which puts
+    // the estimation noise into the steering input through the feedback.
+    const double delta = pilot_on_estimate && k > 100
+                             ? pilot.command(e.theta, e.phi, e.gamma)
+                             : pilot.command(tr.theta_rad, tr.phi_rad, tr.gamma_rad);
     plant.set_command(delta);
-    IdentifierSample is;
-    is.stamp_ns = e.stamp_ns;
-    is.seq = e.seq;
-    is.theta = e.theta;
-    is.phi = e.phi;
-    is.r = e.r;
-    is.v_theta_phi = e.v_theta_phi;
-    is.gamma = e.gamma;
-    is.delta = delta;
-    is.valid = e.status == EstimateStatus::kOk || e.status == EstimateStatus::kDegraded;
+    const IdentifierSample is = make_identifier_sample(e, delta);
     k_sum += tr.K_eff;
     td_sum += tr.t_d_eff;
     ++k_n;
@@ -117,6 +112,10 @@ void report_and_check(const SimRun& r, const char* name) {
 TEST(SimFlight, ConstantLineLength) { report_and_check(fly_sim(60.0, false), "constant r"); }
 
 TEST(SimFlight, ReelOut) { report_and_check(fly_sim(60.0, true), "reel-out"); }
+
+TEST(SimFlight, ClosedLoopOnTheEstimate) {
+  report_and_check(fly_sim(60.0, false, true), "pilot on estimate");
+}
 
 }  // namespace
 }  // namespace kite::estimation
