@@ -14,13 +14,15 @@
 // turns); r uses a constant-velocity model driven by white acceleration (the winch is slow).
 // The transition and process noise are evaluated with the actual stamp difference, so missing
 // samples only widen the covariance.
-// On top of these, a turn-model extended Kalman filter on the sphere (state theta, phi,
-// heading gamma, turn rate gamma_dot, angular speed omega = v_theta_phi / r; gamma_dot and omega
-// random walks; eq. 3b, 3c as the motion model) gives the heading: the kite flies along its
-// heading at a slowly varying speed, so this model needs far less process noise than the
-// per-axis one and its heading is about twice as clean. It is started from the per-axis
-// filter once that has converged at speed, and dropped (back to the per-axis heading of eq. 2
-// via model::heading) at low speed or when its innovations turn inconsistent.
+// On top of these, a turn-model extended Kalman filter on the sphere gives the heading and
+// the rates: state (theta, phi, gamma, gamma_dot, gamma_ddot, omega = v_theta_phi / r) with
+// eq. (3b), (3c) as the motion model, a constant turn acceleration driven by white noise and
+// omega a random walk. The kite flies along its heading at a slowly varying speed, so this
+// model needs far less process noise than the per-axis one, whose rates change at the turn
+// rate: ~20 % less heading error and ~30 % less speed error on the synthetic figure-eight.
+// It is started from the per-axis filter once that has converged at speed, and dropped (back
+// to the per-axis heading of eq. 2 via model::heading) at low speed or when its innovations
+// turn inconsistent.
 // Below a speed threshold the heading is held and blended back in as the speed recovers, so
 // the direction singularity at low speed never produces a jump or a NaN.
 // See docs/estimation.md for the choice, the tuning and the measured accuracy.
