@@ -47,7 +47,8 @@ Headings headings(const PlannerSettings& s, int n) {
     const double x = 2.0 * kPi * i / n;
     const double gi = std::cos(x) + s.harmonic3 * std::cos(3.0 * x);
     g[static_cast<std::size_t>(i)] = gi;
-    g[static_cast<std::size_t>(i + half)] = -gi;  // exact antisymmetry, not cos(x + pi)
+    g[static_cast<std::size_t>(i) + static_cast<std::size_t>(half)] =
+        -gi;  // exact antisymmetry, not cos(x + pi)
     peak = std::max(peak, std::abs(gi));
   }
   // Sum pairs (i, i + N/2) first: cos is even, so the sum is twice the half sum exactly.
@@ -88,7 +89,7 @@ Headings headings(const PlannerSettings& s, int n) {
   for (int i = 0; i < half; ++i) {
     const double gi = h.amplitude * g[static_cast<std::size_t>(i)];
     h.gamma[static_cast<std::size_t>(i)] = gi;
-    h.gamma[static_cast<std::size_t>(i + half)] = -gi;
+    h.gamma[static_cast<std::size_t>(i) + static_cast<std::size_t>(half)] = -gi;
   }
   return h;
 }
@@ -153,12 +154,12 @@ Path generate(const PlannerSettings& s, const model::ModelParams& p, int n) {
   const std::size_t half = static_cast<std::size_t>(n / 2);
   double theta0 = s.theta_c;
   for (int it = 0; it < 50; ++it) {
-    const std::vector<model::Vec2> xi =
-        roll_out(model::Vec2(theta0, 0.0), out.h.gamma, p, s.ts);
+    const std::vector<model::Vec2> xi = roll_out(model::Vec2(theta0, 0.0), out.h.gamma, p, s.ts);
     for (const model::Vec2& x : xi) {
       if (!(std::cos(x(0)) > 1e-3) || !finite(x(1))) {
-        out.error = "the path reaches the zenith or the ground (theta outside (0, pi/2)): "
-                    "lower omega* size or move theta_c";
+        out.error =
+            "the path reaches the zenith or the ground (theta outside (0, pi/2)): "
+            "lower omega* size or move theta_c";
         return out;
       }
     }
@@ -190,7 +191,9 @@ std::string validate_request(const PlannerSettings& s, const model::ModelParams&
 std::string PlannerSettings::validate() const {
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "(0, 1] s");
   if (!finite(omega) || omega <= 0.0) return range_error("omega", omega, "(0, inf) rad/s");
-  if (!finite(l_m) || l_m <= 0.5 * kPi || l_m >= kPi) return range_error("l_m", l_m, "(pi/2, pi) rad");
+  if (!finite(l_m) || l_m <= 0.5 * kPi || l_m >= kPi) {
+    return range_error("l_m", l_m, "(pi/2, pi) rad");
+  }
   if (!finite(harmonic3) || std::abs(harmonic3) > 0.3) {
     return range_error("harmonic3", harmonic3, "[-0.3, 0.3]");
   }
@@ -203,7 +206,9 @@ std::string PlannerSettings::validate() const {
   if (!finite(theta_c) || theta_c <= theta_min || theta_c >= theta_max) {
     return range_error("theta_c", theta_c, "(theta_min, theta_max) rad");
   }
-  if (!finite(phi_min) || phi_min < -kPi) return range_error("phi_min", phi_min, "[-pi, phi_max) rad");
+  if (!finite(phi_min) || phi_min < -kPi) {
+    return range_error("phi_min", phi_min, "[-pi, phi_max) rad");
+  }
   if (!finite(phi_max) || phi_max <= phi_min || phi_max > kPi) {
     return range_error("phi_max", phi_max, "(phi_min, pi] rad");
   }

@@ -35,33 +35,33 @@
 namespace kite::planner {
 
 struct PlannerSettings {
-  double omega = 0.35;      // [rad/s] requested cycle frequency omega*; the plan realises
-                            // omega = 2 pi/(N ts) with N the nearest even integer
-  double theta_c = 0.45;    // [rad] elevation of the crossing point of the eight
-  double phi_c = 0.0;       // [rad] azimuth of the symmetry axis (wind direction = 0)
-  double harmonic3 = 0.0;   // [-] b3 of gamma* = A (cos x + b3 cos 3x), in [-0.3, 0.3];
-                            // b3 < 0 flattens the eight; b3 > 0 needs l_m > 2.5
-  double ts = 0.01;         // [s] step of f_d between points (the MPC's Ts)
-  double l_m = 2.5;         // [rad] bound on |gamma*|, < pi
-  double theta_min = 0.1;   // [rad] the path must stay within [theta_min, theta_max]
-  double theta_max = 1.3;   // [rad]
-  double phi_min = -1.2;    // [rad] the path must stay within [phi_min, phi_max]
-  double phi_max = 1.2;     // [rad]
-  int max_points = 200000;  // [-] largest N accepted (memory of the MPC's reference)
+  double omega = 0.35;           // [rad/s] requested cycle frequency omega*; the plan realises
+                                 // omega = 2 pi/(N ts) with N the nearest even integer
+  double theta_c = 0.45;         // [rad] elevation of the crossing point of the eight
+  double phi_c = 0.0;            // [rad] azimuth of the symmetry axis (wind direction = 0)
+  double harmonic3 = 0.0;        // [-] b3 of gamma* = A (cos x + b3 cos 3x), in [-0.3, 0.3];
+                                 // b3 < 0 flattens the eight; b3 > 0 needs l_m > 2.5
+  double ts = 0.01;              // [s] step of f_d between points (the MPC's Ts)
+  double l_m = 2.5;              // [rad] bound on |gamma*|, < pi
+  double theta_min = 0.1;        // [rad] the path must stay within [theta_min, theta_max]
+  double theta_max = 1.3;        // [rad]
+  double phi_min = -1.2;         // [rad] the path must stay within [phi_min, phi_max]
+  double phi_max = 1.2;          // [rad]
+  int max_points = 200000;       // [-] largest N accepted (memory of the MPC's reference)
   std::string validate() const;  // empty when fine, else names the field and its range
 };
 
 struct PlanResult {
   bool ok = false;
-  std::string error;        // why the request cannot be flown (empty when ok)
-  ReferencePath path;       // filled when ok
-  double amplitude = 0.0;   // [rad] A
-  double gamma_peak = 0.0;  // [rad] max |gamma*_i|
-  double rate_peak = 0.0;   // [rad/s] max |gamma*_{i+1} - gamma*_i|/ts, wrap included
+  std::string error;           // why the request cannot be flown (empty when ok)
+  ReferencePath path;          // filled when ok
+  double amplitude = 0.0;      // [rad] A
+  double gamma_peak = 0.0;     // [rad] max |gamma*_i|
+  double rate_peak = 0.0;      // [rad/s] max |gamma*_{i+1} - gamma*_i|/ts, wrap included
   double closure_error = 0.0;  // [rad] max norm of f_d(xi_{N-1}, gamma_{N-1}) - xi_0
-  double width = 0.0;       // [rad] phi range
-  double height = 0.0;      // [rad] theta range
-  double theta_cross = 0.0; // [rad] elevation of the self-intersection
+  double width = 0.0;          // [rad] phi range
+  double height = 0.0;         // [rad] theta range
+  double theta_cross = 0.0;    // [rad] elevation of the self-intersection
 };
 
 // The closed reference for settings.omega. Refused (ok = false, error says why and what

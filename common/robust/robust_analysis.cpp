@@ -96,8 +96,8 @@ Peak grid_peak(const std::function<double(double)>& f_raw, const GridSettings& g
   }
   if (!std::isfinite(best.value)) return best;
   const std::size_t n = std::min(maxima.size(), static_cast<std::size_t>(g.refine_peaks));
-  std::partial_sort(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(n),
-                    maxima.end(), [&](std::size_t a, std::size_t b) { return v[a] > v[b]; });
+  std::partial_sort(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(n), maxima.end(),
+                    [&](std::size_t a, std::size_t b) { return v[a] > v[b]; });
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = maxima[k];
     const Peak p = golden_max(f, w[i - 1], w[i + 1]);
@@ -256,8 +256,8 @@ double robust_performance_exact(double w, double l_r, const RobustSettings& s) {
   const Complex t0 = nominal_t0(w, s);
   const Complex delay = std::exp(-kJ * (w * s.t_d));
   const double wm = weight_m(w, s);
-  const MobiusDisc m = mobius_unit_disc(nominal_s0(w, s), wm * t0 * (delay - 1.0), 1.0,
-                                        wm * t0 * delay);
+  const MobiusDisc m =
+      mobius_unit_disc(nominal_s0(w, s), wm * t0 * (delay - 1.0), 1.0, wm * t0 * delay);
   return weight_p(w, l_r, s) * m.sup_abs();
 }
 
@@ -290,8 +290,7 @@ Peak peak_sufficient(const RobustSettings& s, double l_r, const GridSettings& g)
 }
 
 Peak peak_exact(const RobustSettings& s, double l_r, const GridSettings& g) {
-  return grid_peak([&](double w) { return robust_performance_exact(w, l_r, s); }, g,
-                   kinks(s, l_r));
+  return grid_peak([&](double w) { return robust_performance_exact(w, l_r, s); }, g, kinks(s, l_r));
 }
 
 SearchResult c0_max_robust_stability(const RobustSettings& s, const GridSettings& g) {
@@ -361,7 +360,8 @@ GainChoice c0_maximising_lr(const RobustSettings& s, const GridSettings& g, bool
   int best = 0;
   for (int i = 0; i < kScan; ++i) {
     // Stop a hair below the bound: at the bound itself |W_m T0| = 1 and l_r = 0.
-    c[static_cast<std::size_t>(i)] = rs.value * (1.0 - 1e-6) * std::pow(1e-3, 1.0 - i / (kScan - 1.0));
+    c[static_cast<std::size_t>(i)] =
+        rs.value * (1.0 - 1e-6) * std::pow(1e-3, 1.0 - i / (kScan - 1.0));
     l[static_cast<std::size_t>(i)] = lr_of(c[static_cast<std::size_t>(i)]);
     if (l[static_cast<std::size_t>(i)] > l[static_cast<std::size_t>(best)]) best = i;
   }

@@ -57,7 +57,7 @@ struct GridSettings {
 double weight_m(double w, const RobustSettings& s);
 double weight_p(double w, double l_r, const RobustSettings& s);  // (7)
 
-Complex loop_l0(double w, const RobustSettings& s);    // L0 = C0 K/(jw)
+Complex loop_l0(double w, const RobustSettings& s);     // L0 = C0 K/(jw)
 Complex nominal_t0(double w, const RobustSettings& s);  // T0
 Complex nominal_s0(double w, const RobustSettings& s);  // S0 = 1 - T0
 Complex smith_loop(double w, const RobustSettings& s);  // L = C G with C of (5)
@@ -71,8 +71,8 @@ struct MobiusDisc {
 };
 MobiusDisc mobius_unit_disc(Complex a, Complex b, Complex c, Complex d);
 
-double robust_stability_value(double w, const RobustSettings& s);       // |W_m T0|
-double rhs_sufficient(double w, double l_r, const RobustSettings& s);    // RHS of (9)
+double robust_stability_value(double w, const RobustSettings& s);      // |W_m T0|
+double rhs_sufficient(double w, double l_r, const RobustSettings& s);  // RHS of (9)
 // The bound of appendix A itself: |W_p| (|S0| + |W_m T0| |1 - e^{jwtd}|) / (1 - |W_m T0|)
 // >= sup_Delta |W_p S^p| (+inf without robust stability). With X = |W_m T0| and U this bound,
 // RHS(9) = X + (1 - X) U: (9) < 1 exactly when U < 1, and RHS(9) >= U >= exact wherever
@@ -82,14 +82,14 @@ double robust_performance_exact(double w, double l_r, const RobustSettings& s); 
 
 // One row of paper Fig. 3.
 struct FrequencyPoint {
-  double w;           // [rad/s]
-  double s0;          // |S0|
-  double t0;          // |T0|
-  double inv_wp;      // 1/|W_p|
-  double inv_wm;      // 1/|W_m| (+inf where W_m = 0)
-  double rhs9;        // RHS of (9)
-  double exact8;      // sup_Delta |W_p S^p_td|
-  double bound_a;     // appendix A bound on exact8
+  double w;        // [rad/s]
+  double s0;       // |S0|
+  double t0;       // |T0|
+  double inv_wp;   // 1/|W_p|
+  double inv_wm;   // 1/|W_m| (+inf where W_m = 0)
+  double rhs9;     // RHS of (9)
+  double exact8;   // sup_Delta |W_p S^p_td|
+  double bound_a;  // appendix A bound on exact8
 };
 std::vector<FrequencyPoint> curves(const RobustSettings& s, double l_r, const GridSettings& g);
 
@@ -125,8 +125,8 @@ SearchResult lr_max_exact(const RobustSettings& s, const GridSettings& g);
 struct GainChoice {
   bool ok = false;
   std::string error;
-  double C0 = 0.0;    // [m/rad]
-  double l_r = 0.0;   // [rad/s]
+  double C0 = 0.0;   // [m/rad]
+  double l_r = 0.0;  // [rad/s]
   double C0_max_rs = 0.0;
 };
 GainChoice c0_maximising_lr(const RobustSettings& s, const GridSettings& g, bool exact = false);

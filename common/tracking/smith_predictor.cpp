@@ -57,7 +57,7 @@ SmithPredictor::SmithPredictor(const SmithSettings& settings, const SmithParams&
   if (!settings_.validate().empty()) settings_ = SmithSettings{};
   assert(params_.validate(settings_).empty());
   if (!params_.validate(settings_).empty()) params_ = SmithParams{};
-  inc_.assign(static_cast<std::size_t>(samples(settings_.t_d_max, settings_.ts) + 1), 0.0);
+  inc_.assign(static_cast<std::size_t>(samples(settings_.t_d_max, settings_.ts)) + 1U, 0.0);
   d_target_ = samples(params_.t_d, settings_.ts);
   d_ = d_target_;
   d_step_ = settings_.delay_slew_rate > 0.0 ? settings_.delay_slew_rate : 1e9;
@@ -117,7 +117,9 @@ double SmithPredictor::step(double gamma_cmd, double gamma_measured) noexcept {
   const int cap = static_cast<int>(inc_.size());
   const int whole = static_cast<int>(d_);
   double pending = 0.0;
-  for (int i = 0; i < whole; ++i) pending += inc_[static_cast<std::size_t>((head_ - i + cap) % cap)];
+  for (int i = 0; i < whole; ++i) {
+    pending += inc_[static_cast<std::size_t>((head_ - i + cap) % cap)];
+  }
   const double part = d_ - whole;
   if (part > 0.0 && whole < cap) {
     pending += part * inc_[static_cast<std::size_t>((head_ - whole + cap) % cap)];

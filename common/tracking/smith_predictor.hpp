@@ -40,6 +40,7 @@
 // then moves towards neutral (0) within the rate limit, and the buffer records it.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,12 +48,12 @@
 namespace kite::tracking {
 
 struct SmithSettings {
-  double ts = 0.01;            // [s] step period Ts
-  double t_d_max = 2.0;        // [s] largest dead time accepted; sets the buffer capacity
-  double delta_max = 0.5;      // [m] |delta| <= delta_max
-  double delta_rate_max = 0.0; // [m/s] |delta_k - delta_{k-1}| <= delta_rate_max Ts; 0 = off
-  double gain_ramp_time = 0.5; // [s] time over which a new C0 is ramped in; 0 = at once
-  double delay_slew_rate = 0.2; // [s/s] rate at which the delay in use follows t_d; 0 = at once
+  double ts = 0.01;              // [s] step period Ts
+  double t_d_max = 2.0;          // [s] largest dead time accepted; sets the buffer capacity
+  double delta_max = 0.5;        // [m] |delta| <= delta_max
+  double delta_rate_max = 0.0;   // [m/s] |delta_k - delta_{k-1}| <= delta_rate_max Ts; 0 = off
+  double gain_ramp_time = 0.5;   // [s] time over which a new C0 is ramped in; 0 = at once
+  double delay_slew_rate = 0.2;  // [s/s] rate at which the delay in use follows t_d; 0 = at once
   std::string validate() const;  // empty when fine, else names the field and its range
 };
 
@@ -81,10 +82,10 @@ class SmithPredictor {
   // Clears the input history (plant at rest, delta = 0).
   void reset() noexcept;
 
-  double prediction() const noexcept { return gamma_hat_; }  // [rad] gamma_hat of last step
+  double prediction() const noexcept { return gamma_hat_; }   // [rad] gamma_hat of last step
   double last_delta() const noexcept { return delta_prev_; }  // [m]
-  double delay_in_use() const noexcept { return d_; }        // d_eff [samples]
-  int delay_samples() const noexcept { return static_cast<int>(d_ + 0.5); }
+  double delay_in_use() const noexcept { return d_; }         // d_eff [samples]
+  int delay_samples() const noexcept { return static_cast<int>(std::lround(d_)); }
   int target_delay_samples() const noexcept { return d_target_; }
   std::uint64_t saturated_steps() const noexcept { return saturated_; }
   std::uint64_t rejected_inputs() const noexcept { return rejected_; }
@@ -99,7 +100,7 @@ class SmithPredictor {
   SmithParams params_;
   std::vector<double> inc_;  // ring of K_j Ts delta_j [rad], newest at head_
   int head_ = 0;
-  double d_ = 0.0;        // d_eff [samples]
+  double d_ = 0.0;  // d_eff [samples]
   int d_target_ = 0;
   double d_step_ = 0.0;   // [samples] largest change of d_eff per step
   double c0_ = 0.0;       // gain in use, ramps to params_.C0

@@ -23,7 +23,8 @@
 namespace kite::analyze {
 
 struct CommandError : std::runtime_error {
-  CommandError(int code, const std::string& message) : std::runtime_error(message), exit_code(code) {}
+  CommandError(int code, const std::string& message)
+      : std::runtime_error(message), exit_code(code) {}
   int exit_code;
 };
 

@@ -7,8 +7,8 @@
 #include "mpc/path_following_mpc.hpp"
 #include "planner/figure_eight.hpp"
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -58,7 +58,8 @@ planner::ReferencePath read_path_csv(const std::string& file, const MpcOptions& 
     char c1 = 0, c2 = 0, c3 = 0;
     if (!(ss >> i >> c1 >> th >> c2 >> ph >> c3 >> g)) {
       throw CommandError(kExitBadArguments, "--path-csv: '" + file + "' line " +
-                                                std::to_string(row) + ": expected i,theta,phi,gamma");
+                                                std::to_string(row) +
+                                                ": expected i,theta,phi,gamma");
     }
     path.xi.emplace_back(th, ph);
     path.gamma.push_back(g);
@@ -87,8 +88,8 @@ void load_yaml(const std::string& file, MpcOptions* o) {
     try {
       *dst = n.as<std::remove_pointer_t<decltype(dst)>>();
     } catch (const std::exception&) {
-      throw CommandError(kExitBadArguments, "--config " + file + ": " + sec + "." + key +
-                                                ": not a valid value");
+      throw CommandError(kExitBadArguments,
+                         "--config " + file + ": " + sec + "." + key + ": not a valid value");
     }
   };
   get("params", "K", &o->p.K);
@@ -118,7 +119,8 @@ void load_yaml(const std::string& file, MpcOptions* o) {
     try {
       o->history = cy["history"].as<std::vector<double>>();
     } catch (const std::exception&) {
-      throw CommandError(kExitBadArguments, "--config " + file + ": history: not a list of numbers");
+      throw CommandError(kExitBadArguments,
+                         "--config " + file + ": history: not a list of numbers");
     }
   }
   if (cy["path_csv"]) o->path_csv = cy["path_csv"].as<std::string>();
@@ -150,9 +152,8 @@ nlohmann::json dump_qp(const mpc::MpcQp& q) {
     }
     stages.push_back(s);
   }
-  return {{"format", "kite-ltv-qp/1"}, {"nx", 2}, {"nu", 1}, {"H", q.H},
-          {"x0", vec2(q.x0)},          {"u_prev", q.u_prev(0)},
-          {"stages", stages}};
+  return {{"format", "kite-ltv-qp/1"}, {"nx", 2},         {"nu", 1}, {"H", q.H}, {"x0", vec2(q.x0)},
+          {"u_prev", q.u_prev(0)},     {"stages", stages}};
 }
 
 void run(MpcOptions o) {
@@ -217,35 +218,34 @@ void run(MpcOptions o) {
     for (const double x : v) a.push_back(x);
     return a;
   };
-  nlohmann::json j_out = {
-      {"gamma_cmd", out.gamma_cmd},
-      {"status", mpc::to_string(out.status)},
-      {"ref_index", out.ref_index},
-      {"ref_distance", out.ref_distance},
-      {"delay_steps", d},
-      {"prev_command_clamped", out.prev_command_clamped},
-      {"xi_k", vec2(xi_k)},
-      {"xi_hat", vec2(out.xi_hat)},
-      {"delay_prediction", pts(out.delay_prediction)},
-      {"mpc_prediction", pts(out.mpc_prediction)},
-      {"reference", ref},
-      {"gamma_ref", gref},
-      {"gamma_sequence", nums(out.gamma_sequence)},
-      {"gamma_rate", nums(out.gamma_rate)},
-      {"path", {{"points", n}, {"omega", path.omega}, {"ts", path.ts}}},
-      {"limits", {{"l_r", o.m.l_r}, {"l_m", o.m.l_m}}},
-      {"qp",
-       {{"status", qp::to_string(out.qp.status)},
-        {"iterations", out.qp.iterations},
-        {"primal_residual", out.qp.primal_residual},
-        {"dual_residual", out.qp.dual_residual},
-        {"duality_gap", out.qp.duality_gap},
-        {"objective", out.qp.objective}}}};
+  nlohmann::json j_out = {{"gamma_cmd", out.gamma_cmd},
+                          {"status", mpc::to_string(out.status)},
+                          {"ref_index", out.ref_index},
+                          {"ref_distance", out.ref_distance},
+                          {"delay_steps", d},
+                          {"prev_command_clamped", out.prev_command_clamped},
+                          {"xi_k", vec2(xi_k)},
+                          {"xi_hat", vec2(out.xi_hat)},
+                          {"delay_prediction", pts(out.delay_prediction)},
+                          {"mpc_prediction", pts(out.mpc_prediction)},
+                          {"reference", ref},
+                          {"gamma_ref", gref},
+                          {"gamma_sequence", nums(out.gamma_sequence)},
+                          {"gamma_rate", nums(out.gamma_rate)},
+                          {"path", {{"points", n}, {"omega", path.omega}, {"ts", path.ts}}},
+                          {"limits", {{"l_r", o.m.l_r}, {"l_m", o.m.l_m}}},
+                          {"qp",
+                           {{"status", qp::to_string(out.qp.status)},
+                            {"iterations", out.qp.iterations},
+                            {"primal_residual", out.qp.primal_residual},
+                            {"dual_residual", out.qp.dual_residual},
+                            {"duality_gap", out.qp.duality_gap},
+                            {"objective", out.qp.objective}}}};
   if (o.json) {
     std::cout << j_out.dump(2) << "\n";
   } else {
-    std::cout << "gamma_cmd      " << out.gamma_cmd << " rad (gamma*_l = "
-              << path.gamma[static_cast<std::size_t>(out.ref_index)] << ")\n"
+    std::cout << "gamma_cmd      " << out.gamma_cmd
+              << " rad (gamma*_l = " << path.gamma[static_cast<std::size_t>(out.ref_index)] << ")\n"
               << "status         " << mpc::to_string(out.status) << "\n"
               << "ref_index      " << out.ref_index << " of " << n << ", distance "
               << out.ref_distance << " rad\n"
@@ -254,7 +254,8 @@ void run(MpcOptions o) {
               << " iterations, objective " << out.qp.objective << "\n";
   }
   if (out.status != mpc::GuidanceStatus::kOk) {
-    throw CommandError(kExitAnalysisFailed, std::string("guidance step: ") + mpc::to_string(out.status));
+    throw CommandError(kExitAnalysisFailed,
+                       std::string("guidance step: ") + mpc::to_string(out.status));
   }
 }
 
@@ -263,8 +264,10 @@ void run(MpcOptions o) {
 void add_mpc_command(CLI::App& app) {
   auto o = std::make_shared<MpcOptions>();
   auto cli = std::make_shared<MpcOptions>();
-  CLI::App* cmd = app.add_subcommand("mpc", "One guidance step of the path-following MPC (section 3)");
-  cmd->add_option("--config", cli->config, "YAML file with params/limits/state/history/planner/mpc keys");
+  CLI::App* cmd =
+      app.add_subcommand("mpc", "One guidance step of the path-following MPC (section 3)");
+  cmd->add_option("--config", cli->config,
+                  "YAML file with params/limits/state/history/planner/mpc keys");
   // Each option writes into `cli`; in the callback the values given on the command line
   // are copied over the YAML ones.
   std::vector<std::pair<CLI::Option*, std::function<void(MpcOptions&)>>> overrides;
@@ -272,13 +275,15 @@ void add_mpc_command(CLI::App& app) {
     CLI::Option* opt = cmd->add_option(name, (*cli).*member, help);
     overrides.emplace_back(opt, [cli, member](MpcOptions& dst) { dst.*member = (*cli).*member; });
   };
-  num("--theta", &MpcOptions::theta, "elevation theta_k [rad] (with --phi; default: point --index)");
+  num("--theta", &MpcOptions::theta,
+      "elevation theta_k [rad] (with --phi; default: point --index)");
   num("--phi", &MpcOptions::phi, "azimuth phi_k [rad]");
   num("--index", &MpcOptions::index, "reference point the state starts from (default 0)");
   num("--dtheta", &MpcOptions::dtheta, "offset of theta from the reference point [rad]");
   num("--dphi", &MpcOptions::dphi, "offset of phi from the reference point [rad]");
   num("--history", &MpcOptions::history,
-      "past commands gamma_cmd_{k-d}..gamma_cmd_{k-1} [rad], oldest first (default: the path's own)");
+      "past commands gamma_cmd_{k-d}..gamma_cmd_{k-1} [rad], oldest first (default: the path's "
+      "own)");
   num("--path-csv", &MpcOptions::path_csv, "reference path from `kite-analyze plan --csv`");
   auto sub = [&](const char* name, auto getter, const char* help) {
     using T = std::remove_reference_t<decltype(getter(*cli))>;
@@ -286,24 +291,44 @@ void add_mpc_command(CLI::App& app) {
     CLI::Option* opt = cmd->add_option(name, *holder, help);
     overrides.emplace_back(opt, [holder, getter](MpcOptions& dst) { getter(dst) = *holder; });
   };
-  sub("--K", [](MpcOptions& x) -> double& { return x.p.K; }, "steering gain K [rad/(s m)]");
-  sub("--td", [](MpcOptions& x) -> double& { return x.p.t_d; }, "dead time t_d [s] (default 0.6)");
-  sub("--v", [](MpcOptions& x) -> double& { return x.p.v; }, "tangential speed v [m/s] (default 25)");
-  sub("--r", [](MpcOptions& x) -> double& { return x.p.r; }, "line length r [m] (default 150)");
-  sub("--lr", [](MpcOptions& x) -> double& { return x.m.l_r; }, "rate bound l_r [rad/s] (default 0.99)");
-  sub("--lm", [](MpcOptions& x) -> double& { return x.m.l_m; }, "magnitude bound l_m [rad] (default 2.5)");
-  sub("--horizon", [](MpcOptions& x) -> int& { return x.m.horizon; }, "horizon H (default 30)");
-  sub("--omega", [](MpcOptions& x) -> double& { return x.plan.omega; }, "planner cycle frequency [rad/s]");
-  sub("--theta-c", [](MpcOptions& x) -> double& { return x.plan.theta_c; }, "planner crossing elevation [rad]");
-  sub("--phi-c", [](MpcOptions& x) -> double& { return x.plan.phi_c; }, "planner symmetry azimuth [rad]");
+  sub(
+      "--K", [](MpcOptions& x) -> double& { return x.p.K; }, "steering gain K [rad/(s m)]");
+  sub(
+      "--td", [](MpcOptions& x) -> double& { return x.p.t_d; }, "dead time t_d [s] (default 0.6)");
+  sub(
+      "--v", [](MpcOptions& x) -> double& { return x.p.v; },
+      "tangential speed v [m/s] (default 25)");
+  sub(
+      "--r", [](MpcOptions& x) -> double& { return x.p.r; }, "line length r [m] (default 150)");
+  sub(
+      "--lr", [](MpcOptions& x) -> double& { return x.m.l_r; },
+      "rate bound l_r [rad/s] (default 0.99)");
+  sub(
+      "--lm", [](MpcOptions& x) -> double& { return x.m.l_m; },
+      "magnitude bound l_m [rad] (default 2.5)");
+  sub(
+      "--horizon", [](MpcOptions& x) -> int& { return x.m.horizon; }, "horizon H (default 30)");
+  sub(
+      "--omega", [](MpcOptions& x) -> double& { return x.plan.omega; },
+      "planner cycle frequency [rad/s]");
+  sub(
+      "--theta-c", [](MpcOptions& x) -> double& { return x.plan.theta_c; },
+      "planner crossing elevation [rad]");
+  sub(
+      "--phi-c", [](MpcOptions& x) -> double& { return x.plan.phi_c; },
+      "planner symmetry azimuth [rad]");
   auto unconstrained = std::make_shared<bool>(false);
   auto no_delay = std::make_shared<bool>(false);
-  CLI::Option* f1 = cmd->add_flag("--unconstrained", *unconstrained, "predecessor's unconstrained guidance");
+  CLI::Option* f1 =
+      cmd->add_flag("--unconstrained", *unconstrained, "predecessor's unconstrained guidance");
   CLI::Option* f2 = cmd->add_flag("--no-delay", *no_delay, "no delay compensation (d = 0)");
-  overrides.emplace_back(f1, [unconstrained](MpcOptions& dst) { dst.m.constrained = !*unconstrained; });
-  overrides.emplace_back(f2, [no_delay](MpcOptions& dst) { dst.m.delay_compensation = !*no_delay; });
+  overrides.emplace_back(f1,
+                         [unconstrained](MpcOptions& dst) { dst.m.constrained = !*unconstrained; });
+  overrides.emplace_back(f2,
+                         [no_delay](MpcOptions& dst) { dst.m.delay_compensation = !*no_delay; });
   cmd->add_flag("--json", cli->json, "print one JSON object");
-  cmd->add_option("--dump-qp", cli->dump_qp, "write the QP data (docs/mpc.md format) to this JSON file");
+  cmd->add_option("--dump-qp", cli->dump_qp,
+                  "write the QP data (docs/mpc.md format) to this JSON file");
   cmd->callback([o, cli, overrides]() {
     MpcOptions opts = *o;
     if (!cli->config.empty()) load_yaml(cli->config, &opts);

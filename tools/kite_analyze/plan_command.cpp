@@ -46,11 +46,16 @@ void run(const PlanOptions& o) {
           << '\n';
     }
   }
-  nlohmann::json j = {{"omega", r.path.omega},       {"points", r.path.size()},
-                      {"ts", r.path.ts},             {"amplitude", r.amplitude},
-                      {"gamma_peak", r.gamma_peak},  {"rate_peak", r.rate_peak},
-                      {"closure_error", r.closure_error}, {"width", r.width},
-                      {"height", r.height},          {"theta_cross", r.theta_cross}};
+  nlohmann::json j = {{"omega", r.path.omega},
+                      {"points", r.path.size()},
+                      {"ts", r.path.ts},
+                      {"amplitude", r.amplitude},
+                      {"gamma_peak", r.gamma_peak},
+                      {"rate_peak", r.rate_peak},
+                      {"closure_error", r.closure_error},
+                      {"width", r.width},
+                      {"height", r.height},
+                      {"theta_cross", r.theta_cross}};
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -66,9 +71,12 @@ void add_plan_command(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* cmd = app.add_subcommand("plan", "Closed figure-of-eight reference (section 2.1)");
   cmd->add_option("--omega", o->s.omega, "cycle frequency omega* [rad/s]")->capture_default_str();
-  cmd->add_option("--width", o->width, "azimuth range [rad]: choose omega* for it (overrides --omega)");
-  cmd->add_option("--theta-c", o->s.theta_c, "elevation of the crossing [rad]")->capture_default_str();
-  cmd->add_option("--phi-c", o->s.phi_c, "azimuth of the symmetry axis [rad]")->capture_default_str();
+  cmd->add_option("--width", o->width,
+                  "azimuth range [rad]: choose omega* for it (overrides --omega)");
+  cmd->add_option("--theta-c", o->s.theta_c, "elevation of the crossing [rad]")
+      ->capture_default_str();
+  cmd->add_option("--phi-c", o->s.phi_c, "azimuth of the symmetry axis [rad]")
+      ->capture_default_str();
   cmd->add_option("--b3", o->s.harmonic3, "third-harmonic shape b3")->capture_default_str();
   cmd->add_option("--ts", o->s.ts, "step Ts [s]")->capture_default_str();
   cmd->add_option("--lm", o->s.l_m, "bound on |gamma*| [rad]")->capture_default_str();

@@ -35,13 +35,13 @@ void write_csv(const std::string& path, const robust::RobustSettings& s, double 
   std::ofstream out(path);
   if (!out) throw CommandError(kExitBadArguments, "--csv: cannot write '" + path + "'");
   out << "# kite-analyze robust: paper Fig. 3 curves, K=" << s.K << " t_d=" << s.t_d
-      << " C0=" << s.C0 << " dK_rel=" << s.dK_rel << " dtd_rel=" << s.dtd_rel
-      << " b_e=" << s.b_e << " l_m=" << s.l_m << " l_r=" << l_r << "\n";
+      << " C0=" << s.C0 << " dK_rel=" << s.dK_rel << " dtd_rel=" << s.dtd_rel << " b_e=" << s.b_e
+      << " l_m=" << s.l_m << " l_r=" << l_r << "\n";
   out << "omega,S0,T0,inv_Wp,inv_Wm,rhs9,exact8,bound_appA\n";
   out << std::setprecision(10);
   for (const robust::FrequencyPoint& p : robust::curves(s, l_r, g)) {
-    out << p.w << ',' << p.s0 << ',' << p.t0 << ',' << p.inv_wp << ',' << p.inv_wm << ','
-        << p.rhs9 << ',' << p.exact8 << ',' << p.bound_a << '\n';
+    out << p.w << ',' << p.s0 << ',' << p.t0 << ',' << p.inv_wp << ',' << p.inv_wm << ',' << p.rhs9
+        << ',' << p.exact8 << ',' << p.bound_a << '\n';
   }
   if (!out) throw CommandError(kExitAnalysisFailed, "--csv: write to '" + path + "' failed");
 }
@@ -62,7 +62,7 @@ void run(const RobustOptions& o) {
   const robust::Peak rs_peak = robust::peak_robust_stability(o.s, o.g);
 
   nlohmann::json j;
-  j["inputs"] = {{"K", o.s.K},           {"t_d", o.s.t_d},   {"C0", o.s.C0},
+  j["inputs"] = {{"K", o.s.K},           {"t_d", o.s.t_d},         {"C0", o.s.C0},
                  {"dK_rel", o.s.dK_rel}, {"dtd_rel", o.s.dtd_rel}, {"b_e", o.s.b_e},
                  {"l_m", o.s.l_m}};
   j["grid"] = {{"w_min", o.g.w_min},
@@ -103,11 +103,11 @@ void run(const RobustOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << std::setprecision(6);
-    std::cout << "lr_max (9)        " << j["lr_max"] << " rad/s  (binding at w = "
-              << j["lr_max_binding_w"] << " rad/s)\n"
+    std::cout << "lr_max (9)        " << j["lr_max"]
+              << " rad/s  (binding at w = " << j["lr_max_binding_w"] << " rad/s)\n"
               << "lr_max_exact (8)  " << j["lr_max_exact"] << " rad/s\n"
-              << "C0_max_rs         " << j["C0_max_rs"] << " m/rad  (max |W_m T0| for C0 = "
-              << o.s.C0 << ": " << rs_peak.value << ")\n"
+              << "C0_max_rs         " << j["C0_max_rs"]
+              << " m/rad  (max |W_m T0| for C0 = " << o.s.C0 << ": " << rs_peak.value << ")\n"
               << "C0_best (9)       " << j["C0_best"] << " m/rad  -> l_r " << j["lr_at_C0_best"]
               << " rad/s\n"
               << "C0_best (8)       " << j["C0_best_exact"] << " m/rad  -> l_r "

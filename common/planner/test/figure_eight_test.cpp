@@ -11,7 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNoRateLimit = std::numeric_limits<double>::infinity();
 
-model::ModelParams params() { return model::ModelParams{};  }  // v = 25 m/s, r = 150 m
+model::ModelParams params() { return model::ModelParams{}; }  // v = 25 m/s, r = 150 m
 
 TEST(Planner, ClosesUnderFdAfterOnePeriod) {
   const PlanResult r = plan(PlannerSettings{}, params(), 1.0);
@@ -56,7 +56,7 @@ TEST(Planner, SymmetricLobesAndCrossingAtCentre) {
   for (int i = 0; i < n / 2; ++i) {
     const model::Vec2& a = path.xi[i];
     const model::Vec2& b = path.xi[i + n / 2];
-    EXPECT_NEAR(a(0), b(0), 1e-12) << i;                  // same elevation
+    EXPECT_NEAR(a(0), b(0), 1e-12) << i;                         // same elevation
     EXPECT_NEAR(a(1) - s.phi_c, -(b(1) - s.phi_c), 1e-12) << i;  // mirrored azimuth
     EXPECT_DOUBLE_EQ(path.gamma[i], -path.gamma[i + n / 2]);
     right = std::max(right, a(1));

@@ -110,7 +110,7 @@ TEST(Exact, BelowSufficientBoundAtTheRateLimit) {
 
 TEST(Weights, PaperShapes) {
   const RobustSettings s = paper_example();
-  EXPECT_NEAR(weight_m(1e-6, s), 0.2, 1e-6);                       // |K + dK|/|K| - 1 at w -> 0
+  EXPECT_NEAR(weight_m(1e-6, s), 0.2, 1e-6);                      // |K + dK|/|K| - 1 at w -> 0
   EXPECT_NEAR(weight_m(kPi / 0.12 * (1 - 1e-12), s), 2.2, 1e-9);  // continuous at pi/dtd
   EXPECT_DOUBLE_EQ(weight_m(1e3, s), 2.2);
   EXPECT_DOUBLE_EQ(weight_p(0.1, 1.0, s), 2.5 / 0.8);

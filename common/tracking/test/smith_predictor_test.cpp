@@ -14,7 +14,8 @@ constexpr double kTs = 0.01;
 // Discrete plant of (3a) with forward Euler: gamma_{k+1} = gamma_k + K Ts delta_{k-d}.
 class DelayedIntegrator {
  public:
-  DelayedIntegrator(double k, int d, double gamma0) : k_(k), pipe_(static_cast<std::size_t>(d), 0.0), gamma_(gamma0) {}
+  DelayedIntegrator(double k, int d, double gamma0)
+      : k_(k), pipe_(static_cast<std::size_t>(d), 0.0), gamma_(gamma0) {}
   double gamma() const { return gamma_; }
   void apply(double delta) {
     pipe_.push_back(delta);

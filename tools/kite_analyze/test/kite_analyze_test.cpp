@@ -3,11 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -17,7 +17,8 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(KITE_BINARY_DIR) + "/bin/kite-analyze " + args + " 2>/dev/null";
+  const std::string cmd =
+      std::string(KITE_BINARY_DIR) + "/bin/kite-analyze " + args + " 2>/dev/null";
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -31,8 +32,10 @@ CliRun run(const std::string& args) {
 
 TEST(KiteAnalyze, RobustJsonForPaperExample) {
   const std::string csv = std::string(KITE_BINARY_DIR) + "/kite_analyze_test_fig3.csv";
-  const CliRun r = run("robust --K -2 --td 0.6 --C0 -0.83 --dK-rel 0.2 --dtd-rel 0.2 --be 0.8 "
-                    "--lm 2.5 --json --csv " + csv);
+  const CliRun r =
+      run("robust --K -2 --td 0.6 --C0 -0.83 --dK-rel 0.2 --dtd-rel 0.2 --be 0.8 "
+          "--lm 2.5 --json --csv " +
+          csv);
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key : {"lr_max", "C0_max_rs", "lr_max_exact", "C0_best"}) {
