@@ -217,6 +217,7 @@ class CdrReader {
         return true;
       }
       case Kind::kSequence: {
+        if (depth > max_depth_) return fail("nesting deeper than " + std::to_string(max_depth_));
         uint32_t count = 0;
         if (!read_u32(count)) return false;
         if (t.bound != 0 && count > t.bound) {

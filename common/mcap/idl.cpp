@@ -241,6 +241,8 @@ class Parser {
   }
 
   bool definition() {
+    DepthGuard g(depth_);
+    if (too_deep()) return false;
     if (!annotations()) return false;
     if (is(";")) {
       next();
@@ -310,6 +312,7 @@ class Parser {
       std::vector<uint64_t> dims;
       if (!array_dims(dims)) return false;
       m.type.dims.insert(m.type.dims.begin(), dims.begin(), dims.end());
+      if (m.type.dims.size() > kMaxDims) return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
       members.push_back(std::move(m));
       if (is(",")) {
         next();
@@ -432,6 +435,7 @@ class Parser {
       if (!array_dims(dims)) return false;
       TypeRef td = t;
       td.dims.insert(td.dims.begin(), dims.begin(), dims.end());
+      if (td.dims.size() > kMaxDims) return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
       lib_.typedefs_[scope_prefix() + name] = td;
       if (is(",")) {
         next();
@@ -527,6 +531,8 @@ class Parser {
   }
 
   bool type_spec(TypeRef& t) {
+    DepthGuard g(depth_);
+    if (too_deep()) return false;
     t = TypeRef{};
     auto kw = [&](const char* s) {
       if (is(s)) {
@@ -684,6 +690,8 @@ class Parser {
     return true;
   }
   bool expr_unary(int64_t& v) {
+    DepthGuard g(depth_);
+    if (too_deep()) return false;
     if (is("-")) { next(); if (!expr_unary(v)) return false; v = static_cast<int64_t>(0 - static_cast<uint64_t>(v)); return true; }
     if (is("+")) { next(); return expr_unary(v); }
     if (is("~")) { next(); if (!expr_unary(v)) return false; v = ~v; return true; }
@@ -706,6 +714,22 @@ class Parser {
     return fail("expected an integer constant expression");
   }
 
+  // Bounds the recursion of nested modules, sequences and expressions, so hostile text
+  // cannot overflow the stack.
+  struct DepthGuard {
+    explicit DepthGuard(int& d) : d_(d) { ++d_; }
+    ~DepthGuard() { --d_; }
+    int& d_;
+  };
+  static constexpr int kMaxDepth = 100;
+  static constexpr size_t kMaxDims = 32;
+  bool too_deep() {
+    if (depth_ <= kMaxDepth) return false;
+    fail("nesting deeper than " + std::to_string(kMaxDepth));
+    return true;
+  }
+
+  int depth_ = 0;
   std::vector<Token> t_;
   size_t p_ = 0;
   TypeLibrary& lib_;

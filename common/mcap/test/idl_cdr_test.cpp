@@ -130,6 +130,35 @@ TEST(Idl, ErrorsNameLineAndColumn) {
   }
 }
 
+TEST(Idl, HostileNestingIsAnErrorNotAStackOverflow) {
+  auto repeat = [](const std::string& s, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += s;
+    return out;
+  };
+  for (const std::string& text :
+       {"const long X = " + repeat("(", 100000) + "1" + repeat(")", 100000) + ";",
+        "const long X = " + repeat("-", 100000) + "1;",
+        repeat("module m { ", 20000) + repeat("};", 20000),
+        "struct S { " + repeat("sequence<", 20000) + "long" + repeat(">", 20000) + " x; };"}) {
+    idl::TypeLibrary lib;
+    Status s = lib.parse(text);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message.find("nesting deeper than 100"), std::string::npos) << s.message.substr(0, 200);
+  }
+  idl::TypeLibrary lib;
+  Status s = lib.parse("struct S { long x" + repeat("[1]", 40) + "; };");
+  EXPECT_NE(s.message.find("more than 32 array dimensions"), std::string::npos) << s.message;
+  // 90 nested sequences parse, but decoding stops at the depth guard.
+  ASSERT_TRUE(lib.parse("struct D { " + repeat("sequence<", 90) + "octet" + repeat(">", 90) + " x; };").ok());
+  CdrBuilder b;
+  for (int i = 0; i < 90; ++i) b.u32(1);
+  b.u8(7);
+  Json j;
+  s = decode_cdr(lib, "D", b.bytes().data(), b.bytes().size(), j);
+  EXPECT_NE(s.message.find("nesting deeper than 64"), std::string::npos) << s.message;
+}
+
 class CdrEndian : public ::testing::TestWithParam<bool> {};
 
 TEST_P(CdrEndian, DecodesAHandBuiltPayload) {
