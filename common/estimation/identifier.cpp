@@ -111,6 +111,7 @@ OnlineIdentifier::OnlineIdentifier(const IdentifierSettings& settings) : setting
   ssr_.resize(n_delays);
   ssr_sorted_.resize(n_delays);
   est_.p = s.initial;
+  phi_c_ = s.center_azimuth;
 }
 
 const OnlineIdentifier::Entry& OnlineIdentifier::at(std::size_t i) const noexcept {
@@ -161,7 +162,11 @@ IdentifierEvent OnlineIdentifier::update(const IdentifierSample& in) noexcept {
   // Half cycles: the azimuth leaves the hysteresis band around phi_c on the other side.
   bool crossing = false;
   if (e.valid) {
-    const double dphi = e.phi - s.center_azimuth;
+    if (s.center_time_constant_s > 0.0 && size_ > 1) {
+      const double dt = static_cast<double>(in.stamp_ns - at(size_ - 2).stamp_ns) * kNsToS;
+      phi_c_ += std::min(1.0, dt / s.center_time_constant_s) * (e.phi - phi_c_);
+    }
+    const double dphi = e.phi - phi_c_;
     const int side =
         dphi > s.crossing_hysteresis ? 1 : (dphi < -s.crossing_hysteresis ? -1 : side_);
     crossing = side_ != 0 && side != side_;

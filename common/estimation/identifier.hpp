@@ -115,6 +115,10 @@ struct IdentifierSettings {
   double min_chord_rate = 0.02;       // [rad/s] slower chords give no heading (singularity)
   double center_azimuth = 0.0;        // [rad] phi_c of the figure-of-eight
   double crossing_hysteresis = 0.03;  // [rad]
+  // > 0: phi_c follows the mean azimuth with this time constant (a figure-of-eight's mean
+  // azimuth is its centre), starting from center_azimuth; 0: phi_c fixed (or set by the
+  // planner through set_center_azimuth).
+  double center_time_constant_s = 0.0;  // [s]
   double fallback_period_s =
       20.0;                     // [s] attempt anyway after this long without a crossing (0: never)
   bool fit_bias = true;         // fit the turn-rate offset b
@@ -143,7 +147,8 @@ class OnlineIdentifier {
 
   const ModelParameterEstimate& parameters() const noexcept { return est_; }
   const IdentifierSettings& settings() const noexcept { return settings_; }
-  void set_center_azimuth(double phi_c) noexcept { settings_.center_azimuth = phi_c; }
+  void set_center_azimuth(double phi_c) noexcept { phi_c_ = phi_c; }
+  double center_azimuth() const noexcept { return phi_c_; }
   std::uint32_t crossings() const noexcept { return crossings_; }
   std::uint64_t rejected_samples() const noexcept { return rejected_samples_; }
 
@@ -181,6 +186,7 @@ class OnlineIdentifier {
   int n_ = 0;    // samples copied into the scratch
   int lag_ = 0;  // L in samples
   int side_ = 0;
+  double phi_c_ = 0.0;  // [rad] current centre azimuth
   std::uint32_t crossings_ = 0;
   std::uint64_t crossing_stamp_[2] = {0, 0};  // previous-but-one, previous
   std::uint64_t last_attempt_ns_ = 0;

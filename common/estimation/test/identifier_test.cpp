@@ -177,6 +177,29 @@ TEST(Identifier, LowSpeedSegmentNeverGivesNaN) {
   EXPECT_GE(r.updates.size(), 4U);
 }
 
+TEST(Identifier, CentreFollowsADisplacedPattern) {
+  // After the stop the open-loop pattern is displaced in azimuth: a fixed phi_c sees no more
+  // crossings, a tracked one (mean azimuth over ~2 cycles) keeps two attempts per cycle.
+  FlightConfig c;
+  c.slow_from = 20.0;
+  c.slow_to = 26.0;
+  c.duration = 80.0;
+  const auto f = generate_flight(c);
+  IdentifierSettings fixed, tracked;
+  fixed.fallback_period_s = tracked.fallback_period_s = 0.0;
+  tracked.center_time_constant_s = 16.0;
+  const RunResult a = fly(f, fixed), b = fly(f, tracked);
+  std::printf("  crossings in 80 s: fixed centre %u, tracked centre %u\n", a.crossings,
+              b.crossings);
+  EXPECT_GE(b.crossings, 16U);
+  EXPECT_GT(b.crossings, a.crossings + 4U);
+  EXPECT_GE(b.updates.size(), 10U);
+  for (const auto& u : b.updates) {
+    EXPECT_NEAR(u.p.K, c.K, 0.1 * std::abs(c.K));
+    EXPECT_NEAR(u.p.t_d, c.t_d, 0.1 * c.t_d);
+  }
+}
+
 TEST(Identifier, EstimatedHeadingSourceIncludesFilterPhase) {
   FlightConfig c;
   c.t_d = 0.5;
