@@ -6,4 +6,4 @@ kite_library(NAME kite_mpc
 
 kite_test(NAME mpc_test
   SOURCES test/delay_predictor_test.cpp test/reference_search_test.cpp test/mpc_test.cpp
-  DEPS kite_mpc LABELS unit)
+  DEPS kite_mpc kite_planner LABELS unit)

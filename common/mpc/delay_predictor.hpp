@@ -20,7 +20,7 @@ class CommandHistory {
   void reset(double gamma);      // fills the whole buffer with gamma
   void push(double gamma);       // appends the newest command (drops the oldest when full)
   void replace_newest(double gamma);
-  bool pop_newest();             // removes the newest entry; false if only one is left
+  bool pop_newest();  // removes the newest entry; false if only one is left
   double back(int i) const;
   int size() const { return size_; }
   int capacity() const { return static_cast<int>(buf_.size()); }

@@ -46,11 +46,11 @@ struct GuidanceOutput {
   GuidanceStatus status = GuidanceStatus::kNotConfigured;
   double gamma_cmd = 0.0;  // [rad] gamma_cmd_k, in [-l_m, l_m] when constrained
 
-  std::uint64_t path_id = 0;  // id of the reference path used
-  int ref_index = -1;         // l: reference point closest to xi_hat_{k+d}
-  double ref_distance = 0.0;  // [rad] sphere distance from xi_hat_{k+d} to xi*_l
-  bool global_search = false; // true if l came from a global (re-)localisation this step
-  int elapsed_steps = 0;      // steps since the previous call (from the stamps)
+  std::uint64_t path_id = 0;          // id of the reference path used
+  int ref_index = -1;                 // l: reference point closest to xi_hat_{k+d}
+  double ref_distance = 0.0;          // [rad] sphere distance from xi_hat_{k+d} to xi*_l
+  bool global_search = false;         // true if l came from a global (re-)localisation this step
+  int elapsed_steps = 0;              // steps since the previous call (from the stamps)
   bool prev_command_clamped = false;  // gamma_cmd_{k-1} outside [-l_m, l_m]: rate anchor clamped
 
   // Delay compensation (section 3.1): d and the points xi_k, xi_hat_{k+1}, ..., xi_hat_{k+d}.

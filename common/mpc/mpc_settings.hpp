@@ -10,8 +10,8 @@
 
 namespace kite::mpc {
 
-inline constexpr int kMaxHorizon = 128;       // capacity of the horizon arrays
-inline constexpr int kMaxDelaySteps = 255;    // capacity of the delay predictor (2.55 s at 10 ms)
+inline constexpr int kMaxHorizon = 128;     // capacity of the horizon arrays
+inline constexpr int kMaxDelaySteps = 255;  // capacity of the delay predictor (2.55 s at 10 ms)
 
 struct MpcSettings {
   double ts = 0.01;  // [s] sampling time Ts of f_d, of the horizon and of the reference path
@@ -19,11 +19,11 @@ struct MpcSettings {
 
   // Cost weights of (10), paper section 4. Q, QH, S, SH diagonal on chi = (theta, phi)
   // deviations [rad]; R on u [rad]. The cost has no 1/2 factor, as in the paper.
-  model::Vec2 q = model::Vec2(1.0, 2.0);        // Q = diag(1, 2)
-  model::Vec2 q_terminal = model::Vec2(5.0, 10.0);   // QH = 5 Q
-  double r = 5e-3;                                   // R
-  model::Vec2 s = model::Vec2(1e5, 2e5);             // S = 1e5 Q   (quadratic slack weight)
-  model::Vec2 s_terminal = model::Vec2(5e5, 1e6);    // SH = 1e5 QH
+  model::Vec2 q = model::Vec2(1.0, 2.0);            // Q = diag(1, 2)
+  model::Vec2 q_terminal = model::Vec2(5.0, 10.0);  // QH = 5 Q
+  double r = 5e-3;                                  // R
+  model::Vec2 s = model::Vec2(1e5, 2e5);            // S = 1e5 Q   (quadratic slack weight)
+  model::Vec2 s_terminal = model::Vec2(5e5, 1e6);   // SH = 1e5 QH
   double s_linear = 0.0;  // [1/rad] optional linear slack weight (0 = paper: quadratic only)
 
   // Command limits (section 3.2): |gamma_cmd| <= l_m, |d gamma_cmd / dt| <= l_r.
@@ -37,10 +37,10 @@ struct MpcSettings {
   double phi_max = 1.4;
 
   // Lobe-aware closest reference point search (see docs/mpc.md).
-  int search_back = 25;            // [steps] window behind l_prev + elapsed
-  int search_forward = 50;         // [steps] window ahead of l_prev + elapsed
-  double relock_distance = 0.3;    // [rad] window minimum farther than this -> global search
-  double heading_weight = 0.01;    // [rad^2/rad^2] heading mismatch penalty of the global search
+  int search_back = 25;          // [steps] window behind l_prev + elapsed
+  int search_forward = 50;       // [steps] window ahead of l_prev + elapsed
+  double relock_distance = 0.3;  // [rad] window minimum farther than this -> global search
+  double heading_weight = 0.01;  // [rad^2/rad^2] heading mismatch penalty of the global search
 
   // Interior-point solver settings. The gap tolerance is tighter than the solver default:
   // with R = 5e-3 a complementarity of 1e-8 still moves u by ~1e-5 rad.

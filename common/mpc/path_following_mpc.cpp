@@ -11,11 +11,16 @@ using model::wrap_pi;
 
 const char* to_string(GuidanceStatus s) {
   switch (s) {
-    case GuidanceStatus::kOk: return "ok";
-    case GuidanceStatus::kSolverFallback: return "solver_fallback";
-    case GuidanceStatus::kNoReference: return "no_reference";
-    case GuidanceStatus::kInvalidState: return "invalid_state";
-    case GuidanceStatus::kNotConfigured: return "not_configured";
+    case GuidanceStatus::kOk:
+      return "ok";
+    case GuidanceStatus::kSolverFallback:
+      return "solver_fallback";
+    case GuidanceStatus::kNoReference:
+      return "no_reference";
+    case GuidanceStatus::kInvalidState:
+      return "invalid_state";
+    case GuidanceStatus::kNotConfigured:
+      return "not_configured";
   }
   return "unknown";
 }
@@ -88,8 +93,8 @@ std::string PathFollowingMpc::set_reference(const planner::ReferencePath& path,
   if (!configured_) return "set_reference: configure() first";
   const int n = path.size();
   if (n < settings_.horizon + 2) {
-    return "reference path: " + std::to_string(n) + " points, need >= horizon + 2 = " +
-           std::to_string(settings_.horizon + 2);
+    return "reference path: " + std::to_string(n) +
+           " points, need >= horizon + 2 = " + std::to_string(settings_.horizon + 2);
   }
   if (static_cast<int>(path.gamma.size()) != n) {
     return "reference path: gamma has " + std::to_string(path.gamma.size()) + " entries, xi has " +
@@ -121,7 +126,8 @@ std::string PathFollowingMpc::set_reference(const planner::ReferencePath& path,
 }
 
 std::string PathFollowingMpc::set_limits(double l_r, double l_m) {
-  if (!std::isfinite(l_r) || l_r <= 0.0) return "l_r = " + std::to_string(l_r) + ": must be > 0 rad/s";
+  if (!std::isfinite(l_r) || l_r <= 0.0)
+    return "l_r = " + std::to_string(l_r) + ": must be > 0 rad/s";
   if (!std::isfinite(l_m) || l_m <= 0.0 || l_m >= M_PI)
     return "l_m = " + std::to_string(l_m) + ": must be in (0, pi) rad";
   settings_.l_r = l_r;
@@ -131,8 +137,10 @@ std::string PathFollowingMpc::set_limits(double l_r, double l_m) {
 
 std::string PathFollowingMpc::set_params(const model::ModelParams& p) {
   if (!configured_) return "set_params: configure() first";
-  if (!std::isfinite(p.v) || p.v <= 0.0) return "params.v = " + std::to_string(p.v) + ": must be > 0 m/s";
-  if (!std::isfinite(p.r) || p.r <= 0.0) return "params.r = " + std::to_string(p.r) + ": must be > 0 m";
+  if (!std::isfinite(p.v) || p.v <= 0.0)
+    return "params.v = " + std::to_string(p.v) + ": must be > 0 m/s";
+  if (!std::isfinite(p.r) || p.r <= 0.0)
+    return "params.r = " + std::to_string(p.r) + ": must be > 0 m";
   if (!std::isfinite(p.K)) return "params.K: must be finite";
   const int d = std::isfinite(p.t_d) && p.t_d >= 0.0 ? delay_steps_for(p.t_d, settings_.ts) : -1;
   if (d < 0 || d > max_delay_) {
@@ -231,7 +239,8 @@ const GuidanceOutput& PathFollowingMpc::step(double stamp, const Vec2& xi_k) noe
   const int d = settings_.delay_compensation ? d_ : 0;
   out_.delay_steps = d;
   const Vec2 xi_hat = predict_delay(xi_k, history_, d, params_, settings_.ts, pred_buf_.data());
-  for (int j = 0; j <= d; ++j) out_.delay_prediction.push_back(pred_buf_[static_cast<std::size_t>(j)]);
+  for (int j = 0; j <= d; ++j)
+    out_.delay_prediction.push_back(pred_buf_[static_cast<std::size_t>(j)]);
   out_.xi_hat = xi_hat;
 
   // Closest reference point on the current lobe. The heading over the last predicted
@@ -242,9 +251,8 @@ const GuidanceOutput& PathFollowingMpc::step(double stamp, const Vec2& xi_k) noe
   }
   const SearchSettings ss{settings_.search_back, settings_.search_forward,
                           settings_.relock_distance, settings_.heading_weight};
-  const SearchResult found =
-      search_.find(xi_hat, gamma_prev, time_jump ? -1 : elapsed, xi_ref_.data(),
-                   gamma_ref_.data(), n_ref_, ss);
+  const SearchResult found = search_.find(xi_hat, gamma_prev, time_jump ? -1 : elapsed,
+                                          xi_ref_.data(), gamma_ref_.data(), n_ref_, ss);
   const int l = found.index;
   out_.ref_index = l;
   out_.ref_distance = found.distance;
@@ -287,8 +295,8 @@ void PathFollowingMpc::linearise(int l, const Vec2& xi_hat, double gamma_prev) n
   g_hat_[0] = gamma_ref_[static_cast<std::size_t>(ref(l - 1))];
   for (int i = 0; i <= h; ++i) {
     const double g = gamma_ref_[static_cast<std::size_t>(ref(l + i))];
-    g_hat_[static_cast<std::size_t>(i + 1)] = g_hat_[static_cast<std::size_t>(i)] +
-                                               wrap_pi(g - g_hat_[static_cast<std::size_t>(i)]);
+    g_hat_[static_cast<std::size_t>(i + 1)] =
+        g_hat_[static_cast<std::size_t>(i)] + wrap_pi(g - g_hat_[static_cast<std::size_t>(i)]);
   }
   for (int i = 0; i < h; ++i) {
     const auto k = static_cast<std::size_t>(i);

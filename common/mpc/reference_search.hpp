@@ -43,9 +43,8 @@ class ReferenceSearch {
   // xi: query point [rad]; gamma_hat: the kite's heading at that point [rad]; elapsed:
   // steps since the previous call (negative: unknown, forces a global search).
   // xi_ref / gamma_ref: the path, n points. Never allocates.
-  SearchResult find(const model::Vec2& xi, double gamma_hat, int elapsed,
-                    const model::Vec2* xi_ref, const double* gamma_ref, int n,
-                    const SearchSettings& s);
+  SearchResult find(const model::Vec2& xi, double gamma_hat, int elapsed, const model::Vec2* xi_ref,
+                    const double* gamma_ref, int n, const SearchSettings& s);
 
   static double distance_sq(const model::Vec2& xi, const model::Vec2& ref, double cos_theta);
 

@@ -1,5 +1,7 @@
 #include "mpc/path_following_mpc.hpp"
 
+#include "planner/figure_eight.hpp"
+
 #include "dense_qp.hpp"
 #include "test_path.hpp"
 
@@ -11,6 +13,7 @@
 #include <deque>
 #include <new>
 #include <random>
+#include <utility>
 #include <vector>
 
 // Counting global allocator: step() must not allocate.
@@ -44,8 +47,9 @@ planner::ReferencePath eight() { return testing::make_eight(kParams, kTs, kN); }
 struct Rig {
   PathFollowingMpc mpc;
   testing::DenseQpSolver dense;
-  planner::ReferencePath path = eight();
-  explicit Rig(bool use_dense, MpcSettings s = MpcSettings()) {
+  planner::ReferencePath path;
+  explicit Rig(bool use_dense, MpcSettings s = MpcSettings(), planner::ReferencePath p = eight())
+      : path(std::move(p)) {
     EXPECT_EQ(mpc.configure(s, 200), "");
     EXPECT_EQ(mpc.set_params(kParams), "");
     EXPECT_EQ(mpc.set_reference(path, 1), "");
@@ -155,7 +159,8 @@ TEST(Mpc, PerturbedStateReturnsTowardsPath) {
         EXPECT_GT(dev(0), 0.5 * std::abs(off));
         EXPECT_LT(dev(30), 0.95 * dev(0)) << j << " " << off;
         // Decreasing along the horizon once the heading has turned.
-        for (int i = 15; i < 30; ++i) EXPECT_LE(dev(i + 1), dev(i) + 1e-9) << j << " " << off << " " << i;
+        for (int i = 15; i < 30; ++i)
+          EXPECT_LE(dev(i + 1), dev(i) + 1e-9) << j << " " << off << " " << i;
       }
     }
   }
@@ -175,7 +180,8 @@ TEST(Mpc, PlansRespectRateAndMagnitudeLimits) {
       rig.on_path_history(j);
       // Perturb the history and the state: the plan must still respect the limits.
       std::vector<double> h;
-      for (int m = 0; m < rig.d(); ++m) h.push_back(std::clamp(rig.path.gamma[rig.path.wrap(j + m)] + 0.5 * uni(rng), -2.5, 2.5));
+      for (int m = 0; m < rig.d(); ++m)
+        h.push_back(std::clamp(rig.path.gamma[rig.path.wrap(j + m)] + 0.5 * uni(rng), -2.5, 2.5));
       rig.mpc.set_history(h.data(), static_cast<int>(h.size()));
       const Vec2 xi = rig.path.xi[j] + Vec2(0.08 * uni(rng), 0.1 * uni(rng));
       const auto& out = rig.mpc.step(static_cast<double>(c), xi);
@@ -278,18 +284,19 @@ TEST(Mpc, SolverFailureFallsBackRateLimitedTowardsReference) {
   EXPECT_DOUBLE_EQ(rig.mpc.history(0), out.gamma_cmd);
 }
 
-// Closed loop on the control model (3) with the delay: gamma_k = gamma_cmd_{k-d}.
-TEST(Mpc, ClosedLoopIndexNeverJumpsLobes) {
-  const bool dense = !have_default_solver();
-  Rig rig(dense);
+// Closed loop on the control model (3) with the delay: gamma_k = gamma_cmd_{k-d}. Checks
+// that the reference index advances without ever jumping to the other lobe, through both
+// branches of the crossing.
+void fly_closed_loop(Rig& rig, int start, int steps, int min_crossings) {
+  const int n = rig.path.size();
   const int d = rig.d();
-  const int steps = dense ? 800 : 2 * kN + 200;  // two cycles through the crossing
-  Vec2 xi = rig.path.xi[kN / 4 - 150] + Vec2(0.03, -0.03);
+  Vec2 xi = rig.path.xi[start] + Vec2(0.03, -0.03);
   std::deque<double> plant_delay;
-  for (int m = 0; m < d; ++m) plant_delay.push_back(rig.path.gamma[rig.path.wrap(kN / 4 - 150 + m)]);
+  for (int m = 0; m < d; ++m) plant_delay.push_back(rig.path.gamma[rig.path.wrap(start + m)]);
   std::vector<double> h(plant_delay.begin(), plant_delay.end());
   rig.mpc.set_history(h.data(), d);
   const auto cr = testing::find_crossing(rig.path);
+  ASSERT_LT(cr.distance, 3e-3);
   int prev_l = -1, globals = 0, crossings = 0;
   double max_dev_late = 0.0;
   for (int k = 0; k < steps; ++k) {
@@ -299,14 +306,15 @@ TEST(Mpc, ClosedLoopIndexNeverJumpsLobes) {
     if (prev_l >= 0) {
       // Signed advance of the reference index, modulo N.
       int adv = rig.path.wrap(out.ref_index - prev_l);
-      if (adv > kN / 2) adv -= kN;
+      if (adv > n / 2) adv -= n;
       // Off the path, the closest point may step back a little; once converged the index
       // advances monotonically. A lobe jump would be a jump of about N/2.
       EXPECT_GE(adv, k > 300 ? 0 : -3) << "k " << k << " l " << prev_l << " -> " << out.ref_index;
       EXPECT_LE(adv, 5) << "k " << k << " l " << prev_l << " -> " << out.ref_index;
       if (adv < -3 || adv > 5) break;
       for (const int c : {cr.i, cr.j}) {
-        if (adv > 0 && rig.path.wrap(c - prev_l) > 0 && rig.path.wrap(c - prev_l) <= adv) ++crossings;
+        const int to_c = rig.path.wrap(c - prev_l);
+        if (adv > 0 && to_c > 0 && to_c <= adv) ++crossings;
       }
     }
     prev_l = out.ref_index;
@@ -317,8 +325,29 @@ TEST(Mpc, ClosedLoopIndexNeverJumpsLobes) {
     xi = model::f_d(xi, gamma_applied, kParams, kTs);
   }
   EXPECT_EQ(globals, 1);
-  EXPECT_GE(crossings, dense ? 1 : 4);
+  EXPECT_GE(crossings, min_crossings);
   EXPECT_LT(max_dev_late, 0.02);
+}
+
+TEST(Mpc, ClosedLoopIndexNeverJumpsLobes) {
+  const bool dense = !have_default_solver();
+  Rig rig(dense);
+  // Two cycles through the crossing (with the slow dense solver: the first crossing only).
+  fly_closed_loop(rig, kN / 4 - 150, dense ? 800 : 2 * kN + 200, dense ? 1 : 4);
+}
+
+TEST(Mpc, ClosedLoopOnPlannerPathCrossingAtIndexWrap) {
+  if (!have_default_solver()) GTEST_SKIP() << "needs the fast solver";
+  planner::PlannerSettings ps;
+  const planner::PlanResult plan = planner::plan(ps, kParams, 0.99);
+  ASSERT_TRUE(plan.ok) << plan.error;
+  Rig rig(false, MpcSettings(), plan.path);
+  const int n = plan.path.size();
+  // The planner's crossing is near x = 0, i.e. near the index wrap N-1 -> 0, and N/2.
+  const auto cr = testing::find_crossing(plan.path);
+  EXPECT_TRUE(std::min(cr.i, n - cr.i) < 60 || std::min(cr.j, n - cr.j) < 60)
+      << cr.i << " " << cr.j;
+  fly_closed_loop(rig, n - 300, 2 * n + 100, 4);
 }
 
 TEST(Mpc, SameStampRecomputesAndMissedCyclesRepeatCommand) {

@@ -44,8 +44,8 @@ TEST(ReferenceSearch, GlobalSearchPrefersMatchingHeading) {
   const auto cr = testing::find_crossing(path);
   for (const int branch : {cr.i, cr.j}) {
     ReferenceSearch rs;
-    const auto r = rs.find(path.xi[branch], path.gamma[branch], -1, path.xi.data(),
-                           path.gamma.data(), n, s);
+    const auto r =
+        rs.find(path.xi[branch], path.gamma[branch], -1, path.xi.data(), path.gamma.data(), n, s);
     EXPECT_TRUE(r.global);
     EXPECT_LE(std::abs(r.index - branch), 1) << branch;
   }

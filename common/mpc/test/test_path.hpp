@@ -46,8 +46,8 @@ inline planner::ReferencePath make_eight(const model::ModelParams& p, double ts,
   return path;
 }
 
-// Indices (i, j), i near N/4 and j near 3N/4, of the closest pair of points of the two
-// branches at the crossing.
+// The self-intersection: the closest pair of points (i, j) of the path that are between a
+// quarter and three quarters of a period apart (the two branches at the crossing).
 struct Crossing {
   int i = 0, j = 0;
   double distance = 0.0;
@@ -56,9 +56,10 @@ inline Crossing find_crossing(const planner::ReferencePath& path) {
   const int n = path.size();
   Crossing best;
   best.distance = 1e9;
-  for (int i = n / 8; i < 3 * n / 8; ++i) {
-    for (int j = 5 * n / 8; j < 7 * n / 8; ++j) {
-      const double dd = (path.xi[static_cast<std::size_t>(i)] - path.xi[static_cast<std::size_t>(j)]).norm();
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + n / 4; j <= i + 3 * n / 4 && j < n; ++j) {
+      const double dd =
+          (path.xi[static_cast<std::size_t>(i)] - path.xi[static_cast<std::size_t>(j)]).norm();
       if (dd < best.distance) best = Crossing{i, j, dd};
     }
   }

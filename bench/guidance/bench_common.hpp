@@ -1,0 +1,76 @@
+// Shared set-up of the guidance benchmarks: the default planner path, an MPC configured as
+// in the guidance service, a timing wrapper around its QP solver, and a deterministic
+// sampler of states along and around the reference (closed-loop segments of the control
+// model with random initial offsets and command noise).
+#pragma once
+
+#include "mpc/path_following_mpc.hpp"
+#include "planner/reference_path.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace kite::bench {
+
+// Times every solve of the wrapped solver [us].
+class TimedSolver final : public mpc::QpSolverInterface {
+ public:
+  explicit TimedSolver(std::unique_ptr<mpc::QpSolverInterface> inner) : inner_(std::move(inner)) {}
+  qp::QpStats solve(const mpc::MpcQp& problem, mpc::MpcQpSolution* solution) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const qp::QpStats s = inner_->solve(problem, solution);
+    last_us_ =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    return s;
+  }
+  double last_us() const { return last_us_; }
+
+ private:
+  std::unique_ptr<mpc::QpSolverInterface> inner_;
+  double last_us_ = 0.0;
+};
+
+struct BenchSetup {
+  planner::ReferencePath path;
+  model::ModelParams params;
+  mpc::MpcSettings settings;
+  std::string error;  // non-empty if the set-up failed
+};
+
+// Paper example: K = -2, t_d = 0.6 s, v = 25 m/s, r = 150 m, l_r = 0.99 rad/s, H = 30.
+BenchSetup make_setup();
+
+// One sample: a state, the command history of that step (oldest first) and whether the
+// reference index is continued from the previous sample (false: a new segment).
+struct Sample {
+  model::Vec2 xi;
+  std::vector<double> history;
+  bool new_segment = false;
+};
+
+// Runs closed-loop segments (plant: control model with gamma_k = gamma_cmd_{k-d} plus
+// command noise) and calls `on_step(mpc, sample)` which must call mpc.step() once.
+class Sampler {
+ public:
+  Sampler(const BenchSetup& setup, std::uint32_t seed, int segment_length = 60)
+      : setup_(setup), rng_(seed), segment_length_(segment_length) {}
+  // Starts a new segment: random point, random normal offset in [-0.08, 0.08] rad, history
+  // of the path perturbed by up to 0.3 rad. Writes the history into mpc.
+  model::Vec2 start_segment(mpc::PathFollowingMpc* mpc);
+  // Plant step with the command just produced; returns the next state.
+  model::Vec2 advance(const model::Vec2& xi, double gamma_cmd);
+  int segment_length() const { return segment_length_; }
+
+ private:
+  const BenchSetup& setup_;
+  std::mt19937 rng_;
+  int segment_length_;
+  std::vector<double> plant_delay_;  // ring of commands in flight
+  int head_ = 0;
+};
+
+}  // namespace kite::bench

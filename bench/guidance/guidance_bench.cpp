@@ -1,0 +1,124 @@
+// guidance-bench: percentile figures of the QP solve and of the full guidance step
+// (delay prediction + lobe-aware reference search + linearisation + QP) at H = 30, over
+// closed-loop states sampled along and around the reference. Prints
+// {"qp_solve_us": {"p50","p99","max"}, "guidance_step_us": {...}, "iterations": {"p50","max"}}.
+#include "bench_common.hpp"
+#include "qp/riccati_ipm.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1.0);
+  return v[std::min(k, v.size() - 1)];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"guidance-bench: timing of the path-following MPC step and its QP"};
+  int samples = 12000;
+  unsigned seed = 1;
+  bool json = false;
+  bool warm = false;
+  app.add_option("--samples", samples, "number of guidance steps (>= 1)")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the state sampler")->capture_default_str();
+  app.add_flag("--warm-start", warm, "warm-start the interior-point solver");
+  app.add_flag("--json", json, "print one JSON object");
+  CLI11_PARSE(app, argc, argv);
+  if (samples < 1) {
+    std::cerr << "guidance-bench: --samples must be >= 1\n";
+    return 2;
+  }
+
+  kite::bench::BenchSetup setup = kite::bench::make_setup();
+  if (!setup.error.empty()) {
+    std::cerr << "guidance-bench: " << setup.error << "\n";
+    return 1;
+  }
+  setup.settings.ipm.warm_start = warm;
+  kite::mpc::PathFollowingMpc mpc;
+  std::string e = mpc.configure(setup.settings, kite::mpc::kMaxDelaySteps);
+  if (e.empty()) e = mpc.set_params(setup.params);
+  if (e.empty()) e = mpc.set_reference(setup.path, 1);
+  if (!e.empty()) {
+    std::cerr << "guidance-bench: " << e << "\n";
+    return 1;
+  }
+  kite::bench::TimedSolver solver(
+      kite::mpc::make_default_solver(setup.settings.horizon, setup.settings.ipm));
+  mpc.set_solver(&solver);
+
+  kite::bench::Sampler sampler(setup, seed);
+  std::vector<double> qp_us, step_us, iters;
+  qp_us.reserve(static_cast<std::size_t>(samples));
+  step_us.reserve(static_cast<std::size_t>(samples));
+  iters.reserve(static_cast<std::size_t>(samples));
+  int fallbacks = 0, not_solved = 0, globals = 0;
+  double max_distance = 0.0;
+  kite::model::Vec2 xi;
+  std::uint64_t path_id = 1;
+  double stamp = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    if (k % sampler.segment_length() == 0) {
+      mpc.set_reference(setup.path, ++path_id);  // new segment: re-localise
+      xi = sampler.start_segment(&mpc);
+    }
+    stamp += setup.settings.ts;
+    const auto t0 = std::chrono::steady_clock::now();
+    const kite::mpc::GuidanceOutput& out = mpc.step(stamp, xi);
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    step_us.push_back(us);
+    qp_us.push_back(solver.last_us());
+    iters.push_back(out.qp.iterations);
+    if (out.status != kite::mpc::GuidanceStatus::kOk) ++fallbacks;
+    if (out.qp.status != kite::qp::QpStatus::kSolved) ++not_solved;
+    if (out.global_search) ++globals;
+    max_distance = std::max(max_distance, out.ref_distance);
+    xi = sampler.advance(xi, out.gamma_cmd);
+  }
+
+  nlohmann::json j = {{"qp_solve_us",
+                       {{"p50", percentile(qp_us, 0.5)},
+                        {"p99", percentile(qp_us, 0.99)},
+                        {"max", percentile(qp_us, 1.0)}}},
+                      {"guidance_step_us",
+                       {{"p50", percentile(step_us, 0.5)},
+                        {"p99", percentile(step_us, 0.99)},
+                        {"max", percentile(step_us, 1.0)}}},
+                      {"iterations",
+                       {{"p50", percentile(iters, 0.5)},
+                        {"p99", percentile(iters, 0.99)},
+                        {"max", percentile(iters, 1.0)}}},
+                      {"samples", samples},
+                      {"horizon", setup.settings.horizon},
+                      {"path_points", setup.path.size()},
+                      {"warm_start", warm},
+                      {"not_solved", not_solved},
+                      {"fallbacks", fallbacks},
+                      {"global_searches", globals},
+                      {"max_ref_distance", max_distance}};
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "qp_solve_us       p50 " << j["qp_solve_us"]["p50"] << "  p99 "
+              << j["qp_solve_us"]["p99"] << "  max " << j["qp_solve_us"]["max"] << "\n"
+              << "guidance_step_us  p50 " << j["guidance_step_us"]["p50"] << "  p99 "
+              << j["guidance_step_us"]["p99"] << "  max " << j["guidance_step_us"]["max"] << "\n"
+              << "iterations        p50 " << j["iterations"]["p50"] << "  max "
+              << j["iterations"]["max"] << "\n"
+              << "samples " << samples << ", not solved " << not_solved << ", fallbacks "
+              << fallbacks << "\n";
+  }
+  return 0;
+}
