@@ -404,6 +404,25 @@ bool parse_document(const std::string& yaml, const std::string& origin, YAML::No
   return true;
 }
 
+// yaml-cpp keeps both entries of a repeated key and lookups see the first: a likely slip,
+// so every repeated key is an error (found before merging, which would hide it).
+void find_duplicates(const YAML::Node& map, const std::string& path,
+                     std::vector<ConfigError>* out) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) {
+      out->push_back(ConfigError{path, format_node(kv.first), "keys must be plain names"});
+      continue;
+    }
+    const std::string full = join_key(path, kv.first.Scalar());
+    if (!seen.insert(kv.first.Scalar()).second) {
+      out->push_back(ConfigError{full, "", "duplicate key"});
+    } else if (kv.second.IsMap()) {
+      find_duplicates(kv.second, full, out);
+    }
+  }
+}
+
 void merge_into(YAML::Node dst, const YAML::Node& src) {
   for (const auto& kv : src) {
     const std::string key = kv.first.Scalar();
@@ -418,32 +437,25 @@ void merge_into(YAML::Node dst, const YAML::Node& src) {
 
 }  // namespace
 
+// Loading is merging into an empty tree.
 bool ConfigReader::load_file(const std::string& path) {
-  std::string text;
-  ConfigError err;
-  if (!read_file(path, "--config", &text, &err)) {
-    add_error(err.key, err.value, err.message);
-    return false;
-  }
-  return load_string(text, path);
+  origin_ = path;
+  impl_->root = YAML::Node(YAML::NodeType::Map);
+  return merge_file_as(path, "--config");
 }
 
 bool ConfigReader::load_string(const std::string& yaml, const std::string& origin) {
   origin_ = origin;
-  YAML::Node root;
-  ConfigError err;
-  if (!parse_document(yaml, origin, &root, &err)) {
-    add_error(err.key, err.value, err.message);
-    return false;
-  }
-  impl_->root = root;
-  return true;
+  impl_->root = YAML::Node(YAML::NodeType::Map);
+  return merge_string(yaml, origin);
 }
 
-bool ConfigReader::merge_file(const std::string& path) {
+bool ConfigReader::merge_file(const std::string& path) { return merge_file_as(path, "--overlay"); }
+
+bool ConfigReader::merge_file_as(const std::string& path, const std::string& option) {
   std::string text;
   ConfigError err;
-  if (!read_file(path, "--overlay", &text, &err)) {
+  if (!read_file(path, option, &text, &err)) {
     add_error(err.key, err.value, err.message);
     return false;
   }
@@ -457,6 +469,10 @@ bool ConfigReader::merge_string(const std::string& yaml, const std::string& orig
     add_error(err.key, err.value, err.message);
     return false;
   }
+  std::vector<ConfigError> dups;
+  find_duplicates(root, "", &dups);
+  for (const auto& d : dups) add_error(d.key, d.value, d.message);
+  if (!dups.empty()) return false;
   merge_into(impl_->root, root);
   return true;
 }
@@ -660,18 +676,9 @@ void ConfigReader::check_unknown_keys() {
       return best.empty() ? "" : " (did you mean '" + best + "'?)";
     }
     void walk(const YAML::Node& map, const std::string& path) {
-      std::set<std::string> seen;
       for (const auto& kv : map) {
-        if (!kv.first.IsScalar()) {
-          self->add_error(path, format_node(kv.first), "keys must be plain names");
-          continue;
-        }
-        const std::string name = kv.first.Scalar();
+        const std::string name = kv.first.Scalar();  // plain names: checked at parse time
         const std::string full = join_key(path, name);
-        if (!seen.insert(name).second) {
-          self->add_error(full, "", "duplicate key");
-          continue;
-        }
         if (self->consumed_.count(full) != 0) continue;
         if (has_consumed_below(full)) {
           if (kv.second.IsMap()) walk(kv.second, full);

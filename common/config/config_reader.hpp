@@ -197,6 +197,7 @@ class ConfigReader {
 
  private:
   struct Impl;
+  bool merge_file_as(const std::string& path, const std::string& option);
   void record(const std::string& key, const std::string& value, bool from_tree);
   std::string source_of(const std::string& key) const;
 

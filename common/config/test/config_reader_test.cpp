@@ -191,12 +191,11 @@ TEST(ConfigReader, ConsumeSkipsSection) {
 }
 
 TEST(ConfigReader, DuplicateKeyReported) {
-  ConfigReader r = from("a: 1\na: 2\n");
-  int a = 0;
-  r.get("a", &a);
-  r.check_unknown_keys();
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.errors().back().message, "duplicate key");
+  ConfigReader r;
+  EXPECT_FALSE(r.load_string("a: 1\nb: {c: 1, c: 2}\na: 2\n", "dup.yaml"));
+  ASSERT_EQ(r.errors().size(), 2u) << format_errors(r.errors());
+  EXPECT_EQ(r.errors()[0].to_string(), "b.c: duplicate key");
+  EXPECT_EQ(r.errors()[1].to_string(), "a: duplicate key");
 }
 
 TEST(ConfigReader, SectionExpectedWhereScalarFound) {
