@@ -180,6 +180,26 @@ TEST(Smith, InstantParameterSwitchBumps) {
   EXPECT_GT(f.hat_after, 3.0 * f.hat_before);
 }
 
+// Headings are measured in (-pi, pi]: flying through +-pi (e.g. straight down) the wrapped
+// loop gives the same response as the unwrapped one, modulo 2 pi.
+TEST(Smith, HeadingWrapAtPi) {
+  const SmithParams p;
+  SmithPredictor wrapped(unsaturated(), p);
+  SmithPredictor plain(unsaturated(), p);
+  DelayedIntegrator plant_w(p.K, 60, 2.8);
+  DelayedIntegrator plant_p(p.K, 60, 2.8);
+  const auto wrap = [](double a) { return std::remainder(a, 2.0 * M_PI); };
+  double worst = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double cmd = 2.8 + 0.6 * std::sin(0.8 * k * kTs);  // crosses pi and back
+    plant_w.apply(wrapped.step(wrap(cmd), wrap(plant_w.gamma())));
+    plant_p.apply(plain.step(cmd, plant_p.gamma()));
+    worst = std::max(worst, std::abs(wrap(plant_w.gamma() - plant_p.gamma())));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(std::abs(plant_p.gamma()), 0.0);
+}
+
 TEST(Smith, RejectsBadInputAndParameters) {
   SmithSettings s;
   s.delta_rate_max = 1.0;
