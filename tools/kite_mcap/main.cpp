@@ -311,8 +311,21 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
         if (!decode(m, data)) return false;
         std::vector<std::pair<std::string, const Json*>> flat;
         flatten(data, "", flat);
+        // A column first seen in this sample goes right after its predecessor in the
+        // sample, so columns stay in declaration order when sequences grow.
+        size_t prev = 0;
+        bool have_prev = false;
         for (const auto& kv : flat) {
-          if (col_index.emplace(kv.first, columns.size()).second) columns.push_back(kv.first);
+          auto it = col_index.find(kv.first);
+          if (it == col_index.end()) {
+            const size_t at = have_prev ? prev + 1 : 0;
+            columns.insert(columns.begin() + static_cast<long>(at), kv.first);
+            for (size_t k = at; k < columns.size(); ++k) col_index[columns[k]] = k;
+            prev = at;
+          } else {
+            prev = it->second;
+          }
+          have_prev = true;
         }
         return true;
       },
