@@ -50,10 +50,217 @@ void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c) {
   r.get(join_key(prefix, "be_rad"), &c->be_rad, Range<double>::open(0.0, kPi), "rad");
 }
 
+// --- The cores' settings structs, bound 1:1 (key = field name). -------------------------
+
+namespace {
+
+const auto kAny = Range<double>::any();
+const auto kPositive = Range<double>::greater_than(0.0);
+const auto kNonNegative = Range<double>::at_least(0.0);
+
+// sim::for_each_field hands out double, bool, int, std::uint64_t and std::string fields.
+struct SimBinder {
+  ConfigReader& r;
+  const std::string& prefix;
+  void operator()(const char* key, double& v) const { r.get(join_key(prefix, key), &v); }
+  void operator()(const char* key, bool& v) const { r.get(join_key(prefix, key), &v); }
+  void operator()(const char* key, int& v) const { r.get(join_key(prefix, key), &v); }
+  void operator()(const char* key, std::string& v) const { r.get(join_key(prefix, key), &v); }
+  void operator()(const char* key, std::uint64_t& v) const {
+    std::int64_t x = static_cast<std::int64_t>(v);
+    if (r.get(join_key(prefix, key), &x, Range<std::int64_t>::at_least(0))) {
+      v = static_cast<std::uint64_t>(x);
+    }
+  }
+};
+
+void bind_params(ConfigReader& r, const std::string& prefix, model::ModelParams* p) {
+  r.get(join_key(prefix, "K"), &p->K, Range<double>::closed(-50.0, 50.0), "rad/(s m)");
+  r.get(join_key(prefix, "t_d"), &p->t_d, Range<double>::closed(0.0, 2.0), "s");
+  r.get(join_key(prefix, "v"), &p->v, kPositive, "m/s");
+  r.get(join_key(prefix, "r"), &p->r, kPositive, "m");
+}
+
+}  // namespace
+
+void bind(ConfigReader& r, const std::string& prefix, sim::SimSettings* c) {
+  sim::for_each_field(*c, SimBinder{r, prefix});
+  // validate() names "sim.<section>.<field>" itself.
+  const std::string e = c->validate();
+  if (!e.empty()) r.add_error(prefix, "", e);
+}
+
+void bind(ConfigReader& r, const std::string& prefix, estimation::EstimatorSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  r.get(k("sigma_theta"), &c->sigma_theta, kPositive, "rad");
+  r.get(k("sigma_phi"), &c->sigma_phi, kPositive, "rad");
+  r.get(k("sigma_r"), &c->sigma_r, kPositive, "m");
+  r.get(k("q_angle"), &c->q_angle, kPositive, "rad^2/s^5");
+  r.get(k("q_r"), &c->q_r, kPositive, "m^2/s^3");
+  r.get(k("theta_min"), &c->theta_min, kAny, "rad");
+  r.get(k("theta_max"), &c->theta_max, kAny, "rad");
+  r.get(k("phi_min"), &c->phi_min, kAny, "rad");
+  r.get(k("phi_max"), &c->phi_max, kAny, "rad");
+  r.get(k("r_min"), &c->r_min, kAny, "m");
+  r.get(k("r_max"), &c->r_max, kAny, "m");
+  r.get(k("innovation_gate"), &c->innovation_gate, kNonNegative, "sigma");
+  r.get(k("max_consecutive_outliers"), &c->max_consecutive_outliers, Range<int>::at_least(1));
+  r.get(k("max_gap_s"), &c->max_gap_s, kPositive, "s");
+  r.get(k("omega_hold"), &c->omega_hold, kNonNegative, "rad/s");
+  r.get(k("omega_full"), &c->omega_full, kPositive, "rad/s");
+  r.get(k("use_turn_model"), &c->use_turn_model);
+  r.get(k("q_turn"), &c->q_turn, kPositive, "rad^2/s^5");
+  r.get(k("q_speed"), &c->q_speed, kPositive, "rad^2/s^3");
+  r.get(k("q_position"), &c->q_position, kPositive, "rad^2/s");
+  r.get(k("turn_nis_limit"), &c->turn_nis_limit, kPositive);
+  r.get(k("converge_samples"), &c->converge_samples, Range<int>::at_least(1), "samples");
+  r.add_validation(prefix, c->validate());
+}
+
+void bind(ConfigReader& r, const std::string& prefix, estimation::IdentifierSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  r.get(k("delay_min"), &c->delay_min, kPositive, "s");
+  r.get(k("delay_max"), &c->delay_max, kPositive, "s");
+  r.get(k("window_max_s"), &c->window_max_s, kPositive, "s");
+  r.get(k("window_min_s"), &c->window_min_s, kPositive, "s");
+  r.get(k("increment_horizon_s"), &c->increment_horizon_s, kPositive, "s");
+  r.get_enum(k("heading_source"), &c->heading_source,
+             {{"chord", estimation::HeadingSource::kChord},
+              {"estimate", estimation::HeadingSource::kEstimate}});
+  r.get(k("chord_half_span"), &c->chord_half_span, Range<int>{1, 100}, "samples");
+  r.get(k("min_chord_rate"), &c->min_chord_rate, kPositive, "rad/s");
+  r.get(k("center_azimuth"), &c->center_azimuth, Range<double>::closed(-1.6, 1.6), "rad");
+  r.get(k("crossing_hysteresis"), &c->crossing_hysteresis, Range<double>::closed_open(0.0, 0.5),
+        "rad");
+  r.get(k("fallback_period_s"), &c->fallback_period_s, kNonNegative, "s");
+  r.get(k("fit_bias"), &c->fit_bias);
+  r.get(k("min_delta_std"), &c->min_delta_std, kNonNegative, "m");
+  r.get(k("min_speed"), &c->min_speed, kNonNegative, "m/s");
+  r.get(k("min_r2"), &c->min_r2, Range<double>::closed(0.0, 1.0));
+  r.get(k("max_sharpness"), &c->max_sharpness, Range<double>::open_closed(0.0, 1.0));
+  r.get(k("k_abs_min"), &c->k_abs_min, kNonNegative, "rad/(s m)");
+  r.get(k("k_abs_max"), &c->k_abs_max, kPositive, "rad/(s m)");
+  r.add_validation(prefix, c->validate());
+}
+
+void bind(ConfigReader& r, const std::string& prefix, planner::PlannerSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  r.get(k("omega"), &c->omega, kPositive, "rad/s");
+  r.get(k("theta_c"), &c->theta_c, Range<double>::open(0.0, kPi / 2), "rad");
+  r.get(k("phi_c"), &c->phi_c, Range<double>::closed(-kPi, kPi), "rad");
+  r.get(k("harmonic3"), &c->harmonic3, Range<double>::closed(-0.3, 0.3));
+  r.get(k("theta_min"), &c->theta_min, Range<double>::closed_open(0.0, kPi / 2), "rad");
+  r.get(k("theta_max"), &c->theta_max, Range<double>::closed_open(0.0, kPi / 2), "rad");
+  r.get(k("phi_min"), &c->phi_min, Range<double>::closed(-kPi, kPi), "rad");
+  r.get(k("phi_max"), &c->phi_max, Range<double>::closed(-kPi, kPi), "rad");
+  r.get(k("max_points"), &c->max_points, Range<int>{8, 4096}, "points");
+  r.add_validation(prefix, c->validate());
+}
+
+void bind(ConfigReader& r, const std::string& prefix, tracking::SmithSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  r.get(k("t_d_max"), &c->t_d_max, kPositive, "s");
+  r.get(k("delta_max"), &c->delta_max, kPositive, "m");
+  r.get(k("delta_rate_max"), &c->delta_rate_max, kNonNegative, "m/s");
+  r.get(k("gain_ramp_time"), &c->gain_ramp_time, kNonNegative, "s");
+  r.get(k("delay_slew_rate"), &c->delay_slew_rate, kNonNegative, "s/s");
+  r.add_validation(prefix, c->validate());
+}
+
+void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  bind_params(r, k("initial"), &c->initial);
+  r.get_enum(k("c0_policy"), &c->c0_policy,
+             {{"robust_stability_max", cascade::C0Policy::kRobustStabilityMax},
+              {"maximise_lr", cascade::C0Policy::kMaximiseLr}});
+  r.get(k("c0_margin"), &c->c0_margin, Range<double>::open_closed(0.0, 1.0));
+  r.get(k("l_r_max"), &c->l_r_max, kPositive, "rad/s");
+  r.get(k("l_r_min"), &c->l_r_min, kPositive, "rad/s");
+  r.get(k("path_rate_fraction"), &c->path_rate_fraction, Range<double>::open_closed(0.0, 1.0));
+  r.get(k("path_width_rad"), &c->path_width_rad, Range<double>::closed(0.0, 3.0), "rad");
+  r.get(k("rate_bound"), &c->rate_bound);
+  r.get(k("adapt"), &c->adapt);
+  r.get(k("min_quality"), &c->min_quality, Range<double>::closed(0.0, 1.0));
+  r.get(k("guidance_timeout_s"), &c->guidance_timeout_s, kPositive, "s");
+  r.get(k("state_timeout_s"), &c->state_timeout_s, kPositive, "s");
+  r.get(k("safe_heading_rad"), &c->safe_heading_rad, Range<double>::closed(-1.5, 1.5), "rad");
+  r.get(k("safe_heading_rate"), &c->safe_heading_rate, kPositive, "rad/s");
+  r.add_validation(prefix, c->validate());
+}
+
+mpc::MpcSettings SystemConfig::mpc_settings() const {
+  mpc::MpcSettings s;
+  s.ts = timing.ts_s;
+  s.horizon = mpc.horizon;
+  s.q = model::Vec2(mpc.q_diag[0], mpc.q_diag[1]);
+  const auto qh = mpc.qh_diag();
+  const auto sd = mpc.s_diag();
+  const auto sh = mpc.sh_diag();
+  s.q_terminal = model::Vec2(qh[0], qh[1]);
+  s.r = mpc.r;
+  s.s = model::Vec2(sd[0], sd[1]);
+  s.s_terminal = model::Vec2(sh[0], sh[1]);
+  s.l_m = mpc.lm_rad;
+  s.theta_min = mpc.theta_min_rad;
+  s.theta_max = mpc.theta_max_rad;
+  s.phi_min = mpc.phi_min_rad;
+  s.phi_max = mpc.phi_max_rad;
+  return s;
+}
+
+robust::RobustSettings SystemConfig::robust_settings() const {
+  robust::RobustSettings s;
+  s.K = cascade.initial.K;
+  s.t_d = cascade.initial.t_d;
+  s.dK_rel = robust.dk_rel;
+  s.dtd_rel = robust.dtd_rel;
+  s.b_e = robust.be_rad;
+  s.l_m = mpc.lm_rad;
+  return s;
+}
+
+planner::PlannerSettings SystemConfig::planner_settings() const {
+  planner::PlannerSettings s = planner;
+  s.ts = timing.ts_s;
+  s.l_m = mpc.lm_rad;
+  return s;
+}
+
+tracking::SmithSettings SystemConfig::smith_settings() const {
+  tracking::SmithSettings s = smith;
+  s.ts = timing.ts_s;
+  return s;
+}
+
+estimation::IdentifierSettings SystemConfig::identifier_settings() const {
+  estimation::IdentifierSettings s = identifier;
+  s.ts = timing.ts_s;
+  s.initial = cascade.initial;
+  return s;
+}
+
+cascade::CascadeSettings SystemConfig::cascade_settings() const {
+  cascade::CascadeSettings s = cascade;
+  s.ts = timing.ts_s;
+  return s;
+}
+
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
-  bind(r, join_key(prefix, "timing"), &c->timing);
-  bind(r, join_key(prefix, "mpc"), &c->mpc);
-  bind(r, join_key(prefix, "robust"), &c->robust);
+  config::bind(r, join_key(prefix, "timing"), &c->timing);
+  config::bind(r, join_key(prefix, "mpc"), &c->mpc);
+  config::bind(r, join_key(prefix, "robust"), &c->robust);
+  config::bind(r, join_key(prefix, "sim"), &c->sim);
+  config::bind(r, join_key(prefix, "estimator"), &c->estimator);
+  config::bind(r, join_key(prefix, "identifier"), &c->identifier);
+  config::bind(r, join_key(prefix, "planner"), &c->planner);
+  config::bind(r, join_key(prefix, "smith"), &c->smith);
+  config::bind(r, join_key(prefix, "cascade"), &c->cascade);
+  // Cross-section rules: the planner's path must lie inside the MPC's soft bounds' range and
+  // the Smith predictor must hold the longest identified delay.
+  if (c->identifier.delay_max > c->smith.t_d_max) {
+    r.add_error(join_key(prefix, "identifier.delay_max"), format_number(c->identifier.delay_max),
+                "must be <= smith.t_d_max = " + format_number(c->smith.t_d_max));
+  }
 }
 
 Loaded<SystemConfig> load_system_config(const std::string& path,

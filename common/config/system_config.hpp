@@ -12,7 +12,15 @@
 // Keys name their unit (ts_s, lm_rad); the unit of each range is printed in errors.
 #pragma once
 
+#include "cascade/cascade_settings.hpp"
 #include "config/config_reader.hpp"
+#include "estimation/identifier.hpp"
+#include "estimation/state_estimator.hpp"
+#include "mpc/mpc_settings.hpp"
+#include "planner/figure_eight.hpp"
+#include "robust/robust_analysis.hpp"
+#include "sim/sim_settings.hpp"
+#include "tracking/smith_predictor.hpp"
 
 #include <array>
 #include <string>
@@ -59,15 +67,41 @@ struct RobustConfig {
   double be_rad = 0.8;   // [rad] b_e, largest allowed shifted tracking error
 };
 
+// The cores' own settings structs are bound directly, key = field name (no second copy of a
+// parameter): sim (kite::sim::SimSettings, the scenario files), estimator, identifier,
+// planner, smith, cascade. Shared quantities have one key only: the control period is
+// timing.ts_s (copied into every core's ts), l_m is mpc.lm_rad (planner, robust), the
+// identifier's initial parameters are cascade.initial. MpcConfig above stays the one copy of
+// the MPC parameters; mpc_settings() expands it into kite::mpc::MpcSettings.
 struct SystemConfig {
   TimingConfig timing;
   MpcConfig mpc;
   RobustConfig robust;
+  sim::SimSettings sim;
+  estimation::EstimatorSettings estimator;
+  estimation::IdentifierSettings identifier;
+  planner::PlannerSettings planner;
+  tracking::SmithSettings smith;
+  cascade::CascadeSettings cascade;
+
+  // The core settings with the shared keys filled in (ts, l_m, initial parameters).
+  mpc::MpcSettings mpc_settings() const;
+  robust::RobustSettings robust_settings() const;
+  planner::PlannerSettings planner_settings() const;
+  tracking::SmithSettings smith_settings() const;
+  estimation::IdentifierSettings identifier_settings() const;
+  cascade::CascadeSettings cascade_settings() const;
 };
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c);
 void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c);
 void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c);
+void bind(ConfigReader& r, const std::string& prefix, sim::SimSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, estimation::EstimatorSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, estimation::IdentifierSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, planner::PlannerSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, tracking::SmithSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* c);
 // Binds every section of SystemConfig under prefix ("" for the top level).
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
 

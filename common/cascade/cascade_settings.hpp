@@ -1,0 +1,61 @@
+// Settings of the cascade glue (common/cascade): what the cores need beyond the settings of
+// the algorithms they wrap (estimation, planner, robust, mpc, tracking). Bound from the
+// `cascade:` section of the system config (config/default.yaml).
+#pragma once
+
+#include "model/kinematics.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace kite::cascade {
+
+// How the planner chooses the Smith-predictor gain C0 (paper section 4 / issue 4).
+enum class C0Policy : std::uint8_t {
+  kRobustStabilityMax,  // C0 = c0_margin x the largest C0 with robust stability, then l_r max of (9)
+  kMaximiseLr           // the C0 (robustly stable) that maximises l_r of (9)
+};
+
+struct CascadeSettings {
+  double ts = 0.01;  // [s] control period T_s
+
+  // Model parameters used before the first accepted identification (eq. 3). K and t_d: the
+  // typical values of this kite (docs/kite-model.md: K_eff ~ -2.36, t_d_eff 0.46..0.61 s,
+  // an eq. (3a) fit sees t_d about 0.1 s longer); v: the mean tangential speed; r: the line
+  // length at the start of the paper scenario.
+  model::ModelParams initial{-2.3, 0.6, 32.0, 124.0};
+
+  // Planner: C0 and l_r (section 2.2).
+  C0Policy c0_policy = C0Policy::kRobustStabilityMax;
+  // The pure robust-stability maximum leaves no room for l_r in (9) (|W_m T0| -> 1 makes the
+  // RHS of (9) reach 1 at any l_r), so C0 is this fraction of it (documented margin).
+  double c0_margin = 0.5;    // [-] in (0, 1]
+  double l_r_max = 3.0;      // [rad/s] cap on l_r (the bound of (9) grows without limit for tiny t_d)
+  double l_r_min = 0.2;      // [rad/s] below this the limits are flagged invalid and the old ones kept
+  // The reference path is planned for path_rate_fraction x l_r, so that the MPC keeps room
+  // in the rate bound to correct deviations.
+  double path_rate_fraction = 0.8;  // [-] in (0, 1]
+  // Azimuth width of the eight [rad]: omega* is chosen per update so that the path has this
+  // width for the identified v/r (planner::omega_for_width), then capped by the rate bound
+  // (the path grows when l_r is small). 0: planner.omega as configured.
+  double path_width_rad = 1.2;
+  bool rate_bound = true;    // false (ablation): l_r = 1e3 rad/s in the MPC, path rate unbounded
+  bool adapt = true;         // false (ablation): parameters frozen at `initial`
+  // Identified parameters accepted by the planner only within these bounds (else ignored).
+  double min_quality = 0.0;  // [-]
+
+  // Tracking-loop fallbacks (issue 5), measured from message stamps:
+  // heading command older than guidance_timeout_s -> follow its plan sample by sample, then
+  // a safe heading towards the zenith (FALLBACK); state older than state_timeout_s or not
+  // usable -> neutral steering (FAULT).
+  double guidance_timeout_s = 0.015;  // [s] > 1 period: one missing sample is detected
+  double state_timeout_s = 0.015;     // [s]
+  double safe_heading_rad = 0.0;      // [rad] heading of the safe fallback (0 = zenith)
+  double safe_heading_rate = 0.5;     // [rad/s] rate at which the fallback turns to it
+
+  std::string validate() const;  // empty when fine, else names the field and its range
+};
+
+const char* to_string(C0Policy p);
+
+}  // namespace kite::cascade

@@ -1,0 +1,97 @@
+#include "cascade/estimator_core.hpp"
+
+#include <cmath>
+
+namespace kite::cascade {
+
+KiteStateMsg to_state_msg(const estimation::KiteStateEstimate& e) {
+  KiteStateMsg s;
+  s.header.stamp_ns = e.stamp_ns;
+  s.header.seq = e.seq;
+  s.theta = e.theta;
+  s.phi = e.phi;
+  s.r = e.r;
+  s.theta_dot = e.theta_dot;
+  s.phi_dot = e.phi_dot;
+  s.r_dot = e.r_dot;
+  s.gamma = e.gamma;
+  s.v_theta_phi = e.v_theta_phi;
+  s.quality = e.quality;
+  switch (e.status) {
+    case estimation::EstimateStatus::kInitializing:
+      s.status = kEstimateInitializing;
+      break;
+    case estimation::EstimateStatus::kOk:
+      s.status = kEstimateOk;
+      break;
+    case estimation::EstimateStatus::kDegraded:
+      s.status = kEstimateDegraded;
+      break;
+    case estimation::EstimateStatus::kInvalid:
+      s.status = kEstimateInvalid;
+      break;
+  }
+  return s;
+}
+
+namespace {
+estimation::IdentifierSettings with_initial(estimation::IdentifierSettings s,
+                                            const CascadeSettings& c) {
+  s.initial = c.initial;
+  s.ts = c.ts;
+  return s;
+}
+}  // namespace
+
+EstimatorCore::EstimatorCore(const estimation::EstimatorSettings& est,
+                             const estimation::IdentifierSettings& id,
+                             const CascadeSettings& cascade)
+    : cascade_(cascade), est_(est), id_(with_initial(id, cascade)) {
+  out_.params = initial_parameters();
+}
+
+ModelParametersMsg EstimatorCore::initial_parameters() const noexcept {
+  ModelParametersMsg p;
+  p.params = cascade_.initial;
+  p.quality = 0.0F;
+  p.update_count = 0;
+  p.valid = false;
+  return p;
+}
+
+const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta_applied) noexcept {
+  out_.params_updated = false;
+  out_.event = estimation::IdentifierEvent::kNone;
+  // Complete the previous sample with the input applied since then, and identify.
+  if (have_prev_) {
+    const double d = std::isfinite(delta_applied) ? delta_applied : 0.0;
+    out_.event = id_.update(estimation::make_identifier_sample(prev_, d));
+    if (out_.event == estimation::IdentifierEvent::kUpdated && cascade_.adapt) {
+      const auto& pe = id_.parameters();
+      if (pe.valid && pe.quality >= cascade_.min_quality) {
+        out_.params.header.stamp_ns = pe.stamp_ns;
+        out_.params.header.seq = pe.seq;
+        out_.params.params = pe.p;
+        out_.params.quality = static_cast<float>(pe.quality);
+        out_.params.update_count = pe.update_count;
+        out_.params.valid = true;
+        out_.params_updated = true;
+      }
+    }
+  }
+  estimation::MeasurementSample s;
+  s.stamp_ns = m.header.stamp_ns;
+  s.seq = m.header.seq;
+  s.theta = m.theta;
+  s.phi = m.phi;
+  s.r = m.r;
+  s.theta_valid = m.theta_valid;
+  s.phi_valid = m.phi_valid;
+  s.r_valid = m.r_valid;
+  prev_ = est_.update(s);
+  have_prev_ = true;
+  out_.state = to_state_msg(prev_);
+  return out_;
+}
+
+}  // namespace kite::cascade

@@ -1,0 +1,50 @@
+// Estimator core (service `estimator`): state estimation and online identification.
+//
+// step(): input a measurement sample (kite/measurement) and the steering delta [m] applied
+// since the previous sample (the latest steering/command); output the state estimate
+// (kite/state) and, when the identifier accepts a fit (twice per figure-of-eight cycle,
+// at the azimuth crossings), a model/parameters update. The identifier sample of stamp k-1
+// is completed with the delta applied over [k-1, k], so the pairing is exact whatever the
+// latency of the steering command.
+// Before the first identification the parameters are CascadeSettings::initial (valid false).
+// Allocation-free, noexcept, time from the stamps only.
+#pragma once
+
+#include "cascade/cascade_settings.hpp"
+#include "cascade/messages.hpp"
+#include "estimation/identifier.hpp"
+#include "estimation/state_estimator.hpp"
+
+namespace kite::cascade {
+
+struct EstimatorOutput {
+  KiteStateMsg state;          // kite/state of this sample
+  bool params_updated = false; // a new model/parameters sample this step
+  ModelParametersMsg params;   // latest parameters (initial guess until the first update)
+  estimation::IdentifierEvent event = estimation::IdentifierEvent::kNone;
+};
+
+class EstimatorCore {
+ public:
+  // Settings must validate (the config loader checks them).
+  EstimatorCore(const estimation::EstimatorSettings& est, const estimation::IdentifierSettings& id,
+                const CascadeSettings& cascade);
+
+  const EstimatorOutput& step(const MeasurementMsg& m, double delta_applied) noexcept;
+
+  const EstimatorOutput& output() const noexcept { return out_; }
+  // The model/parameters sample to publish at start (initial guess, update_count 0).
+  ModelParametersMsg initial_parameters() const noexcept;
+  const estimation::StateEstimator& estimator() const noexcept { return est_; }
+  const estimation::OnlineIdentifier& identifier() const noexcept { return id_; }
+
+ private:
+  CascadeSettings cascade_;
+  estimation::StateEstimator est_;
+  estimation::OnlineIdentifier id_;
+  estimation::KiteStateEstimate prev_;
+  bool have_prev_ = false;
+  EstimatorOutput out_;
+};
+
+}  // namespace kite::cascade

@@ -1,0 +1,97 @@
+#include "cascade/planner_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kite::cascade {
+
+PlannerCore::PlannerCore(const planner::PlannerSettings& planner,
+                         const robust::RobustSettings& robust, const robust::GridSettings& grid,
+                         const CascadeSettings& cascade)
+    : planner_(planner), robust_(robust), grid_(grid), cascade_(cascade) {}
+
+const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
+  out_.limits_updated = false;
+  out_.path_updated = false;
+  out_.error.clear();
+  const model::ModelParams& p = params.params;
+
+  // 1. Tracking limits (section 2.2): C0 and l_r.
+  robust::RobustSettings rs = robust_;
+  rs.K = p.K;
+  rs.t_d = p.t_d;
+  TrackingLimitsMsg lim;
+  lim.header = params.header;
+  lim.l_m = rs.l_m;
+  lim.b_e = rs.b_e;
+  lim.delta_k_rel = rs.dK_rel;
+  lim.delta_t_d_rel = rs.dtd_rel;
+  bool ok = false;
+  if (cascade_.c0_policy == C0Policy::kMaximiseLr) {
+    const robust::GainChoice g = robust::c0_maximising_lr(rs, grid_);
+    if (g.ok) {
+      rs.C0 = g.C0;
+      lim.c0 = g.C0;
+      lim.l_r = g.l_r;
+      lim.c0_max_robust_stability = g.C0_max_rs;
+      ok = true;
+    } else {
+      out_.error = "C0 maximising l_r: " + g.error;
+    }
+  } else {
+    const robust::SearchResult c = robust::c0_max_robust_stability(rs, grid_);
+    if (c.ok) {
+      rs.C0 = cascade_.c0_margin * c.value;
+      const robust::SearchResult l = robust::lr_max_sufficient(rs, grid_);
+      if (l.ok) {
+        lim.c0 = rs.C0;
+        lim.l_r = l.value;
+        lim.c0_max_robust_stability = c.value;
+        ok = true;
+      } else {
+        out_.error = "l_r of (9): " + l.error;
+      }
+    } else {
+      out_.error = "C0 with robust stability: " + c.error;
+    }
+  }
+  if (ok) {
+    lim.l_r = std::min(lim.l_r, cascade_.l_r_max);
+    lim.robust_stability_margin = 1.0 - robust::peak_robust_stability(rs, grid_).value;
+    lim.robust_performance_margin = 1.0 - robust::peak_sufficient(rs, lim.l_r, grid_).value;
+    if (!(lim.l_r >= cascade_.l_r_min)) {
+      out_.error = "l_r below l_r_min";
+      ok = false;
+    }
+  }
+  lim.l_r_robust = lim.l_r;
+  if (!cascade_.rate_bound && ok) lim.l_r = 1e3;
+  lim.valid = ok;
+  if (!ok) return out_;
+  out_.limits = lim;
+  out_.limits_updated = true;
+
+  // 2. Reference path for the rate bound left to the path (section 2.1).
+  const double path_lr =
+      cascade_.rate_bound ? cascade_.path_rate_fraction * lim.l_r : std::numeric_limits<double>::infinity();
+  planner::PlannerSettings ps = planner_;
+  if (cascade_.path_width_rad > 0.0) {
+    const planner::OmegaChoice w = planner::omega_for_width(ps, p, cascade_.path_width_rad);
+    if (w.ok) ps.omega = w.omega;
+  }
+  planner::PlanResult plan = planner::plan_adaptive(ps, p, path_lr);
+  if (!plan.ok) {
+    out_.error = "path: " + plan.error;
+    return out_;
+  }
+  out_.path.header = params.header;
+  out_.path.path_id = next_id_;
+  out_.path.version = next_id_;
+  ++next_id_;
+  out_.path.path = std::move(plan.path);
+  out_.path_updated = true;
+  return out_;
+}
+
+}  // namespace kite::cascade

@@ -1,0 +1,52 @@
+// Planner core (service `path_planner`): on a model/parameters update, the robust analysis of
+// the Smith predictor (paper section 2.2, appendix A) and the figure-of-eight reference
+// (sections 2.1, 3.2).
+//
+// step(params):
+//  1. C0: policy kRobustStabilityMax: c0_margin x the largest C0 with robust stability
+//     (|W_m T0| < 1 for dK_rel, dtd_rel uncertainty), then l_r = the largest satisfying (9);
+//     policy kMaximiseLr: the robustly stable C0 maximising l_r of (9). l_r capped at l_r_max.
+//  2. the path: planner::plan_adaptive with rate bound path_rate_fraction x l_r (omega* is the
+//     configured one unless the path would turn faster than that).
+//  3. outputs TrackingLimitsMsg and ReferencePathMsg with path_id + 1.
+// On failure (limits below l_r_min, path refused) the previous path/limits stay in force and
+// the output says why (error). Allocates (not on the 10 ms path). Deterministic.
+#pragma once
+
+#include "cascade/cascade_settings.hpp"
+#include "cascade/messages.hpp"
+#include "planner/figure_eight.hpp"
+#include "robust/robust_analysis.hpp"
+
+#include <string>
+
+namespace kite::cascade {
+
+struct PlannerOutput {
+  bool limits_updated = false;
+  bool path_updated = false;
+  std::string error;  // why an update was not produced ("" when both were)
+  TrackingLimitsMsg limits;
+  ReferencePathMsg path;
+};
+
+class PlannerCore {
+ public:
+  // `robust`: dK_rel, dtd_rel, b_e, l_m (K, t_d, C0 are set per update).
+  PlannerCore(const planner::PlannerSettings& planner, const robust::RobustSettings& robust,
+              const robust::GridSettings& grid, const CascadeSettings& cascade);
+
+  const PlannerOutput& step(const ModelParametersMsg& params);
+
+  const PlannerOutput& output() const { return out_; }
+
+ private:
+  planner::PlannerSettings planner_;
+  robust::RobustSettings robust_;
+  robust::GridSettings grid_;
+  CascadeSettings cascade_;
+  std::uint32_t next_id_ = 1;
+  PlannerOutput out_;
+};
+
+}  // namespace kite::cascade

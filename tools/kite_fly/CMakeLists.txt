@@ -1,0 +1,11 @@
+# kite-fly: the cascade in one process against the simulated kite (issue 4, items 5, 6).
+# The closed-loop runner is a library so that tests/closed_loop and bench/fly fly it too.
+add_library(kite_fly_lib STATIC flight.cpp output.cpp)
+target_include_directories(kite_fly_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_config kite_sim kite_hwlink
+                      nlohmann_json::nlohmann_json PRIVATE kite_warnings)
+
+add_executable(kite-fly main.cpp)
+target_compile_definitions(kite-fly PRIVATE KITE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(kite-fly PRIVATE kite_fly_lib CLI11::CLI11 kite_warnings)
+install(TARGETS kite-fly RUNTIME DESTINATION bin)
