@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# tools/lint/run.sh [--format-only|--tidy-only] [FILE...]
+# tools/lint/run.sh [--format-only|--tidy-only|--fix] [FILE...]
 # Checks the project's own C++ sources (git ls-files '*.cpp' '*.hpp'; never generated code,
 # which is not committed): clang-format --dry-run -Werror against .clang-format, then
 # clang-tidy (.clang-tidy, warnings are errors) on every .cpp that the build compiles,
 # using $KITE_BUILD_DIR/compile_commands.json (default build/). Exits non-zero on any finding.
-# Fix formatting with: clang-format -i FILE...
+# --fix rewrites the files instead: clang-format -i, then the fixes clang-tidy can apply
+# itself (braces, const references, ...) one translation unit at a time (headers shared by
+# several units must not be edited concurrently), then clang-format -i again; what
+# remains is reported as usual.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -12,9 +15,11 @@ build=${KITE_BUILD_DIR:-build}
 jobs=${KITE_LINT_JOBS:-2}
 do_format=1
 do_tidy=1
+fix=0
 case "${1:-}" in
   --format-only) do_tidy=0; shift ;;
   --tidy-only) do_format=0; shift ;;
+  --fix) fix=1; shift ;;
 esac
 
 files=()
@@ -34,7 +39,10 @@ if [ ${#files[@]} -eq 0 ]; then
 fi
 
 status=0
-if [ $do_format -eq 1 ]; then
+if [ $fix -eq 1 ]; then
+  clang-format -i "${files[@]}"
+fi
+if [ $do_format -eq 1 ] && [ $fix -eq 0 ]; then
   echo "lint: clang-format on ${#files[@]} files"
   if ! clang-format --dry-run -Werror "${files[@]}"; then
     echo "lint: formatting differs (fix with clang-format -i <files>)" >&2
@@ -56,6 +64,13 @@ if [ $do_tidy -eq 1 ]; then
     if grep -qF "\"file\": \"$abs\"" "$db"; then tidy+=("$abs"); else skipped=$((skipped + 1)); fi
   done
   echo "lint: clang-tidy on ${#tidy[@]} translation units ($skipped not in the build, skipped)"
+  if [ $fix -eq 1 ] && [ ${#tidy[@]} -gt 0 ]; then
+    for f in "${tidy[@]}"; do
+      clang-tidy -p "$build" --quiet --fix --extra-arg=-Wno-unknown-warning-option "$f" \
+        >/dev/null 2>&1 || true
+    done
+    clang-format -i "${files[@]}"
+  fi
   if [ ${#tidy[@]} -gt 0 ]; then
     # GCC-only warning flags in the database are not clang-tidy's business.
     if ! printf '%s\0' "${tidy[@]}" |
