@@ -9,10 +9,10 @@
 // Example (mpc_guidance shell):
 //
 //   using StateReader = kite::dds::Reader<kite_msgs::KiteState, kite_msgs::KiteStatePubSubType>;
-//   using CmdWriter = kite::dds::Writer<kite_msgs::HeadingCommand, kite_msgs::HeadingCommandPubSubType>;
-//   auto state = StateReader::create(participant, kite::dds::kKiteState, kite::dds::ReaderMode::kWait);
-//   auto cmd = CmdWriter::create(participant, kite::dds::kHeadingCommand);
-//   if (!state || !cmd) { ...error()...; return 1; }
+//   using CmdWriter = kite::dds::Writer<kite_msgs::HeadingCommand,
+//   kite_msgs::HeadingCommandPubSubType>; auto state = StateReader::create(participant,
+//   kite::dds::kKiteState, kite::dds::ReaderMode::kWait); auto cmd = CmdWriter::create(participant,
+//   kite::dds::kHeadingCommand); if (!state || !cmd) { ...error()...; return 1; }
 //   kite::dds::DataWaiter waiter;
 //   waiter.add(**state);
 //   kite_msgs::KiteState s;                       // preallocated
@@ -54,19 +54,22 @@ namespace kite::dds {
 
 // Counters of one endpoint, written by DDS callback threads, read by the loop.
 struct EndpointCounters {
-  std::atomic<uint64_t> missed_deadlines{0};  // offered (writer) / requested (reader) deadline misses
-  std::atomic<uint64_t> samples{0};           // written (writer) / taken valid (reader)
-  std::atomic<uint64_t> lost{0};              // reader: samples lost (sample_lost status)
-  std::atomic<int32_t> matched{0};            // currently matched remote endpoints
-  std::atomic<uint64_t> last_missed_deadline_ns{0};  // [ns] now_ns() at the latest deadline miss, 0: none
+  std::atomic<uint64_t> missed_deadlines{
+      0};                            // offered (writer) / requested (reader) deadline misses
+  std::atomic<uint64_t> samples{0};  // written (writer) / taken valid (reader)
+  std::atomic<uint64_t> lost{0};     // reader: samples lost (sample_lost status)
+  std::atomic<int32_t> matched{0};   // currently matched remote endpoints
+  std::atomic<uint64_t> last_missed_deadline_ns{
+      0};  // [ns] now_ns() at the latest deadline miss, 0: none
 };
 
 // Writer listener: counts deadline misses and matches. One per writer (2.9.1 bug).
 class CountingWriterListener : public eprosima::fastdds::dds::DataWriterListener {
  public:
   explicit CountingWriterListener(EndpointCounters& c) : c_(c) {}
-  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
-                                  const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& s) override {
+  void on_offered_deadline_missed(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& s) override {
     c_.last_missed_deadline_ns.store(now_ns(), std::memory_order_relaxed);
     c_.missed_deadlines.fetch_add(static_cast<uint64_t>(s.total_count_change),
                                   std::memory_order_relaxed);
@@ -88,9 +91,9 @@ class Writer {
     auto topic = p.topic(spec, eprosima::fastdds::dds::TypeSupport(new PubSubT()));
     if (!topic) return Error{topic.error()};
     std::unique_ptr<Writer> w(new Writer(p, spec));
-    w->writer_ = p.publisher()->create_datawriter(*topic, writer_qos(spec, p.settings()),
-                                                  &w->listener_,
-                                                  eprosima::fastdds::dds::StatusMask::all());
+    w->writer_ =
+        p.publisher()->create_datawriter(*topic, writer_qos(spec, p.settings()), &w->listener_,
+                                         eprosima::fastdds::dds::StatusMask::all());
     if (w->writer_ == nullptr) {
       return Error{std::string("could not create the writer of '") + spec.name + "'"};
     }
@@ -114,14 +117,17 @@ class Writer {
     return ok;
   }
 
-  uint64_t missed_deadlines() const { return counters_.missed_deadlines.load(std::memory_order_relaxed); }
+  uint64_t missed_deadlines() const {
+    return counters_.missed_deadlines.load(std::memory_order_relaxed);
+  }
   uint64_t written() const { return counters_.samples.load(std::memory_order_relaxed); }
   int32_t matched_readers() const { return counters_.matched.load(std::memory_order_relaxed); }
   const TopicSpec& spec() const { return spec_; }
   eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
 
  private:
-  Writer(Participant& p, const TopicSpec& spec) : participant_(p), spec_(spec), listener_(counters_) {}
+  Writer(Participant& p, const TopicSpec& spec)
+      : participant_(p), spec_(spec), listener_(counters_) {}
   Participant& participant_;
   TopicSpec spec_;
   EndpointCounters counters_;
@@ -138,7 +144,9 @@ enum class ReaderMode {
 class ReaderBase {
  public:
   virtual ~ReaderBase() = default;
-  uint64_t missed_deadlines() const { return counters_.missed_deadlines.load(std::memory_order_relaxed); }
+  uint64_t missed_deadlines() const {
+    return counters_.missed_deadlines.load(std::memory_order_relaxed);
+  }
   uint64_t received() const { return counters_.samples.load(std::memory_order_relaxed); }
   uint64_t lost() const { return counters_.lost.load(std::memory_order_relaxed); }
   int32_t matched_writers() const { return counters_.matched.load(std::memory_order_relaxed); }
@@ -242,8 +250,9 @@ class Reader : public ReaderBase {
       r_.counters_.missed_deadlines.fetch_add(static_cast<uint64_t>(s.total_count_change),
                                               std::memory_order_relaxed);
     }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       r_.counters_.matched.store(s.current_count, std::memory_order_relaxed);
     }
     void on_sample_lost(eprosima::fastdds::dds::DataReader*,
@@ -260,7 +269,7 @@ class Reader : public ReaderBase {
       : ReaderBase(spec, mode), participant_(p), listener_(*this) {}
 
   Participant& participant_;
-  T scratch_{};           // deserialisation target (callback thread in box mode, loop in wait mode)
+  T scratch_{};  // deserialisation target (callback thread in box mode, loop in wait mode)
   LatestBox<T> box_;
   std::mutex callback_mutex_;  // serialises producers of box_ (callback side only)
   Listener listener_;

@@ -44,8 +44,8 @@ class LatestBox {
   // Producer, zero-copy variant: fill producer_slot() in place, then commit().
   T& producer_slot() { return slots_[back_]; }
   void commit() {
-    const uint8_t prev = middle_.exchange(static_cast<uint8_t>(back_ | kFresh),
-                                          std::memory_order_acq_rel);
+    const uint8_t prev =
+        middle_.exchange(static_cast<uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = prev & kIndex;
     published_.fetch_add(1, std::memory_order_relaxed);
   }
@@ -70,10 +70,10 @@ class LatestBox {
   static constexpr uint8_t kIndex = 0x3;
   static constexpr uint8_t kFresh = 0x4;
   T slots_[3]{};
-  uint8_t back_ = 0;                 // producer-owned
-  std::atomic<uint8_t> middle_{1};   // shared: index | kFresh
-  uint8_t front_ = 2;                // consumer-owned
-  bool has_value_ = false;           // consumer-owned
+  uint8_t back_ = 0;                // producer-owned
+  std::atomic<uint8_t> middle_{1};  // shared: index | kFresh
+  uint8_t front_ = 2;               // consumer-owned
+  bool has_value_ = false;          // consumer-owned
   std::atomic<uint64_t> published_{0};
 };
 

@@ -24,16 +24,20 @@ using MeasurementWriter = Writer<kite_msgs::Measurement, kite_msgs::MeasurementP
 using MeasurementReader = Reader<kite_msgs::Measurement, kite_msgs::MeasurementPubSubType>;
 using KiteStateWriter = Writer<kite_msgs::KiteState, kite_msgs::KiteStatePubSubType>;
 using KiteStateReader = Reader<kite_msgs::KiteState, kite_msgs::KiteStatePubSubType>;
-using ModelParametersWriter = Writer<kite_msgs::ModelParameters, kite_msgs::ModelParametersPubSubType>;
-using ModelParametersReader = Reader<kite_msgs::ModelParameters, kite_msgs::ModelParametersPubSubType>;
+using ModelParametersWriter =
+    Writer<kite_msgs::ModelParameters, kite_msgs::ModelParametersPubSubType>;
+using ModelParametersReader =
+    Reader<kite_msgs::ModelParameters, kite_msgs::ModelParametersPubSubType>;
 using ReferencePathWriter = Writer<kite_msgs::ReferencePath, kite_msgs::ReferencePathPubSubType>;
 using ReferencePathReader = Reader<kite_msgs::ReferencePath, kite_msgs::ReferencePathPubSubType>;
 using TrackingLimitsWriter = Writer<kite_msgs::TrackingLimits, kite_msgs::TrackingLimitsPubSubType>;
 using TrackingLimitsReader = Reader<kite_msgs::TrackingLimits, kite_msgs::TrackingLimitsPubSubType>;
 using HeadingCommandWriter = Writer<kite_msgs::HeadingCommand, kite_msgs::HeadingCommandPubSubType>;
 using HeadingCommandReader = Reader<kite_msgs::HeadingCommand, kite_msgs::HeadingCommandPubSubType>;
-using SteeringCommandWriter = Writer<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
-using SteeringCommandReader = Reader<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
+using SteeringCommandWriter =
+    Writer<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
+using SteeringCommandReader =
+    Reader<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
 using SimTruthWriter = Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>;
 using SimTruthReader = Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>;
 using HealthWriter = Writer<kite_msgs::Health, kite_msgs::HealthPubSubType>;
@@ -41,8 +45,8 @@ using HealthReader = Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>;
 
 // Bounds of the IDL sequences. fastddsgen 2.3 does NOT enforce them when serialising:
 // producers must stay within them (readers of a bounded type may drop larger samples).
-inline constexpr std::size_t kMaxPathPoints = 4096;     // ReferencePath.points
-inline constexpr std::size_t kMaxHorizon = 128;         // HeadingCommand sequences
-inline constexpr std::size_t kMaxHealthTopics = 16;     // Health.deadlines
+inline constexpr std::size_t kMaxPathPoints = 4096;  // ReferencePath.points
+inline constexpr std::size_t kMaxHorizon = 128;      // HeadingCommand sequences
+inline constexpr std::size_t kMaxHealthTopics = 16;  // Health.deadlines
 
 }  // namespace kite::dds

@@ -2,11 +2,11 @@
 
 #include "dds/socket_check.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -105,8 +105,8 @@ fdds::DomainParticipantQos build_participant_qos(const DdsSettings& s, const std
 
   if (s.discovery_server.enabled) {
     const auto& ds = s.discovery_server;
-    b.discovery_config.discoveryProtocol =
-        ds.super_client ? rtps::DiscoveryProtocol_t::SUPER_CLIENT : rtps::DiscoveryProtocol_t::CLIENT;
+    b.discovery_config.discoveryProtocol = ds.super_client ? rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                                           : rtps::DiscoveryProtocol_t::CLIENT;
     rtps::RemoteServerAttributes server;
     rtps::get_server_client_default_guidPrefix(static_cast<int>(ds.server_id), server.guidPrefix);
     server.metatrafficUnicastLocatorList.push_back(udp_locator(ds.address, ds.port));
@@ -160,7 +160,8 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& q,
   }
   std::string e;
   if (!(e = check_locators(b.metatrafficUnicastLocatorList, "builtin.metatrafficUnicastLocatorList",
-                           allowed)).empty()) {
+                           allowed))
+           .empty()) {
     return e;
   }
   if (!(e = check_locators(w.default_unicast_locator_list, "default_unicast_locator_list", allowed))
@@ -180,7 +181,8 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& q,
       return "discovery server with a multicast locator refused";
     }
     if (!(e = check_locators(server.metatrafficUnicastLocatorList, "discovery server locator",
-                             allowed)).empty()) {
+                             allowed))
+             .empty()) {
       return e;
     }
   }
@@ -239,11 +241,11 @@ Result<std::unique_ptr<Participant>> Participant::create(const DdsSettings& s,
 
 Participant::~Participant() { destroy_participant(participant_); }
 
-Result<fdds::Topic*> Participant::topic(const TopicSpec& spec, fdds::TypeSupport type) {
+Result<fdds::Topic*> Participant::topic(const TopicSpec& spec, const fdds::TypeSupport& type) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (type.get_type_name() != spec.type_name) {
-    return Error{std::string("topic '") + spec.name + "' carries " + spec.type_name +
-                 ", not " + type.get_type_name()};
+    return Error{std::string("topic '") + spec.name + "' carries " + spec.type_name + ", not " +
+                 type.get_type_name()};
   }
   auto it = topics_.find(spec.name);
   if (it != topics_.end()) return it->second;

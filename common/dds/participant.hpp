@@ -14,9 +14,11 @@
 //   auto p = kite::dds::Participant::create(s, "estimator");
 //   if (!p) { spdlog::error("{}", p.error()); return 1; }
 //   auto meas = kite::dds::Reader<kite_msgs::Measurement,
-//                                 kite_msgs::MeasurementPubSubType>::create(**p, kite::dds::kMeasurement);
+//                                 kite_msgs::MeasurementPubSubType>::create(**p,
+//                                 kite::dds::kMeasurement);
 //   auto state = kite::dds::Writer<kite_msgs::KiteState,
-//                                  kite_msgs::KiteStatePubSubType>::create(**p, kite::dds::kKiteState);
+//                                  kite_msgs::KiteStatePubSubType>::create(**p,
+//                                  kite::dds::kKiteState);
 //   // ... destroy readers/writers before the Participant (declare the Participant first).
 #pragma once
 
@@ -88,7 +90,7 @@ class Participant {
 
   // The topic `spec` with type `type` (registered on first use). Refuses a type whose
   // name differs from spec.type_name, so a topic can never carry the wrong type.
-  Result<fdds::Topic*> topic(const TopicSpec& spec, fdds::TypeSupport type);
+  Result<fdds::Topic*> topic(const TopicSpec& spec, const fdds::TypeSupport& type);
 
  private:
   Participant(const DdsSettings& s, std::string name, fdds::DomainParticipant* p);

@@ -2,10 +2,8 @@
 // layer return it instead of throwing, so a service can print the message and exit
 // non-zero before it runs.
 //
-//   kite::dds::Result<int> parse(...) { if (bad) return kite::dds::Error{"x: must be > 0"}; return 3; }
-//   auto r = parse(...);
-//   if (!r) { spdlog::error("{}", r.error()); return 1; }
-//   use(*r);
+//   kite::dds::Result<int> parse(...) { if (bad) return kite::dds::Error{"x: must be > 0"}; return
+//   3; } auto r = parse(...); if (!r) { spdlog::error("{}", r.error()); return 1; } use(*r);
 #pragma once
 
 #include <cassert>
@@ -22,7 +20,7 @@ struct Error {
 template <class T>
 class Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : value_(std::move(value)) {}     // NOLINT(google-explicit-constructor)
   Result(Error e) : error_(std::move(e.message)) {  // NOLINT(google-explicit-constructor)
     assert(!error_.empty() && "an Error must say what went wrong");
   }

@@ -12,8 +12,8 @@ bool is_bindable_ipv4(const std::string& a) {
   in_addr addr{};
   if (inet_pton(AF_INET, a.c_str(), &addr) != 1) return false;
   const uint32_t h = ntohl(addr.s_addr);
-  if (h == 0u) return false;                        // 0.0.0.0: any interface
-  if (h == 0xFFFFFFFFu) return false;               // broadcast
+  if (h == 0u) return false;                           // 0.0.0.0: any interface
+  if (h == 0xFFFFFFFFu) return false;                  // broadcast
   if ((h & 0xF0000000u) == 0xE0000000u) return false;  // 224.0.0.0/4 multicast
   return true;
 }
@@ -55,8 +55,8 @@ std::string DdsSettings::validate() const {
   }
   const double d = deadline_ms() * 1e-3;
   if (!(d - 1e-3 > period_s + 1e-12 && d < 2.0 * period_s - 1e-12)) {
-    e << "dds.deadline_s = " << deadline_s << " (applied as " << deadline_ms()
-      << " ms, effective " << (deadline_ms() > 0 ? deadline_ms() - 1 : 0) << ".." << deadline_ms()
+    e << "dds.deadline_s = " << deadline_s << " (applied as " << deadline_ms() << " ms, effective "
+      << (deadline_ms() > 0 ? deadline_ms() - 1 : 0) << ".." << deadline_ms()
       << " ms): must satisfy period_s < deadline_s - 1 ms and deadline_s < 2 period_s, i.e. ("
       << (period_s + 1e-3) << ", " << 2.0 * period_s << ") s for period_s = " << period_s;
     return e.str();

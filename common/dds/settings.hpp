@@ -10,11 +10,11 @@ namespace kite::dds {
 
 // Optional discovery-server client mode (fast-discovery-server / `fastdds discovery`).
 struct DiscoveryServerSettings {
-  bool enabled = false;             // false: simple discovery over unicast initial peers
+  bool enabled = false;               // false: simple discovery over unicast initial peers
   std::string address = "127.0.0.1";  // IPv4 address of the server; must be an allowed address
-  uint16_t port = 11811;            // [-] UDP port of the server, 1024..65535
-  uint32_t server_id = 0;           // [-] server id of `fastdds discovery -i <id>`, 0..255
-  bool super_client = false;        // true: SUPER_CLIENT (sees every topic, e.g. the recorder)
+  uint16_t port = 11811;              // [-] UDP port of the server, 1024..65535
+  uint32_t server_id = 0;             // [-] server id of `fastdds discovery -i <id>`, 0..255
+  bool super_client = false;          // true: SUPER_CLIENT (sees every topic, e.g. the recorder)
 };
 
 struct DdsSettings {
@@ -23,10 +23,12 @@ struct DdsSettings {
   // unicast locators and the initial peers. 127.0.0.1 on a single host; add the
   // addresses of the network namespaces / hosts of a multi-host deployment.
   std::vector<std::string> allowed_addresses{"127.0.0.1"};
-  bool shared_memory = true;             // also add the SHM transport (same host only)
-  uint32_t max_initial_peers_range = 32;  // [-] participants per host reachable by unicast discovery, 1..120
-  double lease_duration_s = 3.0;         // [s] participant lease: a dead peer is dropped after this, 0.5..60
-  double announcement_period_s = 1.0;    // [s] participant announcement period, < lease_duration_s
+  bool shared_memory = true;  // also add the SHM transport (same host only)
+  uint32_t max_initial_peers_range =
+      32;  // [-] participants per host reachable by unicast discovery, 1..120
+  double lease_duration_s =
+      3.0;  // [s] participant lease: a dead peer is dropped after this, 0.5..60
+  double announcement_period_s = 1.0;  // [s] participant announcement period, < lease_duration_s
   // Periodic (100 Hz) topics: nominal period and the DEADLINE requested by readers and
   // offered by writers, rounded to whole milliseconds. Fast DDS 2.9 re-arms its deadline
   // timer with the remaining time truncated to whole ms, so a requested D ms fires after

@@ -83,7 +83,8 @@ Result<std::vector<UdpSocket>> udp_sockets_of_this_process() {
   closedir(d);
   std::vector<UdpSocket> out;
   for (bool v6 : {false, true}) {
-    for (const auto& e : parse_proc_net_udp(read_file(v6 ? "/proc/self/net/udp6" : "/proc/self/net/udp"), v6)) {
+    for (const auto& e :
+         parse_proc_net_udp(read_file(v6 ? "/proc/self/net/udp6" : "/proc/self/net/udp"), v6)) {
       if (inodes.count(e.inode) != 0) out.push_back(e.socket);
     }
   }

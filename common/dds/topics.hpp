@@ -1,16 +1,17 @@
 // The one registry of topic names, their types and their QoS (DESIGN.md rule 3).
 //
-// | topic                    | type                       | kind     | QoS                                  |
+// | topic                    | type                       | kind     | QoS |
 // |--------------------------|----------------------------|----------|--------------------------------------|
-// | kite/measurement         | kite_msgs::Measurement     | periodic | best effort, volatile, keep-last 1, deadline |
-// | kite/state               | kite_msgs::KiteState       | periodic |                 "                    |
-// | guidance/heading_command | kite_msgs::HeadingCommand  | periodic |                 "                    |
-// | steering/command         | kite_msgs::SteeringCommand | periodic |                 "                    |
-// | sim/truth                | kite_msgs::SimTruth        | periodic |                 "                    |
-// | model/parameters         | kite_msgs::ModelParameters | config   | reliable, transient-local, keep-last 1 |
-// | guidance/reference_path  | kite_msgs::ReferencePath   | config   |                 "                    |
-// | guidance/limits          | kite_msgs::TrackingLimits  | config   |                 "                    |
-// | system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last 10     |
+// | kite/measurement         | kite_msgs::Measurement     | periodic | best effort, volatile,
+// keep-last 1, deadline | | kite/state               | kite_msgs::KiteState       | periodic | " |
+// | guidance/heading_command | kite_msgs::HeadingCommand  | periodic |                 " | |
+// steering/command         | kite_msgs::SteeringCommand | periodic |                 " | |
+// sim/truth                | kite_msgs::SimTruth        | periodic |                 " | |
+// model/parameters         | kite_msgs::ModelParameters | config   | reliable, transient-local,
+// keep-last 1 | | guidance/reference_path  | kite_msgs::ReferencePath   | config   | " | |
+// guidance/limits          | kite_msgs::TrackingLimits  | config   |                 " | |
+// system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last
+// 10     |
 //
 // Periodic deadline: readers request DdsSettings::deadline_ms() (16 ms by default for a
 // 10 ms period: 15 ms effective, see settings.hpp), writers offer the same value
@@ -53,9 +54,9 @@ inline constexpr TopicSpec kSteeringCommand{"steering/command", "kite_msgs::Stee
 inline constexpr TopicSpec kSimTruth{"sim/truth", "kite_msgs::SimTruth", TopicKind::kPeriodic};
 inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKind::kHealth};
 
-inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,     kModelParameters,
+inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kModelParameters,
                                            kReferencePath,   kTrackingLimits, kHeadingCommand,
-                                           kSteeringCommand, kSimTruth,      kHealth};
+                                           kSteeringCommand, kSimTruth,       kHealth};
 
 // Looks a topic up by name; nullptr if it is not one of ours.
 const TopicSpec* find_topic(const char* name);

@@ -49,13 +49,15 @@ double percentile_us(std::vector<int64_t> v, double q) {
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
-  const auto timeout_ns = static_cast<uint64_t>(arg_long(argc, argv, "--timeout-ms", 20000)) * 1000000ull;
-  const auto linger_ns = static_cast<uint64_t>(arg_long(argc, argv, "--linger-ms", 300)) * 1000000ull;
+  const auto timeout_ns =
+      static_cast<uint64_t>(arg_long(argc, argv, "--timeout-ms", 20000)) * 1000000ull;
+  const auto linger_ns =
+      static_cast<uint64_t>(arg_long(argc, argv, "--linger-ms", 300)) * 1000000ull;
   const long watch_seq = arg_long(argc, argv, "--watch-seq", -1);
 
   // Before the participant, so that the Fast DDS threads inherit it.
-  const std::string rt = kite::dds::set_realtime_priority(
-      static_cast<int>(arg_long(argc, argv, "--rt-priority", 0)));
+  const std::string rt =
+      kite::dds::set_realtime_priority(static_cast<int>(arg_long(argc, argv, "--rt-priority", 0)));
   std::printf("rt=%s\n", rt.empty() ? "ok" : rt.c_str());
   auto p = kite::dds::Participant::create(s, "dds_test_reader");
   if (!p) {
@@ -148,7 +150,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>((*r)->missed_deadlines()));
   std::printf("jitter_events=%llu\n", static_cast<unsigned long long>(jitter_events));
   if (watch_seq >= 0) std::printf("missed_across_watch=%lld\n", missed_across_watch);
-  std::printf("notice_after_last_ms=%.3f\n", notice_ns < 0 ? -1.0 : static_cast<double>(notice_ns) * 1e-6);
+  std::printf("notice_after_last_ms=%.3f\n",
+              notice_ns < 0 ? -1.0 : static_cast<double>(notice_ns) * 1e-6);
   std::printf("latency_p50_us=%.1f\nlatency_p99_us=%.1f\nlatency_max_us=%.1f\n",
               percentile_us(latency_ns, 0.5), percentile_us(latency_ns, 0.99),
               percentile_us(latency_ns, 1.0));

@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
   const long wait_match_ms = arg_long(argc, argv, "--wait-match-ms", 5000);
 
   // Before the participant, so that the Fast DDS threads inherit it.
-  const std::string rt = kite::dds::set_realtime_priority(
-      static_cast<int>(arg_long(argc, argv, "--rt-priority", 0)));
+  const std::string rt =
+      kite::dds::set_realtime_priority(static_cast<int>(arg_long(argc, argv, "--rt-priority", 0)));
   std::printf("rt=%s\n", rt.empty() ? "ok" : rt.c_str());
   auto p = kite::dds::Participant::create(s, "dds_test_writer");
   if (!p) {
@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
     // descheduled)? Then the reader's deadline rightly fires.
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
-    const long gap = (now.tv_sec - last_write.tv_sec) * 1000000000L + (now.tv_nsec - last_write.tv_nsec);
+    const long gap =
+        (now.tv_sec - last_write.tv_sec) * 1000000000L + (now.tv_nsec - last_write.tv_nsec);
     if (written > 1 && i != skip + 1 && gap > deadline_ns) ++late_writes;
     last_write = now;
   }

@@ -37,7 +37,8 @@ TEST(InProcess, LatestBoxReaderGetsTheNewestSample) {
   auto w = KiteStateWriter::create(**pw, kKiteState);
   auto r = KiteStateReader::create(**pr, kKiteState);
   ASSERT_TRUE(w && r);
-  ASSERT_TRUE(eventually([&] { return (*w)->matched_readers() > 0 && (*r)->matched_writers() > 0; }));
+  ASSERT_TRUE(
+      eventually([&] { return (*w)->matched_readers() > 0 && (*r)->matched_writers() > 0; }));
   EXPECT_EQ((*r)->latest(), nullptr);
   kite_msgs::KiteState s;
   s.status(kite_msgs::ESTIMATE_OK);
@@ -76,7 +77,8 @@ TEST(InProcess, DataWaiterReportsDataTimeoutAndWake) {
   ASSERT_EQ(waiter.add(**r), "");
   // Best effort: both sides must have matched before the sample is sent.
   ASSERT_TRUE(eventually([&] {
-    return (*w)->matched_readers() >= 2 && (*r)->matched_writers() > 0 && (*boxed)->matched_writers() > 0;
+    return (*w)->matched_readers() >= 2 && (*r)->matched_writers() > 0 &&
+           (*boxed)->matched_writers() > 0;
   }));
   EXPECT_EQ(waiter.wait(std::chrono::milliseconds(20)), WaitResult::kTimeout);
   kite_msgs::SteeringCommand c;
@@ -107,8 +109,9 @@ TEST(InProcess, ConfigTopicsReachLateJoiners) {
   // The reader joins afterwards and still gets the path (reliable, transient-local).
   auto pr = Participant::create(settings(23), "mpc");
   ASSERT_TRUE(pr);
-  auto r = ReferencePathReader::create(**pr, kReferencePath, ReaderMode::kLatestBox,
-                                       [](kite_msgs::ReferencePath& p) { p.points().reserve(kMaxPathPoints); });
+  auto r = ReferencePathReader::create(
+      **pr, kReferencePath, ReaderMode::kLatestBox,
+      [](kite_msgs::ReferencePath& p) { p.points().reserve(kMaxPathPoints); });
   ASSERT_TRUE(r);
   ASSERT_TRUE(eventually([&] { return (*r)->received() >= 1; }, 10000));
   const auto* got = (*r)->latest();

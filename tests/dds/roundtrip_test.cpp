@@ -238,15 +238,19 @@ TEST(Roundtrip, Health) {
 // The registry and the generated types agree on every type name.
 TEST(Registry, TopicTypeNamesMatchGeneratedTypes) {
   using kite::dds::find_topic;
-  EXPECT_EQ(std::string(find_topic("kite/measurement")->type_name), MeasurementPubSubType().getName());
+  EXPECT_EQ(std::string(find_topic("kite/measurement")->type_name),
+            MeasurementPubSubType().getName());
   EXPECT_EQ(std::string(find_topic("kite/state")->type_name), KiteStatePubSubType().getName());
-  EXPECT_EQ(std::string(find_topic("model/parameters")->type_name), ModelParametersPubSubType().getName());
+  EXPECT_EQ(std::string(find_topic("model/parameters")->type_name),
+            ModelParametersPubSubType().getName());
   EXPECT_EQ(std::string(find_topic("guidance/reference_path")->type_name),
             ReferencePathPubSubType().getName());
-  EXPECT_EQ(std::string(find_topic("guidance/limits")->type_name), TrackingLimitsPubSubType().getName());
+  EXPECT_EQ(std::string(find_topic("guidance/limits")->type_name),
+            TrackingLimitsPubSubType().getName());
   EXPECT_EQ(std::string(find_topic("guidance/heading_command")->type_name),
             HeadingCommandPubSubType().getName());
-  EXPECT_EQ(std::string(find_topic("steering/command")->type_name), SteeringCommandPubSubType().getName());
+  EXPECT_EQ(std::string(find_topic("steering/command")->type_name),
+            SteeringCommandPubSubType().getName());
   EXPECT_EQ(std::string(find_topic("sim/truth")->type_name), SimTruthPubSubType().getName());
   EXPECT_EQ(std::string(find_topic("system/health")->type_name), HealthPubSubType().getName());
   EXPECT_EQ(find_topic("kite/nope"), nullptr);

@@ -95,9 +95,11 @@ TEST(TwoProcess, RunsInsideAnIsolatedNetworkNamespace) {
 
 // 10 s at 100 Hz: every sample arrives, no deadline fires, the sockets stay on loopback.
 TEST(TwoProcess, TenSecondsOfNormalPublishingMissNoDeadline) {
-  Child reader = spawn("dds_test_reader", {"--domain", "11", "--linger-ms", "300", "--rt-priority", kRt}, "r1");
+  Child reader = spawn("dds_test_reader",
+                       {"--domain", "11", "--linger-ms", "300", "--rt-priority", kRt}, "r1");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
-  Child writer = spawn("dds_test_writer", {"--domain", "11", "--count", "1000", "--rt-priority", kRt}, "w1");
+  Child writer =
+      spawn("dds_test_writer", {"--domain", "11", "--count", "1000", "--rt-priority", kRt}, "w1");
   EXPECT_EQ(wait_exit(writer), 0);
   EXPECT_EQ(wait_exit(reader), 0);
   const auto r = output(reader), w = output(writer);
@@ -126,10 +128,13 @@ TEST(TwoProcess, TenSecondsOfNormalPublishingMissNoDeadline) {
 
 // One deliberately skipped sample is one missed deadline (or more), nothing else.
 TEST(TwoProcess, OneSkippedSampleIsDetected) {
-  Child reader = spawn("dds_test_reader", {"--domain", "12", "--linger-ms", "300", "--rt-priority", kRt, "--watch-seq", "150"}, "r2");
+  Child reader = spawn(
+      "dds_test_reader",
+      {"--domain", "12", "--linger-ms", "300", "--rt-priority", kRt, "--watch-seq", "150"}, "r2");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
   Child writer =
-      spawn("dds_test_writer", {"--domain", "12", "--count", "300", "--skip", "150", "--rt-priority", kRt}, "w2");
+      spawn("dds_test_writer",
+            {"--domain", "12", "--count", "300", "--skip", "150", "--rt-priority", kRt}, "w2");
   EXPECT_EQ(wait_exit(writer), 0);
   EXPECT_EQ(wait_exit(reader), 0);
   const auto r = output(reader), w = output(writer);
@@ -144,9 +149,11 @@ TEST(TwoProcess, OneSkippedSampleIsDetected) {
 
 // A killed writer is noticed by the reader's deadline, not only by the 3 s lease.
 TEST(TwoProcess, KilledWriterIsNoticedByTheDeadline) {
-  Child reader = spawn("dds_test_reader", {"--domain", "13", "--linger-ms", "300", "--rt-priority", kRt}, "r3");
+  Child reader = spawn("dds_test_reader",
+                       {"--domain", "13", "--linger-ms", "300", "--rt-priority", kRt}, "r3");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
-  Child writer = spawn("dds_test_writer", {"--domain", "13", "--count", "100000", "--rt-priority", kRt}, "w3");
+  Child writer =
+      spawn("dds_test_writer", {"--domain", "13", "--count", "100000", "--rt-priority", kRt}, "w3");
   ASSERT_TRUE(wait_for_key(writer, "matched", 8000));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(writer.pid, SIGKILL);
