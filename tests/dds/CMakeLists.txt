@@ -28,3 +28,13 @@ if(KITE_BUILD_TESTS)
            COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:dds_inprocess_test>)
   set_tests_properties(dds_inprocess PROPERTIES LABELS integration TIMEOUT 60)
 endif()
+
+# Discovery-server client mode against `fastdds discovery` with the project server profile.
+find_program(FASTDDS_CLI fastdds)
+if(KITE_BUILD_TESTS AND FASTDDS_CLI)
+  add_test(NAME dds_discovery_server
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/discovery_server_test.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(dds_discovery_server PROPERTIES LABELS integration TIMEOUT 60)
+endif()

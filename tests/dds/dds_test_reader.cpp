@@ -49,6 +49,11 @@ double percentile_us(std::vector<int64_t> v, double q) {
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
+  // --discovery-server PORT: client of a discovery server on 127.0.0.1:PORT, id 0.
+  if (const long ds = arg_long(argc, argv, "--discovery-server", 0); ds > 0) {
+    s.discovery_server.enabled = true;
+    s.discovery_server.port = static_cast<uint16_t>(ds);
+  }
   const auto timeout_ns =
       static_cast<uint64_t>(arg_long(argc, argv, "--timeout-ms", 20000)) * 1000000ull;
   const auto linger_ns =

@@ -40,6 +40,11 @@ void add_ns(timespec& t, long ns) {
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
+  // --discovery-server PORT: client of a discovery server on 127.0.0.1:PORT, id 0.
+  if (const long ds = arg_long(argc, argv, "--discovery-server", 0); ds > 0) {
+    s.discovery_server.enabled = true;
+    s.discovery_server.port = static_cast<uint16_t>(ds);
+  }
   const long count = arg_long(argc, argv, "--count", 1000);
   const long period_ms = arg_long(argc, argv, "--period-ms", 10);
   const long skip = arg_long(argc, argv, "--skip", -1);
