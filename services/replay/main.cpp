@@ -1,0 +1,558 @@
+// kite-replay: publishes the messages of an MCAP recording on their topics
+// (docs/replay.md).
+//
+// Timed mode (default): message i is written at t0 + (log_time_i - origin) / rate on an
+//   absolute CLOCK_MONOTONIC schedule (no drift), origin = first message + --start.
+//   Samples are written unchanged, header included (the stamps are data, DESIGN rule 2).
+//   Config topics (reliable, transient-local) recorded before --start are published at
+//   t0 with their latest value, so a service under test has its parameters.
+// Lockstep mode (--lockstep): no clock. Each sample of a trigger topic is written, then
+//   the replay waits until every --lockstep-output topic has delivered one more sample;
+//   other inputs are written first and acknowledged (reliable) or given --settle-us
+//   (best effort). The run goes as fast as the service under test and is reproducible.
+// --out FILE records the --lockstep-output samples; --compare checks them against the
+//   same topic in the recording, matched by header.seq, equal except
+//   header.publish_stamp_ns. Exit 1 if any differs or is missing.
+#include "dds/participant.hpp"
+#include "dds/realtime.hpp"
+#include "dds/stamp.hpp"
+#include "dds/topics.hpp"
+#include "mcap/reader.hpp"
+#include "recorder/recording_file.hpp"
+#include "replay/topic_io.hpp"
+#include "service/service.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace mc = kite::mcap;
+using kite::service::StepResult;
+
+struct ReplayOptions {
+  std::string file;
+  double rate = 1.0;
+  double start_s = 0.0;
+  double end_s = -1.0;  // <0: to the end
+  std::vector<std::string> topics;
+  std::vector<std::string> remaps;
+  bool lockstep = false;
+  std::vector<std::string> outputs;
+  std::vector<std::string> triggers;
+  double lockstep_timeout_s = 2.0;
+  int settle_us = 2000;
+  std::string out;
+  bool compare = false;
+  double wait_match_s = -1.0;  // <0: 2 s timed, 10 s lockstep
+  uint32_t domain = 0;
+  int rt_priority = 0;
+  std::string timing_csv;
+};
+
+uint64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<uint64_t>(ts.tv_nsec);
+}
+
+// Sleeps until CLOCK_MONOTONIC reaches `t` [ns], in slices so that a stop is seen.
+void sleep_until_mono(uint64_t t) {
+  constexpr uint64_t kSlice = 100'000'000;
+  while (!kite::service::stop_requested()) {
+    const uint64_t now = mono_ns();
+    if (now >= t) return;
+    const uint64_t until = (t - now > kSlice) ? now + kSlice : t;
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(until / 1000000000ULL);
+    ts.tv_nsec = static_cast<long>(until % 1000000000ULL);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+}
+
+struct Input {
+  const kite::dds::TopicSpec* spec = nullptr;
+  std::string topic;  // published name (after --remap)
+  std::unique_ptr<kite::replay::SampleWriter> writer;
+  bool trigger = false;
+  uint64_t written = 0;
+};
+
+// Output samples of the service under test, received on DDS threads.
+struct OutputLog {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::map<std::string, uint64_t> counts;
+  std::vector<std::pair<std::string, kite::recorder::QueuedSample>> samples;
+};
+
+class ReplayNode : public kite::service::Node {
+ public:
+  ReplayNode(const kite::service::ServiceContext& ctx, const ReplayOptions& o) : ctx_(ctx), opt_(o) {}
+
+  std::string configure(const kite::config::SystemConfig&) override {
+    if (!(opt_.rate > 0.0) || !std::isfinite(opt_.rate)) return "--rate must be > 0";
+    if (opt_.start_s < 0.0) return "--start must be >= 0";
+    if (opt_.end_s >= 0.0 && opt_.end_s <= opt_.start_s) return "--end must be > --start";
+    if (opt_.lockstep && opt_.outputs.empty()) return "--lockstep needs --lockstep-output TOPIC";
+    if ((!opt_.out.empty() || opt_.compare) && opt_.outputs.empty()) {
+      return "--out/--compare need --lockstep-output TOPIC";
+    }
+    if (opt_.wait_match_s < 0.0) opt_.wait_match_s = opt_.lockstep ? 10.0 : 2.0;
+
+    std::map<std::string, std::string> remap;
+    for (const auto& r : opt_.remaps) {
+      const auto eq = r.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == r.size()) {
+        return "--remap '" + r + "': expected FROM=TO";
+      }
+      remap[r.substr(0, eq)] = r.substr(eq + 1);
+    }
+
+    mc::ReaderOptions ro;
+    ro.allow_partial = true;  // a killed recording replays up to its last chunk
+    if (auto s = reader_.open(opt_.file, ro); !s.ok()) return opt_.file + ": " + s.message;
+    if (!reader_.damage().ok()) {
+      ctx_.logger->warn("{}: damaged, replaying what is readable: {}", opt_.file,
+                        reader_.damage().message);
+    }
+
+    const std::set<std::string> outputs(opt_.outputs.begin(), opt_.outputs.end());
+    std::set<std::string> wanted(opt_.topics.begin(), opt_.topics.end());
+    for (const auto& t : wanted) {
+      if (reader_.channel_by_topic(t) == nullptr) return "--topics: '" + t + "' is not in " + opt_.file;
+    }
+    for (const auto& t : opt_.triggers) {
+      if (opt_.topics.empty() ? reader_.channel_by_topic(t) == nullptr : wanted.count(t) == 0) {
+        return "--lockstep-trigger '" + t + "' is not a replayed topic";
+      }
+    }
+    for (const auto& t : outputs) {
+      if (kite::dds::find_topic(t.c_str()) == nullptr) {
+        return "--lockstep-output '" + t + "' is not a project topic";
+      }
+    }
+
+    if (opt_.rt_priority > 0) {
+      if (auto e = kite::dds::set_realtime_priority(opt_.rt_priority); !e.empty()) {
+        ctx_.logger->warn("{}", e);
+      }
+    }
+    settings_.domain_id = opt_.domain;
+    if (auto e = settings_.validate(); !e.empty()) return e;
+    auto p = kite::dds::Participant::create(settings_, ctx_.name);
+    if (!p) return p.error();
+    participant_ = std::move(*p);
+
+    for (const auto& [id, ch] : reader_.channels()) {
+      const bool selected = wanted.empty() ? outputs.count(ch.topic) == 0 : wanted.count(ch.topic) > 0;
+      if (!selected) continue;
+      const auto* spec = kite::dds::find_topic(ch.topic.c_str());
+      if (spec == nullptr || ch.message_encoding != "cdr") {
+        if (!wanted.empty()) return "'" + ch.topic + "' is not a project cdr topic: cannot replay";
+        ctx_.logger->warn("skipping channel '{}' (not a project cdr topic)", ch.topic);
+        continue;
+      }
+      auto it = ch.metadata.find("type_name");
+      if (it != ch.metadata.end() && it->second != spec->type_name) {
+        return "'" + ch.topic + "' was recorded as " + it->second + ", the registry says " +
+               spec->type_name;
+      }
+      Input in;
+      in.spec = spec;
+      auto rm = remap.find(ch.topic);
+      in.topic = rm == remap.end() ? ch.topic : rm->second;
+      if (opt_.lockstep) {
+        in.trigger = opt_.triggers.empty()
+                         ? spec->kind == kite::dds::TopicKind::kPeriodic
+                         : std::find(opt_.triggers.begin(), opt_.triggers.end(), ch.topic) !=
+                               opt_.triggers.end();
+      }
+      auto w = kite::replay::find_type_ops(spec->type_name)->make_writer(*participant_, *spec, in.topic);
+      if (!w) return w.error();
+      in.writer = std::move(*w);
+      inputs_[id] = std::move(in);
+    }
+    for (const auto& [from, to] : remap) {
+      const auto* ch = reader_.channel_by_topic(from);
+      if (ch == nullptr || inputs_.count(ch->id) == 0) return "--remap: '" + from + "' is not replayed";
+    }
+    if (inputs_.empty()) return "nothing to replay: no selected project topic in " + opt_.file;
+    if (opt_.lockstep) {
+      bool any = false;
+      for (const auto& [id, in] : inputs_) any = any || in.trigger;
+      if (!any) return "--lockstep: no trigger topic among the inputs (see --lockstep-trigger)";
+    }
+
+    for (const auto& t : outputs) {
+      const auto* spec = kite::dds::find_topic(t.c_str());
+      const std::string name = t;
+      auto r = kite::replay::find_type_ops(spec->type_name)
+                   ->make_reader(*participant_, *spec, [this, name](const kite::replay::SampleView& v) {
+                     kite::recorder::QueuedSample s;
+                     s.sequence = static_cast<uint32_t>(v.seq & 0xffffffffu);
+                     s.log_time = v.reception_ns;
+                     s.publish_time = v.publish_ns != 0 ? v.publish_ns : v.reception_ns;
+                     s.data.assign(v.data, v.data + v.size);
+                     {
+                       std::lock_guard<std::mutex> lock(outputs_.mutex);
+                       ++outputs_.counts[name];
+                       outputs_.samples.emplace_back(name, std::move(s));
+                     }
+                     outputs_.cv.notify_all();
+                   });
+      if (!r) return r.error();
+      output_readers_[t] = std::move(*r);
+    }
+    return {};
+  }
+
+  std::string activate() override {
+    // Discovery: wait until the inputs have readers and the outputs a writer.
+    const uint64_t deadline = mono_ns() + static_cast<uint64_t>(opt_.wait_match_s * 1e9);
+    std::vector<std::string> missing;
+    while (!kite::service::stop_requested()) {
+      missing.clear();
+      for (const auto& [id, in] : inputs_) {
+        if (in.writer->matched_readers() < 1) missing.push_back("no reader of '" + in.topic + "'");
+      }
+      for (const auto& [t, r] : output_readers_) {
+        if (r->matched_writers() < 1) missing.push_back("no writer of '" + t + "'");
+      }
+      if (missing.empty() || mono_ns() > deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!missing.empty()) {
+      std::string all;
+      for (const auto& m : missing) all += (all.empty() ? "" : "; ") + m;
+      if (opt_.lockstep) return "lockstep after " + std::to_string(opt_.wait_match_s) + " s: " + all;
+      ctx_.logger->warn("after {} s: {} (replaying anyway)", opt_.wait_match_s, all);
+    }
+    // Let the readers' first matched heartbeats settle so the first sample is not lost.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return {};
+  }
+
+  StepResult step() override {
+    const auto& stats = reader_.statistics();
+    const uint64_t file_start = stats.message_start_time;
+    const uint64_t origin = file_start + static_cast<uint64_t>(opt_.start_s * 1e9);
+    const uint64_t end = opt_.end_s < 0.0 ? UINT64_MAX
+                                          : file_start + static_cast<uint64_t>(opt_.end_s * 1e9);
+    std::set<uint16_t> ids;
+    for (const auto& [id, in] : inputs_) ids.insert(id);
+    if (opt_.compare) {
+      for (const auto& t : opt_.outputs) {
+        if (const auto* ch = reader_.channel_by_topic(t)) ids.insert(ch->id);
+      }
+    }
+
+    std::map<uint16_t, std::vector<uint8_t>> pending_config;  // latest config before origin
+    bool started = false;
+    uint64_t t0 = 0;
+    uint64_t expected = 0;  // outputs expected per output topic (lockstep)
+    std::string failure;
+    std::vector<int64_t> errors_ns;
+    errors_ns.reserve(stats.message_count);
+    std::vector<std::pair<uint64_t, uint64_t>> timing;  // target, actual [ns since t0]
+
+    auto publish = [&](Input& in, const uint8_t* d, size_t n) -> bool {
+      if (!in.writer->write(d, n)) {
+        failure = in.writer->error();
+        return false;
+      }
+      ++in.written;
+      return true;
+    };
+    auto start_now = [&]() -> bool {
+      started = true;
+      t0 = mono_ns();
+      for (auto& [id, bytes] : pending_config) {
+        if (!publish(inputs_[id], bytes.data(), bytes.size())) return false;
+        if (opt_.lockstep) inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+      }
+      return true;
+    };
+
+    const mc::Status st = reader_.read_messages(
+        [&](const mc::MessageView& m) -> bool {
+          if (kite::service::stop_requested()) return false;
+          auto it = inputs_.find(m.channel_id);
+          if (it == inputs_.end()) {  // a recorded output for --compare
+            uint64_t seq = 0;
+            if (kite::replay::read_header(m.data, m.size, nullptr, &seq, nullptr)) {
+              recorded_[m.channel->topic][seq].emplace_back(m.data, m.data + m.size);
+            }
+            return true;
+          }
+          if (m.log_time > end) return true;  // keep reading outputs for --compare
+          Input& in = it->second;
+          if (m.log_time < origin) {
+            if (in.spec->kind == kite::dds::TopicKind::kConfig) {
+              pending_config[m.channel_id].assign(m.data, m.data + m.size);
+            }
+            return true;
+          }
+          if (!started && !start_now()) return false;
+          if (opt_.lockstep) {
+            if (!publish(in, m.data, m.size)) return false;
+            if (in.trigger) {
+              uint64_t seq = 0;
+              kite::replay::read_header(m.data, m.size, nullptr, &seq, nullptr);
+              triggered_seqs_.insert(seq);
+              ++expected;
+              wait_outputs(expected, seq, in.topic);
+            } else if (in.spec->kind != kite::dds::TopicKind::kPeriodic) {
+              in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+            } else {
+              std::this_thread::sleep_for(std::chrono::microseconds(opt_.settle_us));
+            }
+            return true;
+          }
+          const uint64_t target =
+              t0 + static_cast<uint64_t>(static_cast<double>(m.log_time - origin) / opt_.rate);
+          sleep_until_mono(target);
+          const uint64_t actual = mono_ns();
+          if (!publish(in, m.data, m.size)) return false;
+          errors_ns.push_back(static_cast<int64_t>(actual - target));
+          if (!opt_.timing_csv.empty()) timing.emplace_back(target - t0, actual - t0);
+          return true;
+        },
+        mc::ReadOrder::kLogTime, &ids);
+    if (!st.ok()) {
+      ctx_.logger->error("{}: {}", opt_.file, st.message);
+      return StepResult::kFailed;
+    }
+    if (!failure.empty()) {
+      ctx_.logger->error("{}", failure);
+      return StepResult::kFailed;
+    }
+    if (!started && !pending_config.empty() && !start_now()) {
+      ctx_.logger->error("{}", failure);
+      return StepResult::kFailed;
+    }
+    // Reliable inputs: make sure the last samples arrived before the writers go away.
+    for (auto& [id, in] : inputs_) {
+      if (in.spec->kind != kite::dds::TopicKind::kPeriodic) {
+        in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+      }
+    }
+    if (!opt_.outputs.empty() && !opt_.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+
+    report_timing(errors_ns);
+    if (!opt_.timing_csv.empty()) {
+      std::ofstream f(opt_.timing_csv);
+      f << "target_ns,actual_ns\n";
+      for (const auto& [t, a] : timing) f << t << "," << a << "\n";
+    }
+    for (const auto& [id, in] : inputs_) {
+      ctx_.logger->info("'{}': {} written", in.topic, in.written);
+    }
+    return finish() ? StepResult::kFinished : StepResult::kFailed;
+  }
+
+  void deactivate() override {
+    output_readers_.clear();
+    inputs_.clear();
+    participant_.reset();
+  }
+
+ private:
+  void wait_outputs(uint64_t expected, uint64_t seq, const std::string& topic) {
+    std::unique_lock<std::mutex> lock(outputs_.mutex);
+    const auto timeout = std::chrono::microseconds(static_cast<int64_t>(opt_.lockstep_timeout_s * 1e6));
+    const bool ok = outputs_.cv.wait_for(lock, timeout, [&] {
+      for (const auto& t : opt_.outputs) {
+        if (outputs_.counts[t] < expected) return false;
+      }
+      return true;
+    });
+    if (!ok) {
+      ++timeouts_;
+      if (timeouts_ <= 5) {
+        ctx_.logger->warn("lockstep: no output within {} s for '{}' seq {}", opt_.lockstep_timeout_s,
+                          topic, seq);
+      }
+      // Resynchronise: a lost sample must not stall every later step.
+      for (const auto& t : opt_.outputs) {
+        if (outputs_.counts[t] < expected) outputs_.counts[t] = expected;
+      }
+    }
+  }
+
+  void report_timing(std::vector<int64_t>& e) {
+    if (e.empty()) return;
+    std::sort(e.begin(), e.end());
+    auto q = [&](double p) {
+      const size_t i = std::min(e.size() - 1, static_cast<size_t>(p * static_cast<double>(e.size())));
+      return static_cast<double>(e[i]) * 1e-6;
+    };
+    ctx_.logger->info("timing error [ms] (write - schedule, n={}): p50 {:.3f} p99 {:.3f} max {:.3f}",
+                      e.size(), q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
+    std::printf("timing_n=%zu\ntiming_p50_ms=%.4f\ntiming_p99_ms=%.4f\ntiming_max_ms=%.4f\n", e.size(),
+                q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
+    std::fflush(stdout);
+  }
+
+  // --out and --compare. Returns false if the comparison failed.
+  bool finish() {
+    std::vector<std::pair<std::string, kite::recorder::QueuedSample>> samples;
+    std::map<std::string, uint64_t> counts;
+    {
+      std::lock_guard<std::mutex> lock(outputs_.mutex);
+      samples = outputs_.samples;
+      counts = outputs_.counts;
+    }
+    for (const auto& t : opt_.outputs) {
+      uint64_t n = 0;
+      for (const auto& [name, s] : samples) n += name == t ? 1 : 0;
+      ctx_.logger->info("output '{}': {} received", t, n);
+      std::printf("output_%s=%" PRIu64 "\n", t.c_str(), n);
+    }
+    if (opt_.lockstep) std::printf("lockstep_timeouts=%" PRIu64 "\n", timeouts_);
+    if (!opt_.out.empty()) {
+      kite::recorder::RecordingFile f;
+      mc::WriterOptions wo;
+      wo.library = "kite_mcap 0.1; kite-replay " + ctx_.version;
+      auto s = f.open(opt_.out, wo, {{"replay_of", opt_.file}, {"lockstep", opt_.lockstep ? "1" : "0"}});
+      std::map<std::string, uint16_t> ch;
+      for (const auto& t : opt_.outputs) {
+        if (s.ok()) ch[t] = f.add_topic(*kite::dds::find_topic(t.c_str()), t, settings_);
+        if (s.ok() && ch[t] == 0) s = mc::Status::error(f.error());
+      }
+      for (auto& [name, smp] : samples) {
+        if (!s.ok()) break;
+        smp.channel = ch[name];
+        s = f.write(smp);
+      }
+      if (s.ok()) s = f.close();
+      if (!s.ok()) {
+        ctx_.logger->error("--out {}: {}", opt_.out, s.message);
+        return false;
+      }
+    }
+    if (!opt_.compare) return true;
+
+    uint64_t equal = 0, differ = 0, unmatched = 0, missing = 0;
+    for (const auto& t : opt_.outputs) {
+      const auto& rec = recorded_[t];
+      std::set<uint64_t> seen;
+      for (const auto& [name, smp] : samples) {
+        if (name != t) continue;
+        uint64_t seq = 0;
+        kite::replay::read_header(smp.data.data(), smp.data.size(), nullptr, &seq, nullptr);
+        seen.insert(seq);
+        auto it = rec.find(seq);
+        if (it == rec.end()) {
+          ++unmatched;
+          continue;
+        }
+        bool same = false;
+        for (const auto& r : it->second) {
+          same = same || kite::replay::same_except_publish_stamp(r.data(), r.size(), smp.data.data(),
+                                                                  smp.data.size());
+        }
+        if (same) {
+          ++equal;
+          continue;
+        }
+        ++differ;
+        if (differ <= 5) {
+          const auto& r = it->second.front();
+          size_t first = 0;
+          while (first < r.size() && first < smp.data.size() &&
+                 (r[first] == smp.data[first] ||
+                  (first >= kite::replay::kPublishStampOffset &&
+                   first < kite::replay::kPublishStampOffset + kite::replay::kPublishStampSize))) {
+            ++first;
+          }
+          ctx_.logger->error("compare '{}' seq {}: differs from the recording (sizes {} / {}, first byte {})",
+                             t, seq, r.size(), smp.data.size(), first);
+        }
+      }
+      for (const auto& [seq, v] : rec) {
+        if (triggered_seqs_.count(seq) > 0 && seen.count(seq) == 0) ++missing;
+      }
+    }
+    std::printf("compare_equal=%" PRIu64 "\ncompare_differ=%" PRIu64 "\ncompare_missing=%" PRIu64
+                "\ncompare_unmatched=%" PRIu64 "\n",
+                equal, differ, missing, unmatched);
+    std::fflush(stdout);
+    ctx_.logger->info("compare: {} equal, {} differ, {} missing, {} not in the recording", equal,
+                      differ, missing, unmatched);
+    return differ == 0 && missing == 0 && equal > 0;
+  }
+
+  kite::service::ServiceContext ctx_;
+  ReplayOptions opt_;
+  kite::dds::DdsSettings settings_;
+  mc::McapReader reader_;
+  std::unique_ptr<kite::dds::Participant> participant_;
+  std::map<uint16_t, Input> inputs_;
+  std::map<std::string, std::unique_ptr<kite::replay::SampleReader>> output_readers_;
+  OutputLog outputs_;
+  std::map<std::string, std::map<uint64_t, std::vector<std::vector<uint8_t>>>> recorded_;
+  std::set<uint64_t> triggered_seqs_;
+  uint64_t timeouts_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto opt = std::make_shared<ReplayOptions>();
+  kite::service::ServiceSpec spec;
+  spec.name = "replay";
+  spec.description = "publish a recording's topics with the original timing, or in lockstep";
+  spec.add_options = [opt](CLI::App& app) {
+    app.add_option("file", opt->file, "MCAP recording")->required();
+    app.add_option("--rate", opt->rate, "Speed factor (2: twice as fast)")->capture_default_str();
+    app.add_option("--start", opt->start_s, "[s] start offset from the first message")->capture_default_str();
+    app.add_option("--end", opt->end_s, "[s] end offset from the first message (default: end)");
+    app.add_option("--topics", opt->topics, "Topics to replay (default: all but the outputs)")
+        ->delimiter(',');
+    app.add_option("--remap", opt->remaps, "Publish topic FROM as TO (repeatable)")
+        ->type_name("FROM=TO")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.add_flag("--lockstep", opt->lockstep, "One trigger input at a time, waiting for the outputs");
+    app.add_option("--lockstep-output", opt->outputs,
+                   "Output topic of the service under test (repeatable)")
+        ->delimiter(',');
+    app.add_option("--lockstep-trigger", opt->triggers,
+                   "Input topics that each produce one output (default: periodic inputs)")
+        ->delimiter(',');
+    app.add_option("--lockstep-timeout-s", opt->lockstep_timeout_s, "[s] wait for one output")
+        ->capture_default_str();
+    app.add_option("--settle-us", opt->settle_us,
+                   "[us] lockstep pause after a best-effort non-trigger input")
+        ->capture_default_str();
+    app.add_option("--out", opt->out, "Record the received outputs into this MCAP file");
+    app.add_flag("--compare", opt->compare,
+                 "Compare the outputs with the recording (header.seq, all but publish_stamp_ns)");
+    app.add_option("--wait-match-s", opt->wait_match_s,
+                   "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
+    app.add_option("--domain", opt->domain, "DDS domain id")->capture_default_str();
+    app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
+        ->capture_default_str();
+    app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
+  };
+  spec.factory = [opt](const kite::service::ServiceContext& ctx) {
+    return std::make_unique<ReplayNode>(ctx, *opt);
+  };
+  return kite::service::run_service(argc, argv, spec);
+}
