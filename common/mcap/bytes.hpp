@@ -58,12 +58,12 @@ inline size_t begin_record(std::vector<uint8_t>& b, uint8_t opcode) {
 }
 inline void end_record(std::vector<uint8_t>& b, size_t length_at) {
   uint64_t len = b.size() - length_at - 8;
-  for (int i = 0; i < 8; ++i) b[length_at + static_cast<size_t>(i)] = static_cast<uint8_t>(len >> (8 * i));
+  for (int i = 0; i < 8; ++i) {
+    b[length_at + static_cast<size_t>(i)] = static_cast<uint8_t>(len >> (8 * i));
+  }
 }
 
-inline uint16_t get_u16_at(const uint8_t* p) {
-  return static_cast<uint16_t>(p[0] | (p[1] << 8));
-}
+inline uint16_t get_u16_at(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 inline uint32_t get_u32_at(const uint8_t* p) {
   uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = (v << 8) | p[i];

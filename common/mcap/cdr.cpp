@@ -12,7 +12,8 @@ namespace {
 
 class CdrReader {
  public:
-  CdrReader(const idl::TypeLibrary& lib, const uint8_t* d, size_t n, bool little, uint32_t max_depth)
+  CdrReader(const idl::TypeLibrary& lib, const uint8_t* d, size_t n, bool little,
+            uint32_t max_depth)
       : lib_(lib), d_(d), n_(n), little_(little), max_depth_(max_depth) {}
 
   size_t pos() const { return pos_; }
@@ -69,10 +70,23 @@ class CdrReader {
     }
     uint64_t base = 1;
     switch (t.kind) {
-      case Kind::kInt16: case Kind::kUInt16: base = 2; break;
-      case Kind::kInt32: case Kind::kUInt32: case Kind::kFloat: case Kind::kEnum:
-      case Kind::kString: case Kind::kSequence: base = 4; break;
-      case Kind::kInt64: case Kind::kUInt64: case Kind::kDouble: base = 8; break;
+      case Kind::kInt16:
+      case Kind::kUInt16:
+        base = 2;
+        break;
+      case Kind::kInt32:
+      case Kind::kUInt32:
+      case Kind::kFloat:
+      case Kind::kEnum:
+      case Kind::kString:
+      case Kind::kSequence:
+        base = 4;
+        break;
+      case Kind::kInt64:
+      case Kind::kUInt64:
+      case Kind::kDouble:
+        base = 8;
+        break;
       case Kind::kStruct: {
         base = 0;
         const idl::StructDef* sd = depth < 8 ? lib_.find_struct(t.name) : nullptr;
@@ -82,7 +96,9 @@ class CdrReader {
         if (base == 0) base = 1;
         break;
       }
-      default: base = 1; break;
+      default:
+        base = 1;
+        break;
     }
     return mult * base;
   }
@@ -108,7 +124,9 @@ class CdrReader {
 
   bool raw(size_t size, uint64_t& v) {
     if (!align(size)) return false;
-    if (size > remaining()) return fail("payload ends inside a " + std::to_string(size) + "-byte value");
+    if (size > remaining()) {
+      return fail("payload ends inside a " + std::to_string(size) + "-byte value");
+    }
     v = 0;
     for (size_t i = 0; i < size; ++i) {
       uint64_t b = d_[pos_ + (little_ ? i : size - 1 - i)];
@@ -130,15 +148,40 @@ class CdrReader {
     size_t size = 1;
     is_signed = false;
     switch (k) {
-      case Kind::kBool: case Kind::kChar: case Kind::kOctet: case Kind::kUInt8: size = 1; break;
-      case Kind::kInt8: size = 1; is_signed = true; break;
-      case Kind::kInt16: size = 2; is_signed = true; break;
-      case Kind::kUInt16: size = 2; break;
-      case Kind::kInt32: size = 4; is_signed = true; break;
-      case Kind::kUInt32: case Kind::kEnum: size = 4; break;
-      case Kind::kInt64: size = 8; is_signed = true; break;
-      case Kind::kUInt64: size = 8; break;
-      default: return fail("internal: not an integer kind");
+      case Kind::kBool:
+      case Kind::kChar:
+      case Kind::kOctet:
+      case Kind::kUInt8:
+        size = 1;
+        break;
+      case Kind::kInt8:
+        size = 1;
+        is_signed = true;
+        break;
+      case Kind::kInt16:
+        size = 2;
+        is_signed = true;
+        break;
+      case Kind::kUInt16:
+        size = 2;
+        break;
+      case Kind::kInt32:
+        size = 4;
+        is_signed = true;
+        break;
+      case Kind::kUInt32:
+      case Kind::kEnum:
+        size = 4;
+        break;
+      case Kind::kInt64:
+        size = 8;
+        is_signed = true;
+        break;
+      case Kind::kUInt64:
+        size = 8;
+        break;
+      default:
+        return fail("internal: not an integer kind");
     }
     if (!raw(size, x)) return false;
     u = x;
@@ -205,12 +248,15 @@ class CdrReader {
       case Kind::kString: {
         uint32_t len = 0;
         if (!read_u32(len)) return false;
-        if (len > remaining()) return fail("string length " + std::to_string(len) + " runs past the payload");
+        if (len > remaining()) {
+          return fail("string length " + std::to_string(len) + " runs past the payload");
+        }
         size_t n = len;
         // Fast CDR writes the terminating NUL and counts it.
         if (n > 0 && d_[pos_ + n - 1] == 0) --n;
         if (t.bound != 0 && n > t.bound) {
-          return fail("string of " + std::to_string(n) + " characters exceeds its bound " + std::to_string(t.bound));
+          return fail("string of " + std::to_string(n) + " characters exceeds its bound " +
+                      std::to_string(t.bound));
         }
         out = std::string(reinterpret_cast<const char*>(d_ + pos_), n);
         pos_ += len;
@@ -221,7 +267,8 @@ class CdrReader {
         uint32_t count = 0;
         if (!read_u32(count)) return false;
         if (t.bound != 0 && count > t.bound) {
-          return fail("sequence of " + std::to_string(count) + " elements exceeds its bound " + std::to_string(t.bound));
+          return fail("sequence of " + std::to_string(count) + " elements exceeds its bound " +
+                      std::to_string(t.bound));
         }
         if (static_cast<uint64_t>(count) * min_size(*t.element, 0, 0) > remaining()) {
           return fail("sequence count " + std::to_string(count) + " runs past the payload");
@@ -301,13 +348,17 @@ class CdrReader {
 
 }  // namespace
 
-Status decode_cdr(const idl::TypeLibrary& lib, const std::string& type_name, const uint8_t* data, size_t size,
-                  Json& out, const CdrDecodeOptions& options) {
-  if (size < 4) return Status::at(0, "CDR payload of " + std::to_string(size) + " bytes has no encapsulation header");
+Status decode_cdr(const idl::TypeLibrary& lib, const std::string& type_name, const uint8_t* data,
+                  size_t size, Json& out, const CdrDecodeOptions& options) {
+  if (size < 4) {
+    return Status::at(
+        0, "CDR payload of " + std::to_string(size) + " bytes has no encapsulation header");
+  }
   if (data[0] != 0 || data[1] > 1) {
     char buf[96];
-    std::snprintf(buf, sizeof(buf), "encapsulation %02x %02x is not plain CDR (only XCDR1 CDR_BE/CDR_LE)",
-                  data[0], data[1]);
+    std::snprintf(buf, sizeof(buf),
+                  "encapsulation %02x %02x is not plain CDR (only XCDR1 CDR_BE/CDR_LE)", data[0],
+                  data[1]);
     return Status::at(0, buf);
   }
   CdrReader r(lib, data + 4, size - 4, data[1] == 1, options.max_depth);
@@ -315,15 +366,17 @@ Status decode_cdr(const idl::TypeLibrary& lib, const std::string& type_name, con
     return Status::at(r.error_pos(), type_name + " " + r.error());
   }
   if (!options.allow_trailing && r.pos() != size - 4) {
-    return Status::at(r.pos() + 4, std::to_string(size - 4 - r.pos()) + " trailing bytes after " + type_name);
+    return Status::at(r.pos() + 4,
+                      std::to_string(size - 4 - r.pos()) + " trailing bytes after " + type_name);
   }
   return {};
 }
 
 Status ChannelDecoder::init(const Schema& schema, const std::string& message_encoding) {
   if (schema.encoding != "omgidl") {
-    return Status::error("schema " + std::to_string(schema.id) + " '" + schema.name + "' has encoding '" +
-                         schema.encoding + "': only omgidl schemas can be decoded");
+    return Status::error("schema " + std::to_string(schema.id) + " '" + schema.name +
+                         "' has encoding '" + schema.encoding +
+                         "': only omgidl schemas can be decoded");
   }
   if (message_encoding != "cdr") {
     return Status::error("message encoding '" + message_encoding + "': only cdr can be decoded");
@@ -332,7 +385,8 @@ Status ChannelDecoder::init(const Schema& schema, const std::string& message_enc
   Status s = lib_.parse(std::string(schema.data.begin(), schema.data.end()));
   if (!s.ok()) return Status::error("schema '" + schema.name + "': IDL " + s.message);
   if (lib_.find_struct(schema.name) == nullptr) {
-    return Status::error("schema '" + schema.name + "': the IDL text defines no struct of that name");
+    return Status::error("schema '" + schema.name +
+                         "': the IDL text defines no struct of that name");
   }
   root_ = schema.name;
   return {};

@@ -55,8 +55,8 @@ std::string Compressor::compress(Compression c, const uint8_t* in, size_t n,
     if (zstd_cctx_ == nullptr) return "zstd: cannot create context";
     out.resize(ZSTD_compressBound(n));
     // Level 3 (zstd's default): a good ratio at a few hundred MB/s, far above our rate.
-    size_t r = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_), out.data(), out.size(), in,
-                                 n, 3);
+    size_t r =
+        ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_), out.data(), out.size(), in, n, 3);
     if (ZSTD_isError(r)) return std::string("zstd compression failed: ") + ZSTD_getErrorName(r);
     out.resize(r);
     return {};
@@ -86,8 +86,8 @@ std::string decompress(const std::string& name, const uint8_t* in, size_t n, uin
     while (true) {
       size_t dst_size = expected - dst_pos;
       size_t src_size = n - src_pos;
-      size_t r = LZ4F_decompress(dctx, out.data() + dst_pos, &dst_size, in + src_pos, &src_size,
-                                 nullptr);
+      size_t r =
+          LZ4F_decompress(dctx, out.data() + dst_pos, &dst_size, in + src_pos, &src_size, nullptr);
       if (LZ4F_isError(r)) {
         err = std::string("lz4 data corrupt: ") + LZ4F_getErrorName(r);
         break;

@@ -39,7 +39,10 @@ class Lexer {
       char c = s_[i_];
       if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
         size_t b = i_;
-        while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_')) adv();
+        while (i_ < s_.size() &&
+               (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_')) {
+          adv();
+        }
         t.type = Token::kIdent;
         t.text = s_.substr(b, i_ - b);
       } else if (std::isdigit(static_cast<unsigned char>(c))) {
@@ -50,8 +53,9 @@ class Lexer {
           adv();
           while (i_ < s_.size() && std::isxdigit(static_cast<unsigned char>(s_[i_]))) adv();
         } else {
-          while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
-                                    ((s_[i_] == '+' || s_[i_] == '-') && (s_[i_ - 1] == 'e' || s_[i_ - 1] == 'E')))) {
+          while (i_ < s_.size() &&
+                 (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
+                  ((s_[i_] == '+' || s_[i_] == '-') && (s_[i_ - 1] == 'e' || s_[i_ - 1] == 'E')))) {
             if (s_[i_] == '.' || s_[i_] == 'e' || s_[i_] == 'E') is_float = true;
             adv();
           }
@@ -62,8 +66,8 @@ class Lexer {
         } else {
           t.type = Token::kInt;
           std::string digits = t.text;
-          while (!digits.empty() && (digits.back() == 'u' || digits.back() == 'U' || digits.back() == 'l' ||
-                                     digits.back() == 'L')) {
+          while (!digits.empty() && (digits.back() == 'u' || digits.back() == 'U' ||
+                                     digits.back() == 'l' || digits.back() == 'L')) {
             digits.pop_back();
           }
           errno = 0;
@@ -214,9 +218,11 @@ class Parser {
         if (!ident(name)) return false;
       }
       if (name == "optional" || name == "mutable" || name == "external") {
-        return fail("@" + name + " is not supported by the kite CDR decoder (XCDR1 final types only)");
+        return fail("@" + name +
+                    " is not supported by the kite CDR decoder (XCDR1 final types only)");
       }
-      if (name == "extensibility" && is("(") && peek(1).type == Token::kIdent && peek(1).text == "MUTABLE") {
+      if (name == "extensibility" && is("(") && peek(1).type == Token::kIdent &&
+          peek(1).text == "MUTABLE") {
         return fail("@extensibility(MUTABLE) is not supported (XCDR1 final types only)");
       }
       if (is("(")) {
@@ -312,7 +318,9 @@ class Parser {
       std::vector<uint64_t> dims;
       if (!array_dims(dims)) return false;
       m.type.dims.insert(m.type.dims.begin(), dims.begin(), dims.end());
-      if (m.type.dims.size() > kMaxDims) return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
+      if (m.type.dims.size() > kMaxDims) {
+        return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
+      }
       members.push_back(std::move(m));
       if (is(",")) {
         next();
@@ -327,7 +335,9 @@ class Parser {
       next();
       int64_t n = 0;
       if (!const_expr(n)) return false;
-      if (n <= 0 || n > (1 << 24)) return fail("array dimension " + std::to_string(n) + " out of range 1..16777216");
+      if (n <= 0 || n > (1 << 24)) {
+        return fail("array dimension " + std::to_string(n) + " out of range 1..16777216");
+      }
       dims.push_back(static_cast<uint64_t>(n));
       if (!expect("]")) return false;
     }
@@ -378,9 +388,18 @@ class Parser {
     if (!expect("switch") || !expect("(")) return false;
     if (!type_spec(ud.discriminator) || !expect(")") || !expect("{")) return false;
     switch (ud.discriminator.kind) {
-      case Kind::kBool: case Kind::kChar: case Kind::kOctet: case Kind::kInt8: case Kind::kUInt8:
-      case Kind::kInt16: case Kind::kUInt16: case Kind::kInt32: case Kind::kUInt32:
-      case Kind::kInt64: case Kind::kUInt64: case Kind::kEnum:
+      case Kind::kBool:
+      case Kind::kChar:
+      case Kind::kOctet:
+      case Kind::kInt8:
+      case Kind::kUInt8:
+      case Kind::kInt16:
+      case Kind::kUInt16:
+      case Kind::kInt32:
+      case Kind::kUInt32:
+      case Kind::kInt64:
+      case Kind::kUInt64:
+      case Kind::kEnum:
         break;
       default:
         return fail("union " + name + ": discriminator must be an integer, char, boolean or enum");
@@ -435,7 +454,9 @@ class Parser {
       if (!array_dims(dims)) return false;
       TypeRef td = t;
       td.dims.insert(td.dims.begin(), dims.begin(), dims.end());
-      if (td.dims.size() > kMaxDims) return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
+      if (td.dims.size() > kMaxDims) {
+        return fail("more than " + std::to_string(kMaxDims) + " array dimensions");
+      }
       lib_.typedefs_[scope_prefix() + name] = td;
       if (is(",")) {
         next();
@@ -503,11 +524,13 @@ class Parser {
     return false;
   }
 
-  bool resolve(const std::string& name, Kind& kind, std::string& full, TypeRef* typedef_out = nullptr) {
+  bool resolve(const std::string& name, Kind& kind, std::string& full,
+               TypeRef* typedef_out = nullptr) {
     std::string f;
     if (lookup(lib_.structs_, name, f) || lookup(lib_.forward_, name, f)) {
       auto fw = lib_.forward_.find(f);
-      const bool fwd_union = lib_.structs_.count(f) == 0 && fw != lib_.forward_.end() && !fw->second;
+      const bool fwd_union =
+          lib_.structs_.count(f) == 0 && fw != lib_.forward_.end() && !fw->second;
       kind = lib_.unions_.count(f) > 0 || fwd_union ? Kind::kUnion : Kind::kStruct;
       full = f;
       return true;
@@ -568,7 +591,8 @@ class Parser {
       }
       return true;
     }
-    if (is("wstring") || is("wchar") || is("fixed") || is("any") || is("map") || is("bitset") || is("bitmask")) {
+    if (is("wstring") || is("wchar") || is("fixed") || is("any") || is("map") || is("bitset") ||
+        is("bitmask")) {
       return fail("type '" + peek().text + "' is not supported");
     }
     if (kw("unsigned")) {
@@ -581,17 +605,20 @@ class Parser {
       }
       return true;
     }
-    if (kw("short")) { t.kind = Kind::kInt16; return true; }
+    if (kw("short")) {
+      t.kind = Kind::kInt16;
+      return true;
+    }
     if (kw("long")) {
       if (is("double")) return fail("long double is not supported");
       t.kind = kw("long") ? Kind::kInt64 : Kind::kInt32;
       return true;
     }
     static const std::map<std::string, Kind> simple = {
-        {"boolean", Kind::kBool}, {"char", Kind::kChar},     {"octet", Kind::kOctet},
-        {"int8", Kind::kInt8},    {"uint8", Kind::kUInt8},   {"int16", Kind::kInt16},
-        {"uint16", Kind::kUInt16}, {"int32", Kind::kInt32},  {"uint32", Kind::kUInt32},
-        {"int64", Kind::kInt64},  {"uint64", Kind::kUInt64}, {"float", Kind::kFloat},
+        {"boolean", Kind::kBool},  {"char", Kind::kChar},     {"octet", Kind::kOctet},
+        {"int8", Kind::kInt8},     {"uint8", Kind::kUInt8},   {"int16", Kind::kInt16},
+        {"uint16", Kind::kUInt16}, {"int32", Kind::kInt32},   {"uint32", Kind::kUInt32},
+        {"int64", Kind::kInt64},   {"uint64", Kind::kUInt64}, {"float", Kind::kFloat},
         {"double", Kind::kDouble}};
     if (peek().type == Token::kIdent) {
       auto it = simple.find(peek().text);
@@ -639,17 +666,32 @@ class Parser {
   bool const_expr_no_gt(int64_t& v) { return expr_or(v, false); }
   bool expr_or(int64_t& v, bool gt) {
     if (!expr_xor(v, gt)) return false;
-    while (is("|")) { next(); int64_t r; if (!expr_xor(r, gt)) return false; v |= r; }
+    while (is("|")) {
+      next();
+      int64_t r;
+      if (!expr_xor(r, gt)) return false;
+      v |= r;
+    }
     return true;
   }
   bool expr_xor(int64_t& v, bool gt) {
     if (!expr_and(v, gt)) return false;
-    while (is("^")) { next(); int64_t r; if (!expr_and(r, gt)) return false; v ^= r; }
+    while (is("^")) {
+      next();
+      int64_t r;
+      if (!expr_and(r, gt)) return false;
+      v ^= r;
+    }
     return true;
   }
   bool expr_and(int64_t& v, bool gt) {
     if (!expr_shift(v, gt)) return false;
-    while (is("&")) { next(); int64_t r; if (!expr_shift(r, gt)) return false; v &= r; }
+    while (is("&")) {
+      next();
+      int64_t r;
+      if (!expr_shift(r, gt)) return false;
+      v &= r;
+    }
     return true;
   }
   bool expr_shift(int64_t& v, bool gt) {
@@ -683,7 +725,9 @@ class Parser {
       if (op == "*") {
         v = static_cast<int64_t>(static_cast<uint64_t>(v) * static_cast<uint64_t>(r));
       } else {
-        if (r == 0 || (v == INT64_MIN && r == -1)) return fail("division by zero in constant expression");
+        if (r == 0 || (v == INT64_MIN && r == -1)) {
+          return fail("division by zero in constant expression");
+        }
         v = op == "/" ? v / r : v % r;
       }
     }
@@ -692,9 +736,22 @@ class Parser {
   bool expr_unary(int64_t& v) {
     DepthGuard g(depth_);
     if (too_deep()) return false;
-    if (is("-")) { next(); if (!expr_unary(v)) return false; v = static_cast<int64_t>(0 - static_cast<uint64_t>(v)); return true; }
-    if (is("+")) { next(); return expr_unary(v); }
-    if (is("~")) { next(); if (!expr_unary(v)) return false; v = ~v; return true; }
+    if (is("-")) {
+      next();
+      if (!expr_unary(v)) return false;
+      v = static_cast<int64_t>(0 - static_cast<uint64_t>(v));
+      return true;
+    }
+    if (is("+")) {
+      next();
+      return expr_unary(v);
+    }
+    if (is("~")) {
+      next();
+      if (!expr_unary(v)) return false;
+      v = ~v;
+      return true;
+    }
     if (is("(")) {
       next();
       if (!const_expr(v)) return false;
@@ -774,8 +831,8 @@ const UnionDef* TypeLibrary::find_union(const std::string& full_name) const {
 }
 
 namespace {
-Status bundle_rec(const std::string& file, const std::vector<std::string>& dirs, std::set<std::string>& seen,
-                  std::string& out, int depth) {
+Status bundle_rec(const std::string& file, const std::vector<std::string>& dirs,
+                  std::set<std::string>& seen, std::string& out, int depth) {
   if (depth > 32) return Status::error(file + ": #include nesting deeper than 32");
   std::ifstream in(file);
   if (!in) return Status::error(file + ": cannot open");
@@ -790,7 +847,9 @@ Status bundle_rec(const std::string& file, const std::vector<std::string>& dirs,
       if (inc != std::string::npos) {
         size_t q0 = line.find_first_of("\"<", inc);
         size_t q1 = q0 == std::string::npos ? q0 : line.find_first_of("\">", q0 + 1);
-        if (q1 == std::string::npos) return Status::error(file + ":" + std::to_string(n) + ": malformed #include");
+        if (q1 == std::string::npos) {
+          return Status::error(file + ":" + std::to_string(n) + ": malformed #include");
+        }
         std::string name = line.substr(q0 + 1, q1 - q0 - 1);
         std::vector<std::string> cands{dir + "/" + name};
         for (const std::string& d : dirs) cands.push_back(d + "/" + name);
@@ -801,7 +860,9 @@ Status bundle_rec(const std::string& file, const std::vector<std::string>& dirs,
             break;
           }
         }
-        if (found.empty()) return Status::error(file + ":" + std::to_string(n) + ": cannot find included " + name);
+        if (found.empty()) {
+          return Status::error(file + ":" + std::to_string(n) + ": cannot find included " + name);
+        }
         std::string key = found.substr(found.rfind('/') + 1);
         if (seen.insert(key).second) {
           Status s = bundle_rec(found, dirs, seen, out, depth + 1);
@@ -817,7 +878,8 @@ Status bundle_rec(const std::string& file, const std::vector<std::string>& dirs,
 }
 }  // namespace
 
-Status bundle_idl(const std::string& file, const std::vector<std::string>& include_dirs, std::string& out) {
+Status bundle_idl(const std::string& file, const std::vector<std::string>& include_dirs,
+                  std::string& out) {
   out.clear();
   std::set<std::string> seen{file.substr(file.rfind('/') + 1)};
   return bundle_rec(file, include_dirs, seen, out, 0);

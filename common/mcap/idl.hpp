@@ -23,16 +23,32 @@
 namespace kite::mcap::idl {
 
 enum class Kind {
-  kBool, kChar, kOctet, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64,
-  kFloat, kDouble, kString, kSequence, kStruct, kEnum, kUnion
+  kBool,
+  kChar,
+  kOctet,
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat,
+  kDouble,
+  kString,
+  kSequence,
+  kStruct,
+  kEnum,
+  kUnion
 };
 
 struct TypeRef {
   Kind kind = Kind::kInt32;
-  uint64_t bound = 0;                 // string / sequence bound, 0 = unbounded
-  std::string name;                   // full name for struct / enum / union
-  std::shared_ptr<TypeRef> element;   // sequence element
-  std::vector<uint64_t> dims;         // fixed array dimensions, outermost first
+  uint64_t bound = 0;                // string / sequence bound, 0 = unbounded
+  std::string name;                  // full name for struct / enum / union
+  std::shared_ptr<TypeRef> element;  // sequence element
+  std::vector<uint64_t> dims;        // fixed array dimensions, outermost first
 };
 
 struct Member {

@@ -19,21 +19,36 @@ using bytes::Cursor;
 // ---------------------------------------------------------------------------------------
 std::string opcode_name(uint8_t op) {
   switch (static_cast<Opcode>(op)) {
-    case Opcode::kHeader: return "Header";
-    case Opcode::kFooter: return "Footer";
-    case Opcode::kSchema: return "Schema";
-    case Opcode::kChannel: return "Channel";
-    case Opcode::kMessage: return "Message";
-    case Opcode::kChunk: return "Chunk";
-    case Opcode::kMessageIndex: return "MessageIndex";
-    case Opcode::kChunkIndex: return "ChunkIndex";
-    case Opcode::kAttachment: return "Attachment";
-    case Opcode::kAttachmentIndex: return "AttachmentIndex";
-    case Opcode::kStatistics: return "Statistics";
-    case Opcode::kMetadata: return "Metadata";
-    case Opcode::kMetadataIndex: return "MetadataIndex";
-    case Opcode::kSummaryOffset: return "SummaryOffset";
-    case Opcode::kDataEnd: return "DataEnd";
+    case Opcode::kHeader:
+      return "Header";
+    case Opcode::kFooter:
+      return "Footer";
+    case Opcode::kSchema:
+      return "Schema";
+    case Opcode::kChannel:
+      return "Channel";
+    case Opcode::kMessage:
+      return "Message";
+    case Opcode::kChunk:
+      return "Chunk";
+    case Opcode::kMessageIndex:
+      return "MessageIndex";
+    case Opcode::kChunkIndex:
+      return "ChunkIndex";
+    case Opcode::kAttachment:
+      return "Attachment";
+    case Opcode::kAttachmentIndex:
+      return "AttachmentIndex";
+    case Opcode::kStatistics:
+      return "Statistics";
+    case Opcode::kMetadata:
+      return "Metadata";
+    case Opcode::kMetadataIndex:
+      return "MetadataIndex";
+    case Opcode::kSummaryOffset:
+      return "SummaryOffset";
+    case Opcode::kDataEnd:
+      return "DataEnd";
   }
   char buf[24];
   std::snprintf(buf, sizeof(buf), "opcode 0x%02x", op);
@@ -248,17 +263,18 @@ bool McapReader::read_summary() {
   footer_.summary_offset_start = bytes::get_u64_at(b.data() + 17);
   footer_.summary_crc = bytes::get_u32_at(b.data() + 25);
   if (footer_.summary_start == 0) return false;  // no summary: scan
-  if (footer_.summary_start < kMagicSize + kRecordPrefixSize || footer_.summary_start > footer_off ||
-      (footer_.summary_offset_start != 0 &&
-       (footer_.summary_offset_start < footer_.summary_start ||
-        footer_.summary_offset_start > footer_off))) {
+  if (footer_.summary_start < kMagicSize + kRecordPrefixSize ||
+      footer_.summary_start > footer_off ||
+      (footer_.summary_offset_start != 0 && (footer_.summary_offset_start < footer_.summary_start ||
+                                             footer_.summary_offset_start > footer_off))) {
     problems_.push_back(Status::at(footer_off, "Footer summary offsets out of range; scanning"));
     return false;
   }
   // Summary + summary offsets + footer fields before summary_crc.
   const uint64_t crc_len = footer_off + kRecordPrefixSize + 16 - footer_.summary_start;
   if (crc_len > options_.max_chunk_bytes) {
-    problems_.push_back(Status::at(footer_.summary_start, "summary larger than the limit; scanning"));
+    problems_.push_back(
+        Status::at(footer_.summary_start, "summary larger than the limit; scanning"));
     return false;
   }
   if (!read_raw(footer_.summary_start, crc_len, b).ok()) return false;
@@ -272,8 +288,9 @@ bool McapReader::read_summary() {
       return false;
     }
   }
-  const uint64_t end = (footer_.summary_offset_start != 0 ? footer_.summary_offset_start : footer_off) -
-                       footer_.summary_start;
+  const uint64_t end =
+      (footer_.summary_offset_start != 0 ? footer_.summary_offset_start : footer_off) -
+      footer_.summary_start;
   Cursor c(b.data(), end);
   bool have_stats = false;
   std::map<uint16_t, Schema> schemas;
@@ -316,8 +333,8 @@ bool McapReader::read_summary() {
         break;  // indexes we do not use, unknown records: skipped as the spec asks
     }
     if (!ok) {
-      problems_.push_back(Status::at(rec_off, "malformed " + opcode_name(op) +
-                                                  " record in summary; scanning"));
+      problems_.push_back(
+          Status::at(rec_off, "malformed " + opcode_name(op) + " record in summary; scanning"));
       return false;
     }
     c.skip(len);
@@ -359,8 +376,8 @@ bool McapReader::add_schema(const Schema& s, uint64_t offset) {
   if (it == schemas_.end()) {
     schemas_[s.id] = s;
   } else if (!(it->second == s)) {
-    problems_.push_back(Status::at(offset, "Schema " + std::to_string(s.id) +
-                                               " redefined differently; keeping the first"));
+    problems_.push_back(Status::at(
+        offset, "Schema " + std::to_string(s.id) + " redefined differently; keeping the first"));
   }
   return true;
 }
@@ -370,8 +387,8 @@ bool McapReader::add_channel(const Channel& c, uint64_t offset) {
   if (it == channels_.end()) {
     channels_[c.id] = c;
   } else if (!(it->second == c)) {
-    problems_.push_back(Status::at(offset, "Channel " + std::to_string(c.id) +
-                                               " redefined differently; keeping the first"));
+    problems_.push_back(Status::at(
+        offset, "Channel " + std::to_string(c.id) + " redefined differently; keeping the first"));
   }
   return true;
 }
@@ -395,7 +412,8 @@ Status McapReader::parse_chunk_records(uint64_t chunk_offset, const std::vector<
       case Opcode::kSchema: {
         Schema s;
         if (!parse_schema(rc, s)) {
-          return Status::at(chunk_offset, "malformed Schema at uncompressed offset " + std::to_string(rec));
+          return Status::at(chunk_offset,
+                            "malformed Schema at uncompressed offset " + std::to_string(rec));
         }
         add_schema(s, chunk_offset);
         break;
@@ -403,7 +421,8 @@ Status McapReader::parse_chunk_records(uint64_t chunk_offset, const std::vector<
       case Opcode::kChannel: {
         Channel ch;
         if (!parse_channel(rc, ch)) {
-          return Status::at(chunk_offset, "malformed Channel at uncompressed offset " + std::to_string(rec));
+          return Status::at(chunk_offset,
+                            "malformed Channel at uncompressed offset " + std::to_string(rec));
         }
         add_channel(ch, chunk_offset);
         break;
@@ -458,7 +477,9 @@ Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records) const
                                " runs past end of file (" + std::to_string(size_) + " bytes)");
   }
   const uint64_t fixed = 8 + 8 + 8 + 4 + 4;
-  if (len < fixed + 8) return Status::at(off, "Chunk record too short (" + std::to_string(len) + " bytes)");
+  if (len < fixed + 8) {
+    return Status::at(off, "Chunk record too short (" + std::to_string(len) + " bytes)");
+  }
   Status s = read_raw(off + kRecordPrefixSize, len, b);
   if (!s.ok()) return s;
   Cursor c(b.data(), b.size());
@@ -469,17 +490,20 @@ Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records) const
     return Status::at(off, "malformed Chunk record header");
   }
   if (rlen != c.remaining()) {
-    return Status::at(off, "Chunk records length " + std::to_string(rlen) + " does not match the record (" +
-                               std::to_string(c.remaining()) + " bytes left)");
+    return Status::at(off, "Chunk records length " + std::to_string(rlen) +
+                               " does not match the record (" + std::to_string(c.remaining()) +
+                               " bytes left)");
   }
   if (usize > options_.max_chunk_bytes) {
-    return Status::at(off, "Chunk uncompressed_size " + std::to_string(usize) + " exceeds the limit of " +
-                               std::to_string(options_.max_chunk_bytes) + " bytes");
+    return Status::at(off, "Chunk uncompressed_size " + std::to_string(usize) +
+                               " exceeds the limit of " + std::to_string(options_.max_chunk_bytes) +
+                               " bytes");
   }
   std::string err = decompress(comp, c.here(), static_cast<size_t>(rlen), usize, records);
   if (!err.empty()) return Status::at(off, "Chunk: " + err);
   if (options_.verify_crcs && crc != 0) {
-    uint32_t got = static_cast<uint32_t>(crc32(0L, records.data(), static_cast<uInt>(records.size())));
+    uint32_t got =
+        static_cast<uint32_t>(crc32(0L, records.data(), static_cast<uInt>(records.size())));
     if (got != crc) {
       return Status::at(off, "Chunk CRC mismatch (stored " + std::to_string(crc) + ", computed " +
                                  std::to_string(got) + "): chunk corrupt");
@@ -506,8 +530,8 @@ Status McapReader::scan() {
       break;
     }
     if (size_ - off < kRecordPrefixSize) {
-      Status s = problem(off, "truncated record header (" + std::to_string(size_ - off) +
-                                  " bytes left)");
+      Status s =
+          problem(off, "truncated record header (" + std::to_string(size_ - off) + " bytes left)");
       if (!s.ok()) return s;
       break;
     }
@@ -528,8 +552,8 @@ Status McapReader::scan() {
                        op == static_cast<uint8_t>(Opcode::kMetadata) ||
                        op == static_cast<uint8_t>(Opcode::kMessageIndex);
     if (small && len > options_.max_record_bytes) {
-      Status s = problem(off, opcode_name(op) + " record length " + std::to_string(len) +
-                                  " exceeds the limit");
+      Status s = problem(
+          off, opcode_name(op) + " record length " + std::to_string(len) + " exceeds the limit");
       if (!s.ok()) return s;
       off = next;
       continue;
@@ -614,12 +638,16 @@ Status McapReader::scan() {
             stats_.message_start_time = chunk_stats.message_start_time;
             stats_.message_end_time = chunk_stats.message_end_time;
           } else {
-            stats_.message_start_time = std::min(stats_.message_start_time, chunk_stats.message_start_time);
-            stats_.message_end_time = std::max(stats_.message_end_time, chunk_stats.message_end_time);
+            stats_.message_start_time =
+                std::min(stats_.message_start_time, chunk_stats.message_start_time);
+            stats_.message_end_time =
+                std::max(stats_.message_end_time, chunk_stats.message_end_time);
           }
         }
         stats_.message_count += chunk_stats.message_count;
-        for (const auto& kv : chunk_stats.channel_message_counts) stats_.channel_message_counts[kv.first] += kv.second;
+        for (const auto& kv : chunk_stats.channel_message_counts) {
+          stats_.channel_message_counts[kv.first] += kv.second;
+        }
         was_chunk = true;
         break;
       }
@@ -704,9 +732,8 @@ Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
   std::vector<size_t> idx(units_.size());
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
   if (order == ReadOrder::kLogTime) {
-    std::stable_sort(idx.begin(), idx.end(), [this](size_t a, size_t x) {
-      return units_[a].start < units_[x].start;
-    });
+    std::stable_sort(idx.begin(), idx.end(),
+                     [this](size_t a, size_t x) { return units_[a].start < units_[x].start; });
   }
   std::vector<std::vector<uint8_t>> buffers;
   std::vector<MessageView> pending;
@@ -756,8 +783,9 @@ Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
       }
     }
     if (order == ReadOrder::kLogTime) {
-      std::stable_sort(pending.begin(), pending.end(),
-                       [](const MessageView& a, const MessageView& x) { return a.log_time < x.log_time; });
+      std::stable_sort(
+          pending.begin(), pending.end(),
+          [](const MessageView& a, const MessageView& x) { return a.log_time < x.log_time; });
     }
     for (MessageView& m : pending) {
       resolve(m);

@@ -24,9 +24,9 @@
 namespace kite::mcap {
 
 struct ReaderOptions {
-  bool use_summary = true;     // false: ignore the summary and scan the data section
-  bool allow_partial = false;  // keep what is readable of a damaged file
-  bool verify_crcs = true;     // check chunk CRCs (and the summary CRC) when non-zero
+  bool use_summary = true;                  // false: ignore the summary and scan the data section
+  bool allow_partial = false;               // keep what is readable of a damaged file
+  bool verify_crcs = true;                  // check chunk CRCs (and the summary CRC) when non-zero
   uint64_t max_chunk_bytes = 256ULL << 20;  // [bytes] cap on one uncompressed chunk
   uint64_t max_record_bytes = 64ULL << 20;  // [bytes] cap on a Schema/Channel/Metadata record
 };
@@ -36,9 +36,9 @@ enum class ReadOrder { kFile, kLogTime };
 // What a linear scan found (all zero when the summary was used).
 struct ScanReport {
   uint64_t chunks_ok = 0;
-  uint64_t chunks_bad = 0;     // CRC mismatch, corrupt compression, malformed records
-  uint64_t loose_messages = 0; // Message records outside chunks
-  uint64_t readable_end = 0;   // offset after the last record that could be framed
+  uint64_t chunks_bad = 0;      // CRC mismatch, corrupt compression, malformed records
+  uint64_t loose_messages = 0;  // Message records outside chunks
+  uint64_t readable_end = 0;    // offset after the last record that could be framed
   bool found_data_end = false;
   bool found_footer = false;
 };

@@ -9,12 +9,14 @@
 
 namespace kite::mcap {
 
-Status recover(const std::string& in_path, const std::string& out_path, const WriterOptions& options,
-               RecoverReport* report) {
+Status recover(const std::string& in_path, const std::string& out_path,
+               const WriterOptions& options, RecoverReport* report) {
   RecoverReport local;
   RecoverReport& rep = report != nullptr ? *report : local;
   rep = {};
-  if (in_path == out_path) return Status::error("recover: output must differ from input " + in_path);
+  if (in_path == out_path) {
+    return Status::error("recover: output must differ from input " + in_path);
+  }
   McapReader reader;
   ReaderOptions ro;
   ro.use_summary = false;
@@ -40,7 +42,8 @@ Status recover(const std::string& in_path, const std::string& out_path, const Wr
   for (const auto& kv : reader.channels()) {
     auto it = schema_map.find(kv.second.schema_id);
     uint16_t sid = it == schema_map.end() ? 0 : it->second;
-    uint16_t id = w.add_channel(kv.second.topic, sid, kv.second.message_encoding, kv.second.metadata);
+    uint16_t id =
+        w.add_channel(kv.second.topic, sid, kv.second.message_encoding, kv.second.metadata);
     if (id == 0) return w.last_error();
     channel_map[kv.first] = id;
   }
@@ -52,7 +55,8 @@ Status recover(const std::string& in_path, const std::string& out_path, const Wr
   s = reader.read_messages([&](const MessageView& m) {
     auto it = channel_map.find(m.channel_id);
     if (it == channel_map.end()) return true;  // message on a channel never defined: lost
-    werr = w.write(it->second, m.sequence, m.log_time, m.publish_time, m.data, static_cast<size_t>(m.size));
+    werr = w.write(it->second, m.sequence, m.log_time, m.publish_time, m.data,
+                   static_cast<size_t>(m.size));
     if (!werr.ok()) return false;
     ++rep.messages;
     if (m.chunk_offset == 0) ++rep.loose_messages;
@@ -65,8 +69,9 @@ Status recover(const std::string& in_path, const std::string& out_path, const Wr
 
 namespace {
 std::string describe(const ChunkIndex& c) {
-  return "chunk@" + std::to_string(c.chunk_start_offset) + " [" + std::to_string(c.message_start_time) +
-         ".." + std::to_string(c.message_end_time) + "] len " + std::to_string(c.chunk_length) + " idxlen " +
+  return "chunk@" + std::to_string(c.chunk_start_offset) + " [" +
+         std::to_string(c.message_start_time) + ".." + std::to_string(c.message_end_time) +
+         "] len " + std::to_string(c.chunk_length) + " idxlen " +
          std::to_string(c.message_index_length) + " " + c.compression + " " +
          std::to_string(c.compressed_size) + "/" + std::to_string(c.uncompressed_size);
 }
@@ -92,15 +97,19 @@ Status check_file(const std::string& path, std::vector<std::string>& problems) {
   if (!indexed.summary_used()) {
     problems.push_back("no usable summary section (run kite-mcap recover)");
   } else {
-    if (indexed.schemas() != linear.schemas()) problems.push_back("summary Schemas differ from the data section");
-    if (indexed.channels() != linear.channels()) problems.push_back("summary Channels differ from the data section");
+    if (indexed.schemas() != linear.schemas()) {
+      problems.push_back("summary Schemas differ from the data section");
+    }
+    if (indexed.channels() != linear.channels()) {
+      problems.push_back("summary Channels differ from the data section");
+    }
     if (!(indexed.statistics() == linear.statistics())) {
       problems.push_back("summary Statistics differ from the counts in the data section");
     }
     if (indexed.chunk_indexes().size() != linear.chunk_indexes().size()) {
       problems.push_back("summary has " + std::to_string(indexed.chunk_indexes().size()) +
-                         " ChunkIndexes, data section has " + std::to_string(linear.chunk_indexes().size()) +
-                         " chunks");
+                         " ChunkIndexes, data section has " +
+                         std::to_string(linear.chunk_indexes().size()) + " chunks");
     } else {
       for (size_t i = 0; i < indexed.chunk_indexes().size(); ++i) {
         if (!(indexed.chunk_indexes()[i] == linear.chunk_indexes()[i])) {
@@ -145,8 +154,9 @@ Status check_file(const std::string& path, std::vector<std::string>& problems) {
             records[o] != static_cast<uint8_t>(Opcode::kMessage) ||
             bytes::get_u16_at(records.data() + o + 9) != ch ||
             bytes::get_u64_at(records.data() + o + 15) != t) {
-          problems.push_back(Status::at(kv.second, "MessageIndex entry " + std::to_string(k) + " of channel " +
-                                                       std::to_string(ch) + " does not point at its message")
+          problems.push_back(Status::at(kv.second, "MessageIndex entry " + std::to_string(k) +
+                                                       " of channel " + std::to_string(ch) +
+                                                       " does not point at its message")
                                  .message);
           break;
         }
@@ -163,10 +173,11 @@ Status check_file(const std::string& path, std::vector<std::string>& problems) {
       if (!c.skip(len)) break;
     }
     if (!ci.message_index_offsets.empty() && in_chunk != indexed_entries) {
-      problems.push_back(Status::at(ci.chunk_start_offset, "chunk has " + std::to_string(in_chunk) +
-                                                               " messages but its MessageIndexes list " +
-                                                               std::to_string(indexed_entries))
-                             .message);
+      problems.push_back(
+          Status::at(ci.chunk_start_offset, "chunk has " + std::to_string(in_chunk) +
+                                                " messages but its MessageIndexes list " +
+                                                std::to_string(indexed_entries))
+              .message);
     }
   }
   // Data-section CRC (from byte 0 to the DataEnd record).
@@ -183,8 +194,9 @@ Status check_file(const std::string& path, std::vector<std::string>& problems) {
         }
         if (static_cast<uint32_t>(crc) != stored) {
           problems.push_back(Status::at(linear.data_end_offset(),
-                                        "data section CRC mismatch (stored " + std::to_string(stored) +
-                                            ", computed " + std::to_string(static_cast<uint32_t>(crc)) + ")")
+                                        "data section CRC mismatch (stored " +
+                                            std::to_string(stored) + ", computed " +
+                                            std::to_string(static_cast<uint32_t>(crc)) + ")")
                                  .message);
         }
       }

@@ -30,8 +30,8 @@ struct RecoverReport {
   std::vector<std::string> problems;
 };
 
-Status recover(const std::string& in_path, const std::string& out_path, const WriterOptions& options,
-               RecoverReport* report = nullptr);
+Status recover(const std::string& in_path, const std::string& out_path,
+               const WriterOptions& options, RecoverReport* report = nullptr);
 
 // Returns every problem found (empty: the file is valid). Fails only if it cannot open
 // the file at all (then the Status says why).

@@ -101,8 +101,7 @@ struct ChunkIndex {
   uint64_t compressed_size = 0;
   uint64_t uncompressed_size = 0;
   bool operator==(const ChunkIndex& o) const {
-    return message_start_time == o.message_start_time &&
-           message_end_time == o.message_end_time &&
+    return message_start_time == o.message_start_time && message_end_time == o.message_end_time &&
            chunk_start_offset == o.chunk_start_offset && chunk_length == o.chunk_length &&
            message_index_offsets == o.message_index_offsets &&
            message_index_length == o.message_index_length && compression == o.compression &&
@@ -124,8 +123,7 @@ struct Statistics {
     return message_count == o.message_count && schema_count == o.schema_count &&
            channel_count == o.channel_count && attachment_count == o.attachment_count &&
            metadata_count == o.metadata_count && chunk_count == o.chunk_count &&
-           message_start_time == o.message_start_time &&
-           message_end_time == o.message_end_time &&
+           message_start_time == o.message_start_time && message_end_time == o.message_end_time &&
            channel_message_counts == o.channel_message_counts;
   }
 };
@@ -146,9 +144,9 @@ struct MessageView {
   uint64_t size = 0;
   const Channel* channel = nullptr;  // nullptr if the file never defined the channel
   const Schema* schema = nullptr;    // nullptr if schema id 0 or undefined
-  uint64_t chunk_offset = 0;   // file offset of the enclosing Chunk record (0: loose)
-  uint64_t record_offset = 0;  // offset of the Message record: in the file if loose,
-                               // else in the chunk's uncompressed records
+  uint64_t chunk_offset = 0;         // file offset of the enclosing Chunk record (0: loose)
+  uint64_t record_offset = 0;        // offset of the Message record: in the file if loose,
+                                     // else in the chunk's uncompressed records
 };
 
 }  // namespace kite::mcap

@@ -35,7 +35,9 @@ Status McapWriter::fail(const std::string& problem) {
 
 Status McapWriter::write_bytes(const uint8_t* p, size_t n) {
   if (n == 0) return {};
-  if (std::fwrite(p, 1, n, file_) != n) return fail(std::string("write failed: ") + std::strerror(errno));
+  if (std::fwrite(p, 1, n, file_) != n) {
+    return fail(std::string("write failed: ") + std::strerror(errno));
+  }
   pos_ += n;
   return {};
 }
@@ -102,7 +104,8 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
   put_u32(scratch_, static_cast<uint32_t>(sc.data.size()));
   put_raw(scratch_, sc.data.data(), sc.data.size());
   end_record(scratch_, at);
-  data_crc_ = static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
+  data_crc_ =
+      static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
   if (!write_buffer(scratch_).ok()) return 0;
   schemas_.push_back(std::move(sc));
   stats_.schema_count = static_cast<uint16_t>(schemas_.size());
@@ -110,8 +113,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
 }
 
 uint16_t McapWriter::add_channel(const std::string& topic, uint16_t schema_id,
-                                 const std::string& message_encoding,
-                                 const KeyValueMap& metadata) {
+                                 const std::string& message_encoding, const KeyValueMap& metadata) {
   if (file_ == nullptr || !error_.ok()) {
     fail("add_channel on a writer that is not open");
     return 0;
@@ -138,7 +140,8 @@ uint16_t McapWriter::add_channel(const std::string& topic, uint16_t schema_id,
   put_string(scratch_, ch.message_encoding);
   put_string_map(scratch_, ch.metadata);
   end_record(scratch_, at);
-  data_crc_ = static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
+  data_crc_ =
+      static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
   if (!write_buffer(scratch_).ok()) return 0;
   channels_.push_back(std::move(ch));
   stats_.channel_count = static_cast<uint32_t>(channels_.size());
@@ -229,9 +232,12 @@ Status McapWriter::close_chunk() {
   put_u64(scratch_, records_size);
   // Patch the record length to cover the records that follow the prefix.
   uint64_t content_len = scratch_.size() - at - 8 + records_size;
-  for (int i = 0; i < 8; ++i) scratch_[at + static_cast<size_t>(i)] = static_cast<uint8_t>(content_len >> (8 * i));
+  for (int i = 0; i < 8; ++i) {
+    scratch_[at + static_cast<size_t>(i)] = static_cast<uint8_t>(content_len >> (8 * i));
+  }
   idx.chunk_length = kRecordPrefixSize + content_len;
-  data_crc_ = static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
+  data_crc_ =
+      static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
   data_crc_ = static_cast<uint32_t>(crc32(data_crc_, records, static_cast<uInt>(records_size)));
   Status s = write_buffer(scratch_);
   if (s.ok()) s = write_bytes(records, records_size);
@@ -252,7 +258,8 @@ Status McapWriter::close_chunk() {
     ci.entries.clear();  // keeps capacity for the next chunk
   }
   idx.message_index_length = scratch_.size();
-  data_crc_ = static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
+  data_crc_ =
+      static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
   s = write_buffer(scratch_);
   if (!s.ok()) return s;
   chunk_channels_used_.clear();
@@ -279,7 +286,8 @@ Status McapWriter::write_metadata(const std::string& name, const KeyValueMap& me
   metadata_index_.emplace_back(pos_, scratch_.size());
   metadata_names_.push_back(name);
   ++stats_.metadata_count;
-  data_crc_ = static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
+  data_crc_ =
+      static_cast<uint32_t>(crc32(data_crc_, scratch_.data(), static_cast<uInt>(scratch_.size())));
   return write_buffer(scratch_);
 }
 
@@ -396,7 +404,9 @@ Status McapWriter::close() {
     s = write_buffer(scratch_);
   }
   if (std::fflush(file_) != 0 && s.ok()) s = fail("flush failed");
-  if (::fsync(fileno(file_)) != 0 && s.ok()) s = fail(std::string("fsync failed: ") + std::strerror(errno));
+  if (::fsync(fileno(file_)) != 0 && s.ok()) {
+    s = fail(std::string("fsync failed: ") + std::strerror(errno));
+  }
   if (std::fclose(file_) != 0 && s.ok()) s = fail("close failed");
   file_ = nullptr;
   return s;

@@ -32,9 +32,9 @@ struct WriterOptions {
   std::string profile;                    // "" : our files follow the profile in docs/mcap.md
   std::string library = "kite_mcap 0.1";  // written into the Header
   Compression compression = Compression::kZstd;
-  uint64_t chunk_size = 1024 * 1024;             // [bytes] uncompressed, 1 KiB .. 1 GiB
-  uint64_t chunk_duration_ns = 1'000'000'000;    // [ns] log-time span of a chunk; 0 = no limit
-  bool sync_each_chunk = false;                  // fsync every chunk (power-loss safe)
+  uint64_t chunk_size = 1024 * 1024;           // [bytes] uncompressed, 1 KiB .. 1 GiB
+  uint64_t chunk_duration_ns = 1'000'000'000;  // [ns] log-time span of a chunk; 0 = no limit
+  bool sync_each_chunk = false;                // fsync every chunk (power-loss safe)
 
   // Empty when fine, else names the field and its allowed range.
   std::string validate() const;
@@ -83,7 +83,7 @@ class McapWriter {
   uint64_t bytes_written() const { return pos_; }
 
  private:
-  struct ChannelIndex {  // message index of one channel for the open chunk
+  struct ChannelIndex {             // message index of one channel for the open chunk
     std::vector<uint64_t> entries;  // interleaved (log_time, offset)
   };
 
@@ -95,8 +95,8 @@ class McapWriter {
   WriterOptions options_;
   std::FILE* file_ = nullptr;
   std::string path_;
-  uint64_t pos_ = 0;        // bytes written so far
-  uint32_t data_crc_ = 0;   // running zlib crc32 of the data section (from byte 0)
+  uint64_t pos_ = 0;       // bytes written so far
+  uint32_t data_crc_ = 0;  // running zlib crc32 of the data section (from byte 0)
   Status error_;
 
   std::vector<Schema> schemas_;

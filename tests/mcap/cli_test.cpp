@@ -24,7 +24,8 @@ struct CliRun {
 
 CliRun run(const std::string& args) {
   const std::string o = temp_path("cli.out"), e = temp_path("cli.err");
-  const std::string cmd = std::string(KITE_BINARY_DIR) + "/bin/kite-mcap " + args + " > '" + o + "' 2> '" + e + "'";
+  const std::string cmd =
+      std::string(KITE_BINARY_DIR) + "/bin/kite-mcap " + args + " > '" + o + "' 2> '" + e + "'";
   int rc = std::system(cmd.c_str());
   CliRun r;
   r.rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -105,7 +106,8 @@ TEST_F(Cli, ExportWritesFlattenedCsv) {
   std::string header, row;
   std::getline(in, header);
   EXPECT_EQ(header,
-            "log_time,publish_time,sequence,header.stamp_ns,header.seq,theta,phi,quality,status,valid,flags,"
+            "log_time,publish_time,sequence,header.stamp_ns,header.seq,theta,phi,quality,status,"
+            "valid,flags,"
             "temperature,p_GK_G[0],p_GK_G[1],p_GK_G[2]");
   int rows = 0;
   while (std::getline(in, row)) ++rows;

@@ -40,7 +40,8 @@ bool node_available(std::string& why) {
   for (const char* pkg : {"@mcap/core", "@mcap/nodejs", "@mcap/support", "@foxglove/omgidl-parser",
                           "@foxglove/omgidl-serialization"}) {
     if (!exists(node_dir() + "/node_modules/" + pkg)) {
-      why = std::string("tests/node/node_modules/") + pkg + " missing (run deploy/setup.sh or npm install in tests/node)";
+      why = std::string("tests/node/node_modules/") + pkg +
+            " missing (run deploy/setup.sh or npm install in tests/node)";
       return false;
     }
   }
@@ -49,8 +50,8 @@ bool node_available(std::string& why) {
 
 int run_node_check(const std::string& file, const std::string& expect_file, std::string& output) {
   const std::string out = file + ".node.txt";
-  const std::string cmd = "cd '" + node_dir() + "' && node check_mcap.mjs '" + file + "' '" + expect_file + "' > '" +
-                          out + "' 2>&1";
+  const std::string cmd = "cd '" + node_dir() + "' && node check_mcap.mjs '" + file + "' '" +
+                          expect_file + "' > '" + out + "' 2>&1";
   int rc = std::system(cmd.c_str());
   auto bytes = test::read_file(out);
   output.assign(bytes.begin(), bytes.end());
@@ -64,9 +65,12 @@ void match(const Json& a, const Json& e, const std::string& path, std::vector<st
     if (a != e["enum"]) bad.push_back(path + ": " + a.dump() + " != " + e["enum"].dump());
   } else if (e.is_string()) {
     std::string got = a.is_string() ? a.get<std::string>() : a.dump();
-    if (got != e.get<std::string>()) bad.push_back(path + ": " + got + " != " + e.get<std::string>());
+    if (got != e.get<std::string>()) {
+      bad.push_back(path + ": " + got + " != " + e.get<std::string>());
+    }
   } else if (e.is_number()) {
-    if (!a.is_number() || std::abs(a.get<double>() - e.get<double>()) > 1e-9 * std::max(1.0, std::abs(e.get<double>()))) {
+    if (!a.is_number() || std::abs(a.get<double>() - e.get<double>()) >
+                              1e-9 * std::max(1.0, std::abs(e.get<double>()))) {
       bad.push_back(path + ": " + a.dump() + " != " + e.dump());
     }
   } else if (e.is_boolean()) {
@@ -76,7 +80,9 @@ void match(const Json& a, const Json& e, const std::string& path, std::vector<st
       bad.push_back(path + ": array " + a.dump() + " != " + e.dump());
       return;
     }
-    for (size_t i = 0; i < e.size(); ++i) match(a[i], e[i], path + "[" + std::to_string(i) + "]", bad);
+    for (size_t i = 0; i < e.size(); ++i) {
+      match(a[i], e[i], path + "[" + std::to_string(i) + "]", bad);
+    }
   } else if (e.is_object()) {
     for (auto it = e.begin(); it != e.end(); ++it) {
       if (!a.is_object() || !a.contains(it.key())) {
@@ -97,40 +103,46 @@ void check_with_cpp(const std::string& file, const Json& expect) {
   EXPECT_EQ(r.statistics().message_count, expect["message_count"].get<uint64_t>());
   std::map<uint16_t, ChannelDecoder> dec;
   for (const auto& kv : r.channels()) {
-    ASSERT_TRUE(dec[kv.first].init(r.schemas().at(kv.second.schema_id), kv.second.message_encoding).ok());
+    ASSERT_TRUE(
+        dec[kv.first].init(r.schemas().at(kv.second.schema_id), kv.second.message_encoding).ok());
   }
   std::map<uint16_t, uint32_t> index;
   std::vector<std::string> bad;
   uint64_t matched = 0;
-  s = r.read_messages([&](const MessageView& m) {
-    const uint32_t i = index[m.channel_id]++;
-    Json d;
-    Status ds = dec[m.channel_id].decode(m.data, static_cast<size_t>(m.size), d);
-    if (!ds.ok()) {
-      bad.push_back(m.channel->topic + ": " + ds.message);
-      return true;
-    }
-    for (const Json& smp : expect["channels"][m.channel->topic]["samples"]) {
-      if (smp["index"] == i) {
-        match(d, smp["data"], m.channel->topic + "[" + std::to_string(i) + "]", bad);
-        match(std::to_string(m.log_time), smp["log_time"], "log_time", bad);
-        ++matched;
-      }
-    }
-    return true;
-  }, ReadOrder::kLogTime);
+  s = r.read_messages(
+      [&](const MessageView& m) {
+        const uint32_t i = index[m.channel_id]++;
+        Json d;
+        Status ds = dec[m.channel_id].decode(m.data, static_cast<size_t>(m.size), d);
+        if (!ds.ok()) {
+          bad.push_back(m.channel->topic + ": " + ds.message);
+          return true;
+        }
+        for (const Json& smp : expect["channels"][m.channel->topic]["samples"]) {
+          if (smp["index"] == i) {
+            match(d, smp["data"], m.channel->topic + "[" + std::to_string(i) + "]", bad);
+            match(std::to_string(m.log_time), smp["log_time"], "log_time", bad);
+            ++matched;
+          }
+        }
+        return true;
+      },
+      ReadOrder::kLogTime);
   ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_GT(matched, 5u);
   EXPECT_TRUE(bad.empty()) << bad.size() << " mismatches, first: " << bad.front();
   for (const auto& kv : r.channels()) {
-    EXPECT_EQ(index[kv.first], expect["channels"][kv.second.topic]["count"].get<uint32_t>()) << kv.second.topic;
+    EXPECT_EQ(index[kv.first], expect["channels"][kv.second.topic]["count"].get<uint32_t>())
+        << kv.second.topic;
   }
 }
 
 class NodeCheck : public ::testing::TestWithParam<Compression> {};
 
 TEST_P(NodeCheck, HandWrittenIdlAndHandSerializedCdrDecodeInTheEcosystem) {
-  const std::string name = std::string("node_") + (GetParam() == Compression::kNone ? "none" : compression_name(GetParam()));
+  const std::string name =
+      std::string("node_") +
+      (GetParam() == Compression::kNone ? "none" : compression_name(GetParam()));
   const std::string file = temp_path(name + ".mcap"), expect_file = temp_path(name + ".json");
   Json expect;
   Status s = sample::write_sample_recording(file, GetParam(), expect);
@@ -160,14 +172,17 @@ TEST_P(NodeCheck, HandWrittenIdlAndHandSerializedCdrDecodeInTheEcosystem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, NodeCheck,
-                         ::testing::Values(Compression::kNone, Compression::kLz4, Compression::kZstd),
+                         ::testing::Values(Compression::kNone, Compression::kLz4,
+                                           Compression::kZstd),
                          [](const auto& p) {
-                           return std::string(p.param == Compression::kNone ? "none" : compression_name(p.param));
+                           return std::string(
+                               p.param == Compression::kNone ? "none" : compression_name(p.param));
                          });
 
 #ifdef KITE_HAVE_KITE_MSGS
 TEST(NodeCheck, ProjectTypesSerializedByGeneratedCodeDecodeInTheEcosystem) {
-  const std::string file = temp_path("node_kite_msgs.mcap"), expect_file = temp_path("node_kite_msgs.json");
+  const std::string file = temp_path("node_kite_msgs.mcap"),
+                    expect_file = temp_path("node_kite_msgs.json");
   Json expect;
   Status s = write_kite_msgs_recording(file, std::string(KITE_SOURCE_DIR) + "/idl", expect);
   ASSERT_TRUE(s.ok()) << s.message;

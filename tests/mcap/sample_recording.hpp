@@ -52,8 +52,9 @@ inline Json state_value(uint32_t i) {
   d["theta"] = 0.5 + 0.001 * i;
   d["phi"] = -0.25 * (i % 7);
   d["quality"] = 0.25 * (i % 5);  // exact in float32
-  d["status"] = {{"enum", i % 3 == 0 ? "STATUS_INIT" : (i % 3 == 1 ? "STATUS_OK" : "STATUS_DEGRADED")},
-                 {"value", i % 3}};
+  d["status"] = {
+      {"enum", i % 3 == 0 ? "STATUS_INIT" : (i % 3 == 1 ? "STATUS_OK" : "STATUS_DEGRADED")},
+      {"value", i % 3}};
   d["valid"] = i % 2 == 0;
   d["flags"] = i % 256;
   d["temperature"] = static_cast<int>(i % 40) - 20;
@@ -75,7 +76,8 @@ inline std::vector<uint8_t> state_cdr(uint32_t i, bool little) {
 
 inline Json path_value(uint32_t i) {
   Json d;
-  d["header"] = {{"stamp_ns", std::to_string(kT0 + i * 100'000'000ULL)}, {"seq", std::to_string(i * 10)}};
+  d["header"] = {{"stamp_ns", std::to_string(kT0 + i * 100'000'000ULL)},
+                 {"seq", std::to_string(i * 10)}};
   d["name"] = "figure-eight-" + std::to_string(i);
   Json pts = Json::array();
   for (uint32_t k = 0; k < i % 6; ++k) pts.push_back({{"theta", 0.1 * k}, {"phi", -0.1 * k}});
@@ -102,7 +104,8 @@ inline std::vector<uint8_t> path_cdr(uint32_t i, bool little) {
 // Writes the sample recording; fills `expect` (see tests/node/check_mcap.mjs).
 // `big_endian_every` > 0 serializes every n-th message big-endian (CDR_BE).
 inline Status write_sample_recording(const std::string& path, Compression c, Json& expect,
-                                     uint32_t states = 200, uint32_t paths = 20, uint32_t big_endian_every = 5) {
+                                     uint32_t states = 200, uint32_t paths = 20,
+                                     uint32_t big_endian_every = 5) {
   McapWriter w;
   WriterOptions o;
   o.compression = c;
@@ -111,17 +114,22 @@ inline Status write_sample_recording(const std::string& path, Compression c, Jso
   if (!s.ok()) return s;
   const uint16_t s_state = w.add_schema("sample::State", "omgidl", std::string(kSampleIdl));
   const uint16_t s_path = w.add_schema("sample::Path", "omgidl", std::string(kSampleIdl));
-  const KeyValueMap state_meta = {{"qos.reliability", "best_effort"}, {"qos.durability", "volatile"},
-                                  {"qos.deadline_ns", "10000000"}, {"type_name", "sample::State"}};
-  const KeyValueMap path_meta = {{"qos.reliability", "reliable"}, {"qos.durability", "transient_local"},
-                                 {"qos.deadline_ns", "0"}, {"type_name", "sample::Path"}};
+  const KeyValueMap state_meta = {{"qos.reliability", "best_effort"},
+                                  {"qos.durability", "volatile"},
+                                  {"qos.deadline_ns", "10000000"},
+                                  {"type_name", "sample::State"}};
+  const KeyValueMap path_meta = {{"qos.reliability", "reliable"},
+                                 {"qos.durability", "transient_local"},
+                                 {"qos.deadline_ns", "0"},
+                                 {"type_name", "sample::Path"}};
   const uint16_t c_state = w.add_channel("sample/state", s_state, "cdr", state_meta);
   const uint16_t c_path = w.add_channel("sample/path", s_path, "cdr", path_meta);
   expect = Json::object();
   expect["library"] = o.library;
   expect["profile"] = o.profile;
   expect["message_count"] = states + paths;
-  auto chan = [&](const std::string& topic, const std::string& schema, const KeyValueMap& meta, uint32_t n) {
+  auto chan = [&](const std::string& topic, const std::string& schema, const KeyValueMap& meta,
+                  uint32_t n) {
     Json& j = expect["channels"][topic];
     j["schema"] = schema;
     j["schema_encoding"] = "omgidl";
@@ -141,20 +149,25 @@ inline Status write_sample_recording(const std::string& path, Compression c, Jso
     if (!s.ok()) return s;
     if (sample_wanted(i, states)) {
       expect["channels"]["sample/state"]["samples"].push_back(
-          {{"index", i}, {"sequence", i}, {"log_time", std::to_string(log)}, {"publish_time", std::to_string(pub)},
+          {{"index", i},
+           {"sequence", i},
+           {"log_time", std::to_string(log)},
+           {"publish_time", std::to_string(pub)},
            {"data", state_value(i)}});
     }
     if (i % 10 == 0 && i / 10 < paths) {
       const uint32_t k = i / 10;
       const uint64_t ppub = kT0 + k * 100'000'000ULL;
-      s = w.write(c_path, k, ppub + 90'000, ppub, path_cdr(k, big_endian_every == 0 || k % big_endian_every != 1));
+      s = w.write(c_path, k, ppub + 90'000, ppub,
+                  path_cdr(k, big_endian_every == 0 || k % big_endian_every != 1));
       if (!s.ok()) return s;
       if (sample_wanted(k, paths)) {
-        expect["channels"]["sample/path"]["samples"].push_back({{"index", k},
-                                                                {"sequence", k},
-                                                                {"log_time", std::to_string(ppub + 90'000)},
-                                                                {"publish_time", std::to_string(ppub)},
-                                                                {"data", path_value(k)}});
+        expect["channels"]["sample/path"]["samples"].push_back(
+            {{"index", k},
+             {"sequence", k},
+             {"log_time", std::to_string(ppub + 90'000)},
+             {"publish_time", std::to_string(ppub)},
+             {"data", path_value(k)}});
       }
     }
   }

@@ -44,7 +44,8 @@ std::string format_time(uint64_t ns) {
   std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%S", &tm);
   char out[128];
   std::snprintf(out, sizeof(out), "%s.%09" PRIu64 "Z (%" PRIu64 ".%09" PRIu64 ")", buf,
-                static_cast<uint64_t>(ns % 1'000'000'000U), static_cast<uint64_t>(ns / 1'000'000'000U),
+                static_cast<uint64_t>(ns % 1'000'000'000U),
+                static_cast<uint64_t>(ns / 1'000'000'000U),
                 static_cast<uint64_t>(ns % 1'000'000'000U));
   return out;
 }
@@ -68,7 +69,9 @@ int open_reader(mc::McapReader& r, const std::string& path, bool partial) {
   o.allow_partial = partial;
   mc::Status s = r.open(path, o);
   if (!s.ok()) return fail(s.message);
-  if (!r.damage().ok()) std::cerr << "kite-mcap: warning: " << path << ": " << r.damage().message << "\n";
+  if (!r.damage().ok()) {
+    std::cerr << "kite-mcap: warning: " << path << ": " << r.damage().message << "\n";
+  }
   return 0;
 }
 
@@ -76,7 +79,9 @@ int cmd_info(const std::string& path, bool as_json) {
   mc::McapReader r;
   if (int rc = open_reader(r, path, true)) return rc;
   const mc::Statistics& st = r.statistics();
-  const double duration = st.message_count > 0 ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9 : 0.0;
+  const double duration =
+      st.message_count > 0 ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9
+                           : 0.0;
   struct Comp {
     uint64_t chunks = 0, compressed = 0, uncompressed = 0;
   };
@@ -113,14 +118,15 @@ int cmd_info(const std::string& path, bool as_json) {
     for (const auto& kv : r.channels()) {
       const mc::Channel& ch = kv.second;
       auto sc = r.schemas().find(ch.schema_id);
-      j["channels"].push_back({{"id", ch.id},
-                               {"topic", ch.topic},
-                               {"schema", sc == r.schemas().end() ? "" : sc->second.name},
-                               {"schema_encoding", sc == r.schemas().end() ? "" : sc->second.encoding},
-                               {"message_encoding", ch.message_encoding},
-                               {"messages", count_of(ch.id)},
-                               {"rate_hz", rate(count_of(ch.id))},
-                               {"metadata", ch.metadata}});
+      j["channels"].push_back(
+          {{"id", ch.id},
+           {"topic", ch.topic},
+           {"schema", sc == r.schemas().end() ? "" : sc->second.name},
+           {"schema_encoding", sc == r.schemas().end() ? "" : sc->second.encoding},
+           {"message_encoding", ch.message_encoding},
+           {"messages", count_of(ch.id)},
+           {"rate_hz", rate(count_of(ch.id))},
+           {"metadata", ch.metadata}});
     }
     j["schemas"] = r.schemas().size();
     j["attachments"] = st.attachment_count;
@@ -132,7 +138,9 @@ int cmd_info(const std::string& path, bool as_json) {
   }
   std::printf("library:     %s\n", r.header().library.c_str());
   std::printf("profile:     %s\n", r.header().profile.c_str());
-  if (!r.summary_used()) std::printf("summary:     none (counts from a linear scan; kite-mcap recover adds one)\n");
+  if (!r.summary_used()) {
+    std::printf("summary:     none (counts from a linear scan; kite-mcap recover adds one)\n");
+  }
   std::printf("messages:    %" PRIu64 "\n", st.message_count);
   std::printf("duration:    %.3fs\n", duration);
   if (st.message_count > 0) {
@@ -142,11 +150,15 @@ int cmd_info(const std::string& path, bool as_json) {
   std::printf("compression:\n");
   for (const auto& kv : comps) {
     const Comp& c = kv.second;
-    std::printf("\t%s: [%" PRIu64 "/%zu chunks] [%s/%s (%.2f%%)]", kv.first.c_str(), c.chunks, r.chunk_indexes().size(),
-                human_bytes(static_cast<double>(c.uncompressed)).c_str(),
+    std::printf("\t%s: [%" PRIu64 "/%zu chunks] [%s/%s (%.2f%%)]", kv.first.c_str(), c.chunks,
+                r.chunk_indexes().size(), human_bytes(static_cast<double>(c.uncompressed)).c_str(),
                 human_bytes(static_cast<double>(c.compressed)).c_str(),
-                c.uncompressed > 0 ? 100.0 * (1.0 - static_cast<double>(c.compressed) / static_cast<double>(c.uncompressed)) : 0.0);
-    if (duration > 0.0) std::printf(" [%s/sec]", human_bytes(static_cast<double>(c.compressed) / duration).c_str());
+                c.uncompressed > 0 ? 100.0 * (1.0 - static_cast<double>(c.compressed) /
+                                                        static_cast<double>(c.uncompressed))
+                                   : 0.0);
+    if (duration > 0.0) {
+      std::printf(" [%s/sec]", human_bytes(static_cast<double>(c.compressed) / duration).c_str());
+    }
     std::printf("\n");
   }
   std::printf("chunks:      %zu\n", r.chunk_indexes().size());
@@ -156,9 +168,11 @@ int cmd_info(const std::string& path, bool as_json) {
   for (const auto& kv : r.channels()) {
     const mc::Channel& ch = kv.second;
     auto sc = r.schemas().find(ch.schema_id);
-    std::printf("\t(%u) %-*s %8" PRIu64 " msgs (%.2f Hz)   : %s [%s/%s]\n", ch.id, static_cast<int>(width), ch.topic.c_str(),
-                count_of(ch.id), rate(count_of(ch.id)), sc == r.schemas().end() ? "<no schema>" : sc->second.name.c_str(),
-                sc == r.schemas().end() ? "" : sc->second.encoding.c_str(), ch.message_encoding.c_str());
+    std::printf("\t(%u) %-*s %8" PRIu64 " msgs (%.2f Hz)   : %s [%s/%s]\n", ch.id,
+                static_cast<int>(width), ch.topic.c_str(), count_of(ch.id), rate(count_of(ch.id)),
+                sc == r.schemas().end() ? "<no schema>" : sc->second.name.c_str(),
+                sc == r.schemas().end() ? "" : sc->second.encoding.c_str(),
+                ch.message_encoding.c_str());
   }
   std::printf("schemas:     %zu\n", r.schemas().size());
   std::printf("attachments: %u\n", st.attachment_count);
@@ -167,7 +181,8 @@ int cmd_info(const std::string& path, bool as_json) {
 }
 
 // Resolves --topic names to channel ids; empty list = every channel.
-int select_channels(const mc::McapReader& r, const std::vector<std::string>& topics, std::set<uint16_t>& ids) {
+int select_channels(const mc::McapReader& r, const std::vector<std::string>& topics,
+                    std::set<uint16_t>& ids) {
   if (topics.empty()) {
     for (const auto& kv : r.channels()) ids.insert(kv.first);
     return 0;
@@ -199,7 +214,8 @@ class Decoders {
       auto d = std::make_unique<mc::ChannelDecoder>();
       mc::Status s;
       if (m.channel == nullptr) {
-        s = mc::Status::error("channel " + std::to_string(m.channel_id) + " is not defined in the file");
+        s = mc::Status::error("channel " + std::to_string(m.channel_id) +
+                              " is not defined in the file");
       } else if (m.schema == nullptr) {
         s = mc::Status::error("topic '" + m.channel->topic + "' has no schema");
       } else {
@@ -217,7 +233,8 @@ class Decoders {
   std::map<uint16_t, std::string> errs_;
 };
 
-int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uint64_t limit, const std::string& order) {
+int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uint64_t limit,
+            const std::string& order) {
   mc::McapReader r;
   if (int rc = open_reader(r, path, true)) return rc;
   std::set<uint16_t> ids;
@@ -258,11 +275,16 @@ int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uin
   return 0;
 }
 
-void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, const Json*>>& out) {
+void flatten(const Json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, const Json*>>& out) {
   if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    }
   } else if (j.is_array()) {
-    for (size_t i = 0; i < j.size(); ++i) flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
+    for (size_t i = 0; i < j.size(); ++i) {
+      flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
+    }
   } else {
     out.emplace_back(prefix, &j);
   }
@@ -364,14 +386,17 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
   if (!s.ok()) return fail(s.message);
   out->flush();
   if (!*out) return fail(out_path + ": write failed");
-  std::cerr << "kite-mcap: exported " << rows << " rows x " << columns.size() + 3 << " columns of " << topic << "\n";
+  std::cerr << "kite-mcap: exported " << rows << " rows x " << columns.size() + 3 << " columns of "
+            << topic << "\n";
   return 0;
 }
 
-int cmd_recover(const std::string& in, const std::string& out, const std::string& compression, uint64_t chunk_size) {
+int cmd_recover(const std::string& in, const std::string& out, const std::string& compression,
+                uint64_t chunk_size) {
   mc::WriterOptions o;
   if (!mc::parse_compression(compression, o.compression)) {
-    std::cerr << "kite-mcap: --compression: '" << compression << "' is not one of none, lz4, zstd\n";
+    std::cerr << "kite-mcap: --compression: '" << compression
+              << "' is not one of none, lz4, zstd\n";
     return kExitUsage;
   }
   o.chunk_size = chunk_size;
@@ -383,9 +408,10 @@ int cmd_recover(const std::string& in, const std::string& out, const std::string
   mc::Status s = mc::recover(in, out, o, &rep);
   for (const std::string& p : rep.problems) std::cerr << "kite-mcap: " << in << ": " << p << "\n";
   if (!s.ok()) return fail(s.message);
-  std::printf("recovered %" PRIu64 " messages (%" PRIu64 " loose) from %" PRIu64 " chunks; dropped %" PRIu64
-              " damaged chunks and %" PRIu64 " trailing bytes -> %s\n",
-              rep.messages, rep.loose_messages, rep.chunks_salvaged, rep.chunks_dropped, rep.bytes_dropped, out.c_str());
+  std::printf("recovered %" PRIu64 " messages (%" PRIu64 " loose) from %" PRIu64
+              " chunks; dropped %" PRIu64 " damaged chunks and %" PRIu64 " trailing bytes -> %s\n",
+              rep.messages, rep.loose_messages, rep.chunks_salvaged, rep.chunks_dropped,
+              rep.bytes_dropped, out.c_str());
   return 0;
 }
 
@@ -446,20 +472,23 @@ int main(int argc, char** argv) {
   cat->add_option("file", file, "MCAP file")->required();
   cat->add_option("--topic,-t", topics, "topic(s) to print (default: all)");
   cat->add_option("--limit,-n", limit, "stop after N messages (0: all)");
-  cat->add_option("--order", order, "log (log-time order) or file")->check(CLI::IsMember({"log", "file"}));
+  cat->add_option("--order", order, "log (log-time order) or file")
+      ->check(CLI::IsMember({"log", "file"}));
 
   CLI::App* exp = app.add_subcommand("export", "one topic as CSV, nested fields flattened");
   exp->add_option("file", file, "MCAP file")->required();
   exp->add_option("--topic,-t", topic, "topic to export")->required();
   exp->add_option("--csv", out, "output CSV file (- for stdout)")->required();
 
-  CLI::App* rec = app.add_subcommand("recover", "rewrite a damaged/unfinished file with a valid summary");
+  CLI::App* rec =
+      app.add_subcommand("recover", "rewrite a damaged/unfinished file with a valid summary");
   rec->add_option("in", in, "damaged MCAP file")->required();
   rec->add_option("out", out, "output MCAP file")->required();
   rec->add_option("--compression", compression, "none, lz4 or zstd (default zstd)");
   rec->add_option("--chunk-size", chunk_size, "chunk size in bytes (default 1 MiB)");
 
-  CLI::App* doc = app.add_subcommand("doctor", "validate magic, CRCs, indexes, summary and payloads");
+  CLI::App* doc =
+      app.add_subcommand("doctor", "validate magic, CRCs, indexes, summary and payloads");
   doc->add_option("file", file, "MCAP file")->required();
 
   try {

@@ -60,27 +60,27 @@ module outer {
 
 std::vector<uint8_t> build_sample(bool little) {
   CdrBuilder b(little);
-  b.i16(-7);                          // Base.id
-  b.u64(1234567890123456789ULL);      // stamp.ns
-  b.u32(42);                          // stamp.seq
-  b.u8(1);                            // flag
-  b.u8(200);                          // small
-  b.f64(3.25);                        // value (aligned to 8)
-  b.f32(0.5f);                        // ratio
-  b.u8('Z');                          // letter
-  b.u32(7);                           // mode = MODE_ON
-  b.f64(1).f64(2).f64(3);             // p_GK_G
+  b.i16(-7);                                 // Base.id
+  b.u64(1234567890123456789ULL);             // stamp.ns
+  b.u32(42);                                 // stamp.seq
+  b.u8(1);                                   // flag
+  b.u8(200);                                 // small
+  b.f64(3.25);                               // value (aligned to 8)
+  b.f32(0.5f);                               // ratio
+  b.u8('Z');                                 // letter
+  b.u32(7);                                  // mode = MODE_ON
+  b.f64(1).f64(2).f64(3);                    // p_GK_G
   for (int i = 0; i < 6; ++i) b.i32(i - 3);  // grid
-  b.str("kite");                      // name
-  b.str("ab");                        // tag
-  b.u32(2).u64(10).u32(1).u64(20).u32(2);  // history
-  b.u32(3).f64(0.1).f64(0.2).f64(0.3);     // samples
-  b.u32(1).f64(4).f64(5).f64(6);           // tracks
-  b.i32(2).str("hi");                 // choice: case 2 -> s
-  b.u8(0xFE);                         // i8 = -2
-  b.u64(18446744073709551615ULL);     // big
-  b.u16(65535);                       // us
-  b.i64(-5);                          // neg
+  b.str("kite");                             // name
+  b.str("ab");                               // tag
+  b.u32(2).u64(10).u32(1).u64(20).u32(2);    // history
+  b.u32(3).f64(0.1).f64(0.2).f64(0.3);       // samples
+  b.u32(1).f64(4).f64(5).f64(6);             // tracks
+  b.i32(2).str("hi");                        // choice: case 2 -> s
+  b.u8(0xFE);                                // i8 = -2
+  b.u64(18446744073709551615ULL);            // big
+  b.u16(65535);                              // us
+  b.i64(-5);                                 // neg
   return b.bytes();
 }
 
@@ -114,7 +114,8 @@ TEST(Idl, ErrorsNameLineAndColumn) {
     const char* text;
     const char* expect;
   };
-  for (const Case& c : {Case{"module a {\n struct S { Unknown x; };\n};", "line 2, column 13: unknown type 'Unknown'"},
+  for (const Case& c : {Case{"module a {\n struct S { Unknown x; };\n};",
+                             "line 2, column 13: unknown type 'Unknown'"},
                         Case{"struct S { long x }", "expected ';'"},
                         Case{"struct S { @optional long x; };", "@optional is not supported"},
                         Case{"struct S { long x[0]; };", "array dimension 0"},
@@ -144,13 +145,16 @@ TEST(Idl, HostileNestingIsAnErrorNotAStackOverflow) {
     idl::TypeLibrary lib;
     Status s = lib.parse(text);
     ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.message.find("nesting deeper than 100"), std::string::npos) << s.message.substr(0, 200);
+    EXPECT_NE(s.message.find("nesting deeper than 100"), std::string::npos)
+        << s.message.substr(0, 200);
   }
   idl::TypeLibrary lib;
   Status s = lib.parse("struct S { long x" + repeat("[1]", 40) + "; };");
   EXPECT_NE(s.message.find("more than 32 array dimensions"), std::string::npos) << s.message;
   // 90 nested sequences parse, but decoding stops at the depth guard.
-  ASSERT_TRUE(lib.parse("struct D { " + repeat("sequence<", 90) + "octet" + repeat(">", 90) + " x; };").ok());
+  ASSERT_TRUE(
+      lib.parse("struct D { " + repeat("sequence<", 90) + "octet" + repeat(">", 90) + " x; };")
+          .ok());
   CdrBuilder b;
   for (int i = 0; i < 90; ++i) b.u32(1);
   b.u8(7);
@@ -166,7 +170,8 @@ TEST_P(CdrEndian, DecodesAHandBuiltPayload) {
   ASSERT_TRUE(lib.parse(kIdl).ok());
   auto bytes = build_sample(GetParam());
   Json j;
-  Status s = decode_cdr(lib, "outer::Sample", bytes.data(), bytes.size(), j, CdrDecodeOptions{false, 64});
+  Status s =
+      decode_cdr(lib, "outer::Sample", bytes.data(), bytes.size(), j, CdrDecodeOptions{false, 64});
   ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_EQ(j["id"], -7);
   EXPECT_EQ(j["stamp"]["ns"].get<uint64_t>(), 1234567890123456789ULL);

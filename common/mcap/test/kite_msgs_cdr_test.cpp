@@ -20,7 +20,8 @@ std::vector<uint8_t> serialize(T& msg) {
   return std::vector<uint8_t>(payload.data, payload.data + payload.length);
 }
 
-Json decode(const std::string& idl_file, const std::string& type, const std::vector<uint8_t>& bytes) {
+Json decode(const std::string& idl_file, const std::string& type,
+            const std::vector<uint8_t>& bytes) {
   const std::string dir = std::string(KITE_SOURCE_DIR) + "/idl";
   std::string text;
   Status s = idl::bundle_idl(dir + "/" + idl_file, {dir}, text);
@@ -49,7 +50,8 @@ TEST(KiteMsgsCdr, MeasurementDecodesFieldForField) {
   m.line_force(3210.0);
   m.theta_valid(true);
   m.r_valid(true);
-  Json j = decode("measurement.idl", "kite_msgs::Measurement", serialize<kite_msgs::MeasurementPubSubType>(m));
+  Json j = decode("measurement.idl", "kite_msgs::Measurement",
+                  serialize<kite_msgs::MeasurementPubSubType>(m));
   EXPECT_EQ(j["header"]["stamp_ns"].get<uint64_t>(), 1'765'000'000'123'456'789ULL);
   EXPECT_EQ(j["header"]["seq"], 77);
   EXPECT_EQ(j["frame_seq"].get<uint64_t>(), 4'000'000'000u);
@@ -70,7 +72,8 @@ TEST(KiteMsgsCdr, KiteStateDecodesFieldForField) {
   m.v_theta_phi(25.25);
   m.quality(0.75f);
   m.status(2);
-  Json j = decode("kite_state.idl", "kite_msgs::KiteState", serialize<kite_msgs::KiteStatePubSubType>(m));
+  Json j = decode("kite_state.idl", "kite_msgs::KiteState",
+                  serialize<kite_msgs::KiteStatePubSubType>(m));
   EXPECT_EQ(j["header"]["seq"], 5);
   EXPECT_EQ(j["theta"], 0.5);
   EXPECT_EQ(j["gamma"], -3.1);

@@ -27,8 +27,8 @@ struct Msg {
   uint64_t publish_time;
   std::vector<uint8_t> data;
   bool operator==(const Msg& o) const {
-    return channel == o.channel && seq == o.seq && log_time == o.log_time && publish_time == o.publish_time &&
-           data == o.data;
+    return channel == o.channel && seq == o.seq && log_time == o.log_time &&
+           publish_time == o.publish_time && data == o.data;
   }
 };
 
@@ -59,8 +59,10 @@ Status write_file_with(const std::string& path, const std::vector<Msg>& msgs, Co
   o.chunk_size = chunk_size;
   Status s = w.open(path, o);
   if (!s.ok()) return s;
-  uint16_t sa = w.add_schema("test::A", "omgidl", std::string("module test { struct A { long x; }; };"));
-  uint16_t sb = w.add_schema("test::B", "omgidl", std::string("module test { struct B { double y; }; };"));
+  uint16_t sa =
+      w.add_schema("test::A", "omgidl", std::string("module test { struct A { long x; }; };"));
+  uint16_t sb =
+      w.add_schema("test::B", "omgidl", std::string("module test { struct B { double y; }; };"));
   w.add_channel("kite/a", sa, "cdr", {{"reliability", "reliable"}, {"durability", "volatile"}});
   w.add_channel("kite/b", sb, "cdr", {{"reliability", "best_effort"}});
   w.add_channel("kite/c", sa, "cdr");
@@ -103,7 +105,9 @@ TEST_P(RoundTrip, WritesAndReadsEveryMessageThroughTheSummary) {
   EXPECT_EQ(r.schemas().at(2).name, "test::B");
   EXPECT_EQ(r.schemas().at(2).encoding, "omgidl");
   EXPECT_GT(r.chunk_indexes().size(), 10u);
-  for (const ChunkIndex& ci : r.chunk_indexes()) EXPECT_EQ(ci.compression, compression_name(GetParam()));
+  for (const ChunkIndex& ci : r.chunk_indexes()) {
+    EXPECT_EQ(ci.compression, compression_name(GetParam()));
+  }
 
   const Statistics& st = r.statistics();
   EXPECT_EQ(st.message_count, msgs.size());
@@ -129,9 +133,12 @@ TEST_P(RoundTrip, WritesAndReadsEveryMessageThroughTheSummary) {
   auto by_time = read_all(r, ReadOrder::kLogTime, &rs);
   ASSERT_TRUE(rs.ok());
   ASSERT_EQ(by_time.size(), msgs.size());
-  for (size_t i = 1; i < by_time.size(); ++i) ASSERT_LE(by_time[i - 1].log_time, by_time[i].log_time) << i;
+  for (size_t i = 1; i < by_time.size(); ++i) {
+    ASSERT_LE(by_time[i - 1].log_time, by_time[i].log_time) << i;
+  }
   auto sorted = msgs;
-  std::stable_sort(sorted.begin(), sorted.end(), [](const Msg& a, const Msg& b) { return a.log_time < b.log_time; });
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Msg& a, const Msg& b) { return a.log_time < b.log_time; });
   EXPECT_TRUE(by_time == sorted);
 
   std::vector<std::string> problems;
@@ -161,10 +168,11 @@ TEST_P(RoundTrip, SummaryAgreesWithLinearScan) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip,
-                         ::testing::Values(Compression::kNone, Compression::kLz4, Compression::kZstd),
+                         ::testing::Values(Compression::kNone, Compression::kLz4,
+                                           Compression::kZstd),
                          [](const auto& p) {
-                           return std::string(p.param == Compression::kNone ? "none"
-                                                                                : compression_name(p.param));
+                           return std::string(
+                               p.param == Compression::kNone ? "none" : compression_name(p.param));
                          });
 
 TEST(Writer, EmptyRecordingIsValid) {
@@ -201,13 +209,17 @@ TEST(Writer, ChunkDurationBoundsWhatACrashLoses) {
   ASSERT_TRUE(w.open(path, o).ok());
   uint16_t ch = w.add_channel("t", 0, "cdr");
   std::vector<uint8_t> d(16, 1);
-  for (int i = 0; i < 300; ++i) ASSERT_TRUE(w.write(ch, static_cast<uint32_t>(i), i * 10'000'000ULL, 0, d).ok());
+  for (int i = 0; i < 300; ++i) {
+    ASSERT_TRUE(w.write(ch, static_cast<uint32_t>(i), i * 10'000'000ULL, 0, d).ok());
+  }
   ASSERT_TRUE(w.close().ok());
   McapReader r;
   ASSERT_TRUE(r.open(path).ok());
   // 3 s of data in chunks of <= 0.5 s.
   EXPECT_GE(r.chunk_indexes().size(), 6u);
-  for (const ChunkIndex& ci : r.chunk_indexes()) EXPECT_LE(ci.message_end_time - ci.message_start_time, 500'000'000u);
+  for (const ChunkIndex& ci : r.chunk_indexes()) {
+    EXPECT_LE(ci.message_end_time - ci.message_start_time, 500'000'000u);
+  }
   std::remove(path.c_str());
 }
 
@@ -312,7 +324,8 @@ TEST(BadInput, KilledWriterLeavesEveryClosedChunkReadable) {
   o.compression = Compression::kLz4;
   o.chunk_size = 4096;
   ASSERT_TRUE(w.open(path, o).ok());
-  uint16_t s = w.add_schema("test::A", "omgidl", std::string("module test { struct A { long x; }; };"));
+  uint16_t s =
+      w.add_schema("test::A", "omgidl", std::string("module test { struct A { long x; }; };"));
   for (int i = 0; i < 3; ++i) w.add_channel("kite/" + std::to_string(i), s, "cdr");
   size_t written = 0;
   for (const Msg& m : msgs) {
@@ -395,7 +408,9 @@ TEST(BadInput, UnknownCompressionIsNamed) {
   const uint64_t c0 = first_chunk(path);
   auto b = read_file(path);
   const uint64_t name_at = c0 + 9 + 8 + 8 + 8 + 4 + 4;
-  ASSERT_EQ(std::string(b.begin() + static_cast<long>(name_at), b.begin() + static_cast<long>(name_at) + 4), "zstd");
+  ASSERT_EQ(std::string(b.begin() + static_cast<long>(name_at),
+                        b.begin() + static_cast<long>(name_at) + 4),
+            "zstd");
   std::memcpy(b.data() + name_at, "brot", 4);
   write_file(path, b);
   McapReader r;
@@ -420,7 +435,8 @@ TEST(BadInput, RecordLengthPastEndOfFileIsReportedWithoutAllocatingIt) {
   Status s = r.open_bytes(b, lo);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.offset, c0);
-  EXPECT_NE(s.message.find("Chunk record length 18446744073709551615 runs past end of file"), std::string::npos)
+  EXPECT_NE(s.message.find("Chunk record length 18446744073709551615 runs past end of file"),
+            std::string::npos)
       << s.message;
   // Through the summary the same chunk fails when read, with the same offset.
   ASSERT_TRUE(r.open_bytes(b).ok());
@@ -529,9 +545,15 @@ TEST(BadInput, RandomMutationsNeverCrash) {
     for (int e = 0; e < edits; ++e) {
       size_t at = rng() % b.size();
       switch (rng() % 3) {
-        case 0: b[at] = static_cast<uint8_t>(rng()); break;
-        case 1: b.resize(at); break;
-        default: b[at] = 0xFF; break;
+        case 0:
+          b[at] = static_cast<uint8_t>(rng());
+          break;
+        case 1:
+          b.resize(at);
+          break;
+        default:
+          b[at] = 0xFF;
+          break;
       }
       if (b.empty()) break;
     }
@@ -540,8 +562,8 @@ TEST(BadInput, RandomMutationsNeverCrash) {
     McapReader r;
     if (!r.open_bytes(b, o).ok()) continue;
     ++opened;
-    r.read_messages([](const MessageView& v) { return v.size < (1u << 30); }, it % 3 == 0 ? ReadOrder::kLogTime
-                                                                                          : ReadOrder::kFile);
+    r.read_messages([](const MessageView& v) { return v.size < (1u << 30); },
+                    it % 3 == 0 ? ReadOrder::kLogTime : ReadOrder::kFile);
   }
   EXPECT_GT(opened, 0);
   std::remove(path.c_str());

@@ -14,7 +14,8 @@ namespace kite::mcap::test {
 
 inline std::string temp_path(const std::string& name) {
   const char* d = std::getenv("TMPDIR");
-  return std::string(d != nullptr ? d : "/tmp") + "/kite_mcap_" + std::to_string(::getpid()) + "_" + name;
+  return std::string(d != nullptr ? d : "/tmp") + "/kite_mcap_" + std::to_string(::getpid()) + "_" +
+         name;
 }
 
 inline std::vector<uint8_t> read_file(const std::string& p) {
