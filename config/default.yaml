@@ -20,6 +20,10 @@ mpc:                  # path-following MPC, eq. (10), section 4
   theta_max_rad: 1.3
   phi_min_rad: -1.4
   phi_max_rad: 1.4
+  # Interior-point solver of (10) (common/qp/riccati_ipm.hpp IpmSettings).
+  ipm_max_iterations: 30
+  ipm_tol_gap: 1.0e-8    # mean complementarity at exit (1e-8 moves u by ~1e-5 rad: negligible)
+  ipm_warm_start: true   # start from the shifted previous solution (fewer iterations)
 
 robust:               # tracking limits of the Smith predictor, section 2.2 and appendix A
   dk_rel: 0.2         # delta K = 0.2 K
@@ -29,55 +33,164 @@ robust:               # tracking limits of the Smith predictor, section 2.2 and 
 
 # --- The cores' own settings, key = field name of the settings struct (common/*/...). ---
 # The control period is timing.ts_s and l_m is mpc.lm_rad for every core (one key each).
-# The simulator (kite::sim::SimSettings) is configured by the `sim:` section of a scenario
-# file (config/scenarios/*.yaml, merged over this file with --scenario/--overlay); omitted
-# keys keep the defaults of common/sim/sim_settings.hpp.
+# A scenario file (config/scenarios/*.yaml, --scenario/--overlay) is merged over this file.
 
-estimator:            # common/estimation/state_estimator.hpp, docs/estimation.md
-  sigma_theta: 0.002  # [rad] measurement noise incl. quantisation
-  sigma_phi: 0.002    # [rad]
-  sigma_r: 0.05       # [m]
+estimator:  # common/estimation/state_estimator.hpp, docs/estimation.md
+  sigma_theta: 0.002
+  sigma_phi: 0.002
+  sigma_r: 0.05
+  q_angle: 0.03
+  q_r: 0.01
+  theta_min: -0.2
+  theta_max: 1.6
+  phi_min: -1.6
+  phi_max: 1.6
+  r_min: 1
+  r_max: 2000
+  innovation_gate: 8
+  max_consecutive_outliers: 10
+  max_gap_s: 0.5
+  omega_hold: 0.01
+  omega_full: 0.03
   use_turn_model: true
+  q_turn: 1
+  q_speed: 0.001
+  q_position: 1e-08
+  turn_nis_limit: 8
+  converge_samples: 50
 
-identifier:           # common/estimation/identifier.hpp: K, t_d of eq. (3a) twice per cycle
-  delay_min: 0.1      # [s] candidate delays
-  delay_max: 1.2      # [s]
-  window_max_s: 40.0  # [s]
-  min_r2: 0.8         # [-] fit rejected below
-  max_sharpness: 0.5  # [-]
+identifier:  # common/estimation/identifier.hpp: K, t_d of eq. (3a), twice per cycle
+  delay_min: 0.1
+  delay_max: 1.2
+  window_max_s: 40
+  window_min_s: 3
+  increment_horizon_s: 0.5
+  heading_source: chord
+  chord_half_span: 5
+  min_chord_rate: 0.02
+  center_azimuth: 0
+  crossing_hysteresis: 0.03
+  fallback_period_s: 20
+  fit_bias: true
+  min_delta_std: 0.02
+  min_speed: 3
+  min_r2: 0.8
+  max_sharpness: 0.5
+  k_abs_min: 0.05
+  k_abs_max: 50
 
-planner:              # common/planner/figure_eight.hpp, section 2.1 (omega set per update
-  theta_c: 0.5        #   from cascade.path_width_rad) [rad] elevation of the crossing point
-  phi_c: 0.0          # [rad] symmetry axis (the wind direction)
-  harmonic3: 0.0      # [-] b3 shape of gamma*
-  theta_min: 0.1      # [rad] the path must stay within these
+planner:  # common/planner/figure_eight.hpp, section 2.1 (omega is set per update from cascade.path_width_rad)
+  omega: 0.35
+  theta_c: 0.5  # [rad] elevation of the crossing point
+  phi_c: 0
+  harmonic3: 0
+  theta_min: 0.1
   theta_max: 1.3
   phi_min: -1.2
   phi_max: 1.2
-  max_points: 4096    # [-] N <= 4096 (idl/reference_path.idl)
+  max_points: 4096  # N <= 4096 (idl/reference_path.idl)
 
-smith:                # common/tracking/smith_predictor.hpp, eq. (5)
-  t_d_max: 2.0        # [s] >= identifier.delay_max
-  delta_max: 1.0      # [m] the actuator's saturation (sim.actuator.max_delta_m)
-  delta_rate_max: 3.0 # [m/s] the actuator's motor rate (sim.actuator.max_rate_mps)
-  gain_ramp_time: 0.5 # [s] a new C0 is ramped in
-  delay_slew_rate: 0.2  # [s/s] a new t_d is slewed in
+smith:  # common/tracking/smith_predictor.hpp, eq. (5); ts = timing.ts_s
+  t_d_max: 2
+  delta_max: 1  # [m] the actuator saturation (sim.actuator.max_delta_m)
+  delta_rate_max: 3  # [m/s] the actuator motor rate (sim.actuator.max_rate_mps)
+  gain_ramp_time: 0.5
+  delay_slew_rate: 0.2
 
-cascade:              # common/cascade/cascade_settings.hpp
-  initial:            # eq. (3) parameters until the first identification (docs/results.md)
-    K: -2.3           # [rad/(s m)] typical K_eff of the kite
-    t_d: 0.6          # [s] typical fitted delay
-    v: 32.0           # [m/s] typical v_theta_phi
-    r: 124.0          # [m] line length at the start of the paper scenario
-  c0_policy: robust_stability_max  # or maximise_lr
-  c0_margin: 0.5      # [-] C0 = 0.5 x the largest robustly stable C0 (the maximum leaves l_r = 0)
-  l_r_max: 3.0        # [rad/s]
-  l_r_min: 0.2        # [rad/s]
-  path_rate_fraction: 0.8  # [-] the path turns at <= 0.8 l_r: room for the MPC to correct
-  path_width_rad: 1.2 # [rad] azimuth width of the eight (0: planner.omega)
-  rate_bound: true    # false: ablation without the l_r bound
-  adapt: true         # false: ablation with frozen parameters
+cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
+  initial:
+    K: -2.3  # [rad/(s m)] until the first identification: typical K_eff of the kite
+    t_d: 0.6  # [s] typical fitted delay (t_d_eff + ~0.1 s)
+    v: 32  # [m/s] typical v_theta_phi
+    r: 124  # [m] line length at the start of the paper scenario
+  c0_policy: robust_stability_max  # robust_stability_max | maximise_lr
+  c0_margin: 0.5  # [-] C0 = margin x the largest robustly stable C0 (the maximum leaves l_r ~ 0)
+  l_r_max: 3
+  l_r_min: 0.2
+  path_rate_fraction: 0.8  # [-] the path turns at <= this x l_r: room for the MPC to correct
+  path_width_rad: 1.2  # [rad] azimuth width of the eight (0: planner.omega)
+  rate_bound: true  # false: ablation without the l_r bound
+  adapt: true  # false: ablation with frozen parameters
+  min_quality: 0
   guidance_timeout_s: 0.015  # [s] heading command older -> FALLBACK (last plan, then zenith)
-  state_timeout_s: 0.015     # [s] state older -> FAULT (neutral steering)
-  safe_heading_rad: 0.0      # [rad] towards the zenith
-  safe_heading_rate: 0.5     # [rad/s]
+  state_timeout_s: 0.015  # [s] state older -> FAULT (neutral steering)
+  safe_heading_rad: 0
+  safe_heading_rate: 0.5
+
+sim:  # common/sim/sim_settings.hpp, docs/kite-model.md; a scenario file overrides these
+  seed: 1
+  duration_s: 300
+  step_s: 0.001
+  environment:
+    air_density_kgpm3: 1.225
+    gravity_mps2: 9.81
+  wind:
+    speed_mps: 10
+    direction_rad: 0
+    shear:
+      model: none
+      reference_height_m: 10
+      exponent: 0.14
+      roughness_length_m: 0.03
+      min_height_m: 2
+    gusts:
+      enabled: false
+      mean_interval_s: 20
+      amplitude_mps: 3
+      duration_s: 6
+    turbulence:
+      enabled: false
+      intensity: 0.1
+      time_constant_s: 2
+      knot_interval_s: 0.05
+  kite:
+    mass_kg: 3
+    area_m2: 14
+    lift_coefficient: 0.9
+    drag_coefficient: 0.2
+    steering_lever_m: 36
+    max_roll_rad: 0.35
+    steering_drag_factor: 0
+  tether:
+    lines: 2
+    diameter_m: 0.0025
+    drag_coefficient: 0.958
+    density_kgpm3: 724
+    drag_lumping_factor: 0.25
+    gravity_mass_fraction: 0.5
+    inertia_mass_fraction: 0.3333333333333333
+  actuator:
+    dead_time_base_s: 0.1
+    wave_speed_mps: 600
+    lag_time_constant_s: 0.15
+    max_delta_m: 1
+    max_rate_mps: 3
+  winch:
+    enabled: true
+    model: linear
+    force_offset_n: 4000
+    linear_gain_mps_per_n: 5e-05
+    sqrt_gain_mps_per_sqrt_n: 0.01
+    max_speed_mps: 2
+    time_constant_s: 0.5
+    force_filter_time_constant_s: 1
+    max_line_length_m: 400
+  sensors:
+    noise_enabled: true
+    theta_noise_rad: 0.002
+    phi_noise_rad: 0.002
+    line_length_noise_m: 0.02
+    force_noise_n: 20
+    reel_speed_noise_mps: 0.01
+    angle_counts_per_rev: 16384
+    line_length_lsb_m: 0.001
+    force_lsb_n: 1
+    reel_speed_lsb_mps: 0.001
+  initial:
+    theta_rad: 0.4
+    phi_rad: 0
+    r_m: 124
+    heading_rad: 0
+    speed_mps: 25
+    reel_speed_mps: 0
+    delta_m: 0

@@ -66,15 +66,28 @@ const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta
   if (have_prev_) {
     const double d = std::isfinite(delta_applied) ? delta_applied : 0.0;
     out_.event = id_.update(estimation::make_identifier_sample(prev_, d));
-    if (out_.event == estimation::IdentifierEvent::kUpdated && cascade_.adapt) {
+    if (out_.event != estimation::IdentifierEvent::kNone && cascade_.adapt) {
       const auto& pe = id_.parameters();
-      if (pe.valid && pe.quality >= cascade_.min_quality) {
-        out_.params.header.stamp_ns = pe.stamp_ns;
-        out_.params.header.seq = pe.seq;
+      const auto& st = pe.last;
+      if (out_.event == estimation::IdentifierEvent::kUpdated && pe.valid &&
+          pe.quality >= cascade_.min_quality) {
+        // K, t_d (and v, r) of the accepted fit.
         out_.params.params = pe.p;
         out_.params.quality = static_cast<float>(pe.quality);
-        out_.params.update_count = pe.update_count;
         out_.params.valid = true;
+        out_.params.header.stamp_ns = pe.stamp_ns;
+        out_.params.header.seq = pe.seq;
+        ++out_.params.update_count;
+        out_.params_updated = true;
+      } else if (st.rows > 0 && st.mean_v >= id_.settings().min_speed && st.mean_r > 0.0) {
+        // The delay was not identifiable this half cycle (smooth tracking steers little),
+        // but v and r of eq. (3b, 3c) are plain averages of the estimates: keep K, t_d of
+        // the last accepted fit and update v, r so that the path follows the line length.
+        out_.params.params.v = st.mean_v;
+        out_.params.params.r = st.mean_r;
+        out_.params.header.stamp_ns = prev_.stamp_ns;
+        out_.params.header.seq = prev_.seq;
+        ++out_.params.update_count;
         out_.params_updated = true;
       }
     }

@@ -31,6 +31,9 @@ void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
   const bool tmax_ok = r.get(tmax, &c->theta_max_rad, theta_range, "rad");
   const bool pmin_ok = r.get(pmin, &c->phi_min_rad, phi_range, "rad");
   const bool pmax_ok = r.get(pmax, &c->phi_max_rad, phi_range, "rad");
+  r.get(join_key(prefix, "ipm_max_iterations"), &c->ipm_max_iterations, Range<int>{1, 1000});
+  r.get(join_key(prefix, "ipm_tol_gap"), &c->ipm_tol_gap, Range<double>::open(0.0, 1.0));
+  r.get(join_key(prefix, "ipm_warm_start"), &c->ipm_warm_start);
   const bool t_ok = tmin_ok && tmax_ok;
   const bool p_ok = pmin_ok && pmax_ok;
   if (t_ok && !(c->theta_min_rad < c->theta_max_rad)) {
@@ -205,6 +208,9 @@ mpc::MpcSettings SystemConfig::mpc_settings() const {
   s.theta_max = mpc.theta_max_rad;
   s.phi_min = mpc.phi_min_rad;
   s.phi_max = mpc.phi_max_rad;
+  s.ipm.max_iterations = mpc.ipm_max_iterations;
+  s.ipm.tol_gap = mpc.ipm_tol_gap;
+  s.ipm.warm_start = mpc.ipm_warm_start;
   return s;
 }
 

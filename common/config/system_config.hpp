@@ -49,6 +49,10 @@ struct MpcConfig {
   double theta_max_rad = 1.3;  // [rad]
   double phi_min_rad = -1.4;   // [rad] azimuth
   double phi_max_rad = 1.4;    // [rad]
+  // Interior-point solver of (10) (kite::qp::IpmSettings via kite::mpc::MpcSettings::ipm).
+  int ipm_max_iterations = 30;  // [-]
+  double ipm_tol_gap = 1e-10;   // [-] mean complementarity at exit
+  bool ipm_warm_start = false;  // start from the shifted previous solution
 
   std::array<double, 2> qh_diag() const { return {qh_scale * q_diag[0], qh_scale * q_diag[1]}; }
   std::array<double, 2> s_diag() const { return {s_scale * q_diag[0], s_scale * q_diag[1]}; }

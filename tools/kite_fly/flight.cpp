@@ -239,6 +239,10 @@ bool Flight::step() {
     ir.K_true = ks / static_cast<double>(w);
     ir.t_d_true = tds / static_cast<double>(w);
     ir.reason = estimation::to_string(pe.last.reason);
+    ir.r2 = pe.last.r2;
+    ir.sharpness = pe.last.sharpness;
+    ir.fit_K = pe.last.K;
+    ir.fit_t_d = pe.last.t_d;
     idents_.push_back(ir);
   }
   k_eff_hist_[static_cast<std::size_t>(k_)] = tr.K_eff;

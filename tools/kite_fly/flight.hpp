@@ -94,6 +94,7 @@ struct IdentRecord {
   bool accepted = false;
   double K = 0.0, t_d = 0.0, v = 0.0, r = 0.0;         // parameters in use after the attempt
   double K_true = 0.0, t_d_true = 0.0;                 // plant truth averaged over the fit window
+  double r2 = 0.0, sharpness = 0.0, fit_K = 0.0, fit_t_d = 0.0;  // statistics of the attempt
   std::string reason;
 };
 

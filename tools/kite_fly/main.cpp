@@ -37,11 +37,13 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "base configuration (default: config/default.yaml)");
   app.add_option("--scenario", scenario, "scenario overlay (config/scenarios/*.yaml)");
   app.add_option("--set", overrides, "key=value override (repeatable)");
-  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--out", out_dir, "output directory (required unless --print-config)");
   app.add_option("--duration", duration, "flight duration [s] (default: sim.duration_s)");
   app.add_option("--snapshots", snapshots, "times [s] of the MPC snapshots (Fig. 5/6)");
   app.add_flag("--ablation", ablation, "run the ablations (a)-(f) and print the table");
   app.add_flag("--quiet", quiet, "no progress line");
+  bool print_config = false;
+  app.add_flag("--print-config", print_config, "print every key and its effective value, exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -49,6 +51,10 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  if (out_dir.empty() && !print_config) {
+    std::fprintf(stderr, "kite-fly: --out DIR is required\n");
+    return 2;
+  }
   std::vector<std::string> overlays;
   if (!scenario.empty()) overlays.push_back(scenario);
   const auto loaded = kite::config::load_system_config(config_path, overlays, overrides);
@@ -56,6 +62,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "kite-fly: configuration errors:\n%s",
                  kite::config::format_errors(loaded.errors).c_str());
     return 2;
+  }
+  if (print_config) {
+    std::fputs(kite::config::format_values(loaded.values).c_str(), stdout);
+    return 0;
   }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

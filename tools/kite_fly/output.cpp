@@ -125,10 +125,11 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
   if (!(e = write_text(dir + "/paths.csv", p.str())).empty()) return e;
 
   std::ostringstream id;
-  id << "t,accepted,K,t_d,v,r,K_true,t_d_true,reason\n";
+  id << "t,accepted,K,t_d,v,r,K_true,t_d_true,r2,sharpness,fit_K,fit_t_d,reason\n";
   for (const IdentRecord& r : f.identifications()) {
     id << r.t << ',' << (r.accepted ? 1 : 0) << ',' << r.K << ',' << r.t_d << ',' << r.v << ','
-       << r.r << ',' << r.K_true << ',' << r.t_d_true << ',' << r.reason << '\n';
+       << r.r << ',' << r.K_true << ',' << r.t_d_true << ',' << r.r2 << ',' << r.sharpness << ','
+       << r.fit_K << ',' << r.fit_t_d << ',' << r.reason << '\n';
   }
   return write_text(dir + "/identifications.csv", id.str());
 }
