@@ -37,7 +37,7 @@ model::Vec2 Sampler::start_segment(mpc::PathFollowingMpc* mpc) {
   const model::Vec2 t(b(0) - a(0), c * (b(1) - a(1)));
   const model::Vec2 nrm = model::Vec2(-t(1), t(0)).normalized();
   const double off = 0.08 * uni(rng_);
-  const model::Vec2 xi = a + off * model::Vec2(nrm(0), nrm(1) / c);
+  model::Vec2 xi = a + off * model::Vec2(nrm(0), nrm(1) / c);
   plant_delay_.assign(static_cast<std::size_t>(std::max(d, 1)), 0.0);
   std::vector<double> hist(static_cast<std::size_t>(std::max(d, 1)));
   const double dg = 0.3 * uni(rng_);

@@ -126,10 +126,12 @@ std::string PathFollowingMpc::set_reference(const planner::ReferencePath& path,
 }
 
 std::string PathFollowingMpc::set_limits(double l_r, double l_m) {
-  if (!std::isfinite(l_r) || l_r <= 0.0)
+  if (!std::isfinite(l_r) || l_r <= 0.0) {
     return "l_r = " + std::to_string(l_r) + ": must be > 0 rad/s";
-  if (!std::isfinite(l_m) || l_m <= 0.0 || l_m >= M_PI)
+  }
+  if (!std::isfinite(l_m) || l_m <= 0.0 || l_m >= M_PI) {
     return "l_m = " + std::to_string(l_m) + ": must be in (0, pi) rad";
+  }
   settings_.l_r = l_r;
   settings_.l_m = l_m;
   return {};
@@ -137,10 +139,12 @@ std::string PathFollowingMpc::set_limits(double l_r, double l_m) {
 
 std::string PathFollowingMpc::set_params(const model::ModelParams& p) {
   if (!configured_) return "set_params: configure() first";
-  if (!std::isfinite(p.v) || p.v <= 0.0)
+  if (!std::isfinite(p.v) || p.v <= 0.0) {
     return "params.v = " + std::to_string(p.v) + ": must be > 0 m/s";
-  if (!std::isfinite(p.r) || p.r <= 0.0)
+  }
+  if (!std::isfinite(p.r) || p.r <= 0.0) {
     return "params.r = " + std::to_string(p.r) + ": must be > 0 m";
+  }
   if (!std::isfinite(p.K)) return "params.K: must be finite";
   const int d = std::isfinite(p.t_d) && p.t_d >= 0.0 ? delay_steps_for(p.t_d, settings_.ts) : -1;
   if (d < 0 || d > max_delay_) {
@@ -167,8 +171,9 @@ std::string PathFollowingMpc::set_history(const double* oldest_to_newest, int n)
   if (!configured_) return "set_history: configure() first";
   if (n < 1 || oldest_to_newest == nullptr) return "set_history: need at least one command";
   for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(oldest_to_newest[i]))
+    if (!std::isfinite(oldest_to_newest[i])) {
       return "set_history: command " + std::to_string(i) + " is not finite";
+    }
   }
   history_.reset(wrap_pi(oldest_to_newest[0]));
   for (int i = 1; i < n; ++i) history_.push(wrap_pi(oldest_to_newest[i]));
@@ -239,8 +244,9 @@ const GuidanceOutput& PathFollowingMpc::step(double stamp, const Vec2& xi_k) noe
   const int d = settings_.delay_compensation ? d_ : 0;
   out_.delay_steps = d;
   const Vec2 xi_hat = predict_delay(xi_k, history_, d, params_, settings_.ts, pred_buf_.data());
-  for (int j = 0; j <= d; ++j)
+  for (int j = 0; j <= d; ++j) {
     out_.delay_prediction.push_back(pred_buf_[static_cast<std::size_t>(j)]);
+  }
   out_.xi_hat = xi_hat;
 
   // Closest reference point on the current lobe. The heading over the last predicted

@@ -15,6 +15,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -28,7 +29,8 @@ struct MpcOptions {
   planner::PlannerSettings plan;
   std::string path_csv;  // optional reference from `kite-analyze plan --csv`
   // State: explicit (theta, phi) or a point of the reference plus an offset.
-  double theta = NAN, phi = NAN;
+  double theta = std::numeric_limits<double>::quiet_NaN();
+  double phi = std::numeric_limits<double>::quiet_NaN();
   int index = 0;
   double dtheta = 0.0, dphi = 0.0;
   std::vector<double> history;  // oldest to newest; empty: the reference's own history
@@ -182,16 +184,18 @@ void run(MpcOptions o) {
 
   model::Vec2 xi_k;
   if (std::isfinite(o.theta) || std::isfinite(o.phi)) {
-    if (!std::isfinite(o.theta) || !std::isfinite(o.phi))
+    if (!std::isfinite(o.theta) || !std::isfinite(o.phi)) {
       throw CommandError(kExitBadArguments, "--theta and --phi must be given together");
+    }
     xi_k = model::Vec2(o.theta, o.phi);
   } else {
     xi_k = path.xi[static_cast<std::size_t>(j)] + model::Vec2(o.dtheta, o.dphi);
   }
   if (o.history.empty()) {
     // The commands that put the kite on the path at point j: gamma*_j .. gamma*_{j+d-1}.
-    for (int m = 0; m < std::max(d, 1); ++m)
+    for (int m = 0; m < std::max(d, 1); ++m) {
       o.history.push_back(path.gamma[static_cast<std::size_t>(path.wrap(j + m))]);
+    }
   }
   check(mpc.set_history(o.history.data(), static_cast<int>(o.history.size())));
 

@@ -96,10 +96,11 @@ class DenseQpSolver final : public QpSolverInterface {
       if (MpcQp::is_bound(qp.umin[k](0))) add(-g, -qp.umin[k](0));
       VectorXd gd = g;
       double off = 0.0;
-      if (i > 0)
+      if (i > 0) {
         gd(i - 1) = -1.0;
-      else
+      } else {
         off = qp.u_prev(0);
+      }
       if (MpcQp::is_bound(qp.dumax[k](0))) add(gd, qp.dumax[k](0) + off);
       if (MpcQp::is_bound(qp.dumin[k](0))) add(-gd, -qp.dumin[k](0) - off);
     }

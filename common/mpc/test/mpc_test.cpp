@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <deque>
+#include <limits>
 #include <new>
 #include <random>
 #include <utility>
@@ -48,7 +49,8 @@ struct Rig {
   PathFollowingMpc mpc;
   testing::DenseQpSolver dense;
   planner::ReferencePath path;
-  explicit Rig(bool use_dense, MpcSettings s = MpcSettings(), planner::ReferencePath p = eight())
+  explicit Rig(bool use_dense, const MpcSettings& s = MpcSettings(),
+               planner::ReferencePath p = eight())
       : path(std::move(p)) {
     EXPECT_EQ(mpc.configure(s, 200), "");
     EXPECT_EQ(mpc.set_params(kParams), "");
@@ -59,6 +61,7 @@ struct Rig {
   // History of the kite flying exactly on the path so that it is at point j now.
   void on_path_history(int j) {
     std::vector<double> h;
+    h.reserve(static_cast<std::size_t>(d()));
     for (int m = 0; m < d(); ++m) h.push_back(path.gamma[path.wrap(j + m)]);
     EXPECT_EQ(mpc.set_history(h.data(), static_cast<int>(h.size())), "");
   }
@@ -99,13 +102,13 @@ TEST(Mpc, RejectsBadInputs) {
   path.ts = 0.02;
   EXPECT_NE(rig.mpc.set_reference(path, 2).find("ts"), std::string::npos);
   path = rig.path;
-  path.xi[7](0) = NAN;
+  path.xi[7](0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(rig.mpc.set_reference(path, 2).find("point 7"), std::string::npos);
   EXPECT_NE(rig.mpc.set_limits(-1.0, 2.5).find("l_r"), std::string::npos);
   EXPECT_NE(rig.mpc.set_limits(1.0, 4.0).find("l_m"), std::string::npos);
   // NaN state: previous command held, flagged.
   rig.mpc.reset_history(0.3);
-  const auto& out = rig.mpc.step(0.0, Vec2(NAN, 0.0));
+  const auto& out = rig.mpc.step(0.0, Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0));
   EXPECT_EQ(out.status, GuidanceStatus::kInvalidState);
   EXPECT_DOUBLE_EQ(out.gamma_cmd, 0.3);
 }
@@ -159,8 +162,9 @@ TEST(Mpc, PerturbedStateReturnsTowardsPath) {
         EXPECT_GT(dev(0), 0.5 * std::abs(off));
         EXPECT_LT(dev(30), 0.95 * dev(0)) << j << " " << off;
         // Decreasing along the horizon once the heading has turned.
-        for (int i = 15; i < 30; ++i)
+        for (int i = 15; i < 30; ++i) {
           EXPECT_LE(dev(i + 1), dev(i) + 1e-9) << j << " " << off << " " << i;
+        }
       }
     }
   }
@@ -180,8 +184,10 @@ TEST(Mpc, PlansRespectRateAndMagnitudeLimits) {
       rig.on_path_history(j);
       // Perturb the history and the state: the plan must still respect the limits.
       std::vector<double> h;
-      for (int m = 0; m < rig.d(); ++m)
+      h.reserve(static_cast<std::size_t>(rig.d()));
+      for (int m = 0; m < rig.d(); ++m) {
         h.push_back(std::clamp(rig.path.gamma[rig.path.wrap(j + m)] + 0.5 * uni(rng), -2.5, 2.5));
+      }
       rig.mpc.set_history(h.data(), static_cast<int>(h.size()));
       const Vec2 xi = rig.path.xi[j] + Vec2(0.08 * uni(rng), 0.1 * uni(rng));
       const auto& out = rig.mpc.step(static_cast<double>(c), xi);
@@ -400,7 +406,7 @@ TEST(Mpc, StepDoesNotAllocate) {
       const auto& out = rig.mpc.step(k * kTs, xi);
       xi = model::f_d(xi, out.gamma_cmd, kParams, kTs);
     }
-    rig.mpc.step(5.0, Vec2(NAN, 0.0));
+    rig.mpc.step(5.0, Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0));
     EXPECT_EQ(g_allocations.load() - before, 0) << "constrained " << constrained;
   }
 }

@@ -35,8 +35,9 @@ inline planner::ReferencePath make_eight(const model::ModelParams& p, double ts,
   // theta does not depend on phi: place the crossing (i = N/4) at theta_centre.
   auto integrate = [&](const model::Vec2& x0) {
     path.xi.assign(1, x0);
-    for (int i = 0; i + 1 < n; ++i)
+    for (int i = 0; i + 1 < n; ++i) {
       path.xi.push_back(model::f_d(path.xi.back(), path.gamma[static_cast<std::size_t>(i)], p, ts));
+    }
   };
   integrate(model::Vec2(theta_centre, 0.0));
   const double dth = theta_centre - path.xi[static_cast<std::size_t>(n / 4)](0);
