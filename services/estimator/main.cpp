@@ -1,0 +1,134 @@
+// kite-estimator: state estimation and online identification (README.md), wrapping
+// kite::cascade::EstimatorCore. Data-driven: every kite/measurement sample is one step;
+// the steering delta applied since the previous sample is the latest steering/command.
+// Writes kite/state per sample and model/parameters (reliable, transient-local) at start
+// and whenever the identifier accepts a fit.
+#include "cascade/estimator_core.hpp"
+#include "dds/data_waiter.hpp"
+#include "dds/messages.hpp"
+#include "service/service.hpp"
+#include "svc_common/convert.hpp"
+#include "svc_common/core_settings.hpp"
+#include "svc_common/health.hpp"
+#include "svc_common/runtime.hpp"
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <optional>
+
+namespace {
+
+kite::svc::RuntimeOptions g_rt;
+
+class EstimatorNode : public kite::service::Node {
+ public:
+  explicit EstimatorNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
+
+  std::string configure(const kite::config::SystemConfig& config) override {
+    const kite::svc::CoreSettings cs = kite::svc::core_settings(config);
+    core_.emplace(cs.estimator, cs.identifier, cs.cascade);
+    kite::svc::apply_realtime(g_rt, *log_);
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_rt), "estimator");
+    if (!p) return p.error();
+    participant_ = std::move(*p);
+    auto m = kite::dds::MeasurementReader::create(*participant_, kite::dds::kMeasurement,
+                                                  kite::dds::ReaderMode::kWait);
+    if (!m) return m.error();
+    meas_r_ = std::move(*m);
+    auto c = kite::dds::SteeringCommandReader::create(*participant_, kite::dds::kSteeringCommand);
+    if (!c) return c.error();
+    cmd_r_ = std::move(*c);
+    auto s = kite::dds::KiteStateWriter::create(*participant_, kite::dds::kKiteState);
+    if (!s) return s.error();
+    state_w_ = std::move(*s);
+    auto mp = kite::dds::ModelParametersWriter::create(*participant_, kite::dds::kModelParameters);
+    if (!mp) return mp.error();
+    params_w_ = std::move(*mp);
+    if (auto e = waiter_.add(*meas_r_); !e.empty()) return e;
+    if (auto e = health_.configure(*participant_, "estimator"); !e.empty()) return e;
+    health_.watch(*meas_r_);
+    health_.watch(*cmd_r_);
+    auto* sw = state_w_.get();
+    health_.watch_writer(kite::dds::kKiteState.name, [sw] { return sw->missed_deadlines(); });
+    return {};
+  }
+
+  std::string activate() override {
+    // The initial guess, so that the planner can plan before the first identification.
+    kite::svc::to_idl(core_->initial_parameters(), &params_);
+    params_w_->write(params_);
+    return {};
+  }
+
+  kite::service::StepResult step() override {
+    const auto r = waiter_.wait(std::chrono::milliseconds(100));
+    if (r == kite::dds::WaitResult::kData && meas_r_->take_latest(meas_idl_) > 0) {
+      health_.cycle_begin();
+      kite::svc::to_msg(meas_idl_, &meas_);
+      if (const auto* c = cmd_r_->latest(); c != nullptr) delta_ = c->delta();
+      const auto& out = core_->step(meas_, delta_);
+      kite::svc::to_idl(out.state, &state_);
+      state_w_->write(state_);
+      health_.cycle_end();
+      if (out.params_updated) {
+        kite::svc::to_idl(out.params, &params_);
+        params_w_->write(params_);
+        log_->info("identified K = {:.3f} rad/(s m), t_d = {:.3f} s, v = {:.1f} m/s, r = {:.1f} m "
+                   "(update {}, quality {:.2f})",
+                   out.params.params.K, out.params.params.t_d, out.params.params.v,
+                   out.params.params.r, out.params.update_count, out.params.quality);
+      }
+      last_rx_ = std::chrono::steady_clock::now();
+      have_data_ = true;
+    }
+    uint8_t st = kite_msgs::SERVICE_STARTING;
+    if (have_data_) {
+      const bool fresh = std::chrono::steady_clock::now() - last_rx_ < std::chrono::milliseconds(50);
+      st = !fresh ? kite_msgs::SERVICE_DEGRADED
+           : state_.status() == kite_msgs::ESTIMATE_OK ? kite_msgs::SERVICE_RUNNING
+                                                       : kite_msgs::SERVICE_DEGRADED;
+    }
+    health_.poll(st, state_.header(), rejected_inputs(), 0, "");
+    return kite::service::StepResult::kContinue;
+  }
+
+  void deactivate() override { health_.stopping(state_.header()); }
+
+  uint64_t rejected_inputs() const {
+    const auto& c = core_->estimator().estimate().counters;
+    return c.rejected_nan + c.rejected_range + c.rejected_stamp + c.rejected_outlier;
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> log_;
+  std::optional<kite::cascade::EstimatorCore> core_;
+  std::unique_ptr<kite::dds::Participant> participant_;
+  std::unique_ptr<kite::dds::MeasurementReader> meas_r_;
+  std::unique_ptr<kite::dds::SteeringCommandReader> cmd_r_;
+  std::unique_ptr<kite::dds::KiteStateWriter> state_w_;
+  std::unique_ptr<kite::dds::ModelParametersWriter> params_w_;
+  kite::dds::DataWaiter waiter_;
+  kite::svc::HealthReporter health_;
+  kite_msgs::Measurement meas_idl_;
+  kite::cascade::MeasurementMsg meas_;
+  kite_msgs::KiteState state_;
+  kite_msgs::ModelParameters params_;
+  double delta_ = 0.0;
+  bool have_data_ = false;
+  std::chrono::steady_clock::time_point last_rx_{};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  kite::service::ServiceSpec spec;
+  spec.name = "estimator";
+  spec.description = "kite/measurement in, kite/state and model/parameters out";
+  spec.factory = [](const kite::service::ServiceContext& ctx) {
+    return std::make_unique<EstimatorNode>(ctx);
+  };
+  spec.add_options = [](CLI::App& app) { kite::svc::add_runtime_options(app, &g_rt); };
+  return kite::service::run_service(argc, argv, spec);
+}

@@ -1,0 +1,247 @@
+// kite-kite_sim: the plant in real time (README.md). Every 10 ms (absolute ticks, or
+// faster with --rate) it applies the latest steering/command delta, advances the physical
+// plant (common/sim), sends one hardware-link frame (common/hwlink, docs/hardware-link.md)
+// over UDP to 127.0.0.1:--udp-port and publishes sim/truth.
+#include "dds/messages.hpp"
+#include "dds/stamp.hpp"
+#include "hwlink/frame.hpp"
+#include "service/service.hpp"
+#include "sim/kite_plant.hpp"
+#include "svc_common/health.hpp"
+#include "svc_common/runtime.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <thread>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct SimOptions {
+  kite::svc::RuntimeOptions rt;
+  int udp_port = 47800;
+  double rate = 1.0;        // [-] sim seconds per wall second
+  double inject_at_s = -1;  // [s] sim time of the fault-injection burst, < 0: none
+};
+SimOptions g_opt;
+
+// Fault kinds injected one per tick from inject_at_s on (docs/hardware-link.md).
+enum Fault { kCrc, kTruncated, kNan, kRange, kDuplicate, kReorder, kFaultCount };
+
+class SimNode : public kite::service::Node {
+ public:
+  explicit SimNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
+
+  std::string configure(const kite::config::SystemConfig& config) override {
+    ts_ = config.timing.ts_s;
+    std::string err;
+    plant_ = kite::sim::KitePlant::create(config.sim, &err);
+    if (!plant_) return "sim settings: " + err;
+    kite::svc::apply_realtime(g_opt.rt, *log_);
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "kite_sim");
+    if (!p) return p.error();
+    participant_ = std::move(*p);
+    auto cmd = kite::dds::SteeringCommandReader::create(*participant_, kite::dds::kSteeringCommand);
+    if (!cmd) return cmd.error();
+    cmd_ = std::move(*cmd);
+    auto truth = kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>::create(
+        *participant_, kite::dds::kSimTruth);
+    if (!truth) return truth.error();
+    truth_w_ = std::move(*truth);
+    if (auto e = health_.configure(*participant_, "kite_sim"); !e.empty()) return e;
+    health_.watch(*cmd_);
+    kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>* tw = truth_w_.get();
+    health_.watch_writer(kite::dds::kSimTruth.name, [tw] { return tw->missed_deadlines(); });
+    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd_ < 0) return "socket() failed";
+    dest_.sin_family = AF_INET;
+    dest_.sin_port = htons(static_cast<uint16_t>(g_opt.udp_port));
+    dest_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return {};
+  }
+
+  std::string activate() override {
+    t0_wall_ = Clock::now();
+    t0_stamp_ = kite::dds::now_ns();
+    log_->info("plant running at {}x real time, frames to 127.0.0.1:{}", g_opt.rate,
+               g_opt.udp_port);
+    return {};
+  }
+
+  kite::service::StepResult step() override {
+    ++tick_;
+    const auto wall_period = std::chrono::duration<double>(ts_ / g_opt.rate);
+    const auto due =
+        t0_wall_ + std::chrono::duration_cast<Clock::duration>(wall_period * static_cast<double>(tick_));
+    std::this_thread::sleep_until(due);
+    health_.cycle_begin();
+    // Actuator input: the latest steering command (held when none arrives).
+    bool fresh = false;
+    if (const auto* c = cmd_->latest(&fresh); c != nullptr && fresh) {
+      if (!plant_->set_command(c->delta())) ++rejected_commands_;
+    }
+    plant_->step(ts_);
+    const kite::sim::SensorSample s = plant_->sample();
+    const uint64_t stamp = t0_stamp_ + static_cast<uint64_t>(s.stamp_ns);
+    kite::hwlink::Frame f;
+    f.seq = s.sequence;
+    f.stamp_ns = stamp;
+    f.elevation_counts = kite::hwlink::angle_to_counts(s.theta_rad);
+    f.azimuth_counts = kite::hwlink::angle_to_counts(s.phi_rad);
+    f.line_length_m = static_cast<float>(s.r_m);
+    f.line_force_n = static_cast<float>(s.force_n);
+    f.reel_speed_mps = static_cast<float>(s.reel_speed_mps);
+    send_frame(f);
+    const kite::sim::Truth t = plant_->truth();
+    truth_.header().stamp_ns(stamp);
+    truth_.header().seq(s.sequence);
+    truth_.sim_time(t.t_s());
+    truth_.theta(t.theta_rad);
+    truth_.phi(t.phi_rad);
+    truth_.r(t.r_m);
+    truth_.gamma(t.gamma_rad);
+    truth_.v(t.v_theta_phi);
+    truth_.p_GK_G_x(t.p_GK_G.x());
+    truth_.p_GK_G_y(t.p_GK_G.y());
+    truth_.p_GK_G_z(t.p_GK_G.z());
+    truth_.k_effective(t.K_eff);
+    truth_.t_d_effective(t.t_d_eff);
+    truth_.tether_force(t.tether_force_n);
+    truth_.delta_applied(t.delta_applied_m);
+    truth_w_->write(truth_);
+    health_.cycle_end();
+    if (t.crashed && !crash_logged_) {
+      log_->error("the kite crashed at t = {:.2f} s", t.t_s());
+      crash_logged_ = true;
+    }
+    const uint8_t state = t.crashed ? kite_msgs::SERVICE_FAULT : kite_msgs::SERVICE_RUNNING;
+    health_.poll(state, truth_.header(), rejected_commands_, 0,
+                 t.crashed ? "crashed" : "");
+    return kite::service::StepResult::kContinue;
+  }
+
+  void deactivate() override {
+    health_.stopping(truth_.header());
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  void send_raw(const uint8_t* data, size_t n) {
+    sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&dest_), sizeof(dest_));
+  }
+  // One good frame per tick; during the injection burst one fault of each kind around it.
+  void send_frame(const kite::hwlink::Frame& f) {
+    const kite::hwlink::Bytes good = kite::hwlink::encode(f);
+    const double t = static_cast<double>(tick_) * ts_;
+    const int k = g_opt.inject_at_s >= 0.0 ? static_cast<int>(std::lround((t - g_opt.inject_at_s) / ts_)) : -1;
+    if (held_) {  // reorder: the newer frame went first, now the older one
+      send_raw(good.data(), good.size());
+      send_raw(held_frame_.data(), held_frame_.size());
+      held_ = false;
+      log_->info("injected: reordered frame seq {}", f.seq - 1);
+      return;
+    }
+    if (k < 0 || k >= kFaultCount * 10 || k % 10 != 0) {
+      send_raw(good.data(), good.size());
+      return;
+    }
+    switch (static_cast<Fault>(k / 10)) {
+      case kCrc: {
+        kite::hwlink::Bytes bad = good;
+        bad[20] ^= 0x5A;
+        send_raw(bad.data(), bad.size());
+        send_raw(good.data(), good.size());
+        log_->info("injected: bad CRC, seq {}", f.seq);
+        break;
+      }
+      case kTruncated:
+        send_raw(good.data(), 20);
+        send_raw(good.data(), good.size());
+        log_->info("injected: truncated frame, seq {}", f.seq);
+        break;
+      case kNan: {
+        kite::hwlink::Frame g = f;
+        g.line_length_m = std::numeric_limits<float>::quiet_NaN();
+        const auto bad = kite::hwlink::encode(g);
+        send_raw(bad.data(), bad.size());
+        send_raw(good.data(), good.size());
+        log_->info("injected: NaN line length, seq {}", f.seq);
+        break;
+      }
+      case kRange: {
+        kite::hwlink::Frame g = f;
+        g.elevation_counts = kite::hwlink::angle_to_counts(3.0);
+        const auto bad = kite::hwlink::encode(g);
+        send_raw(bad.data(), bad.size());
+        send_raw(good.data(), good.size());
+        log_->info("injected: elevation out of range, seq {}", f.seq);
+        break;
+      }
+      case kDuplicate:
+        send_raw(good.data(), good.size());
+        send_raw(good.data(), good.size());
+        log_->info("injected: duplicated frame, seq {}", f.seq);
+        break;
+      case kReorder:
+        held_frame_ = good;  // sent after the next frame
+        held_ = true;
+        break;
+      case kFaultCount:
+        break;
+    }
+  }
+
+  std::shared_ptr<spdlog::logger> log_;
+  double ts_ = 0.01;
+  std::optional<kite::sim::KitePlant> plant_;
+  std::unique_ptr<kite::dds::Participant> participant_;
+  std::unique_ptr<kite::dds::SteeringCommandReader> cmd_;
+  std::unique_ptr<kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>> truth_w_;
+  kite::svc::HealthReporter health_;
+  kite_msgs::SimTruth truth_;
+  int fd_ = -1;
+  sockaddr_in dest_{};
+  Clock::time_point t0_wall_;
+  uint64_t t0_stamp_ = 0;
+  int64_t tick_ = 0;
+  uint64_t rejected_commands_ = 0;
+  bool crash_logged_ = false;
+  bool held_ = false;
+  kite::hwlink::Bytes held_frame_{};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  kite::service::ServiceSpec spec;
+  spec.name = "kite_sim";
+  spec.description = "the kite plant in real time: hardware-link frames out, steering in";
+  spec.factory = [](const kite::service::ServiceContext& ctx) {
+    return std::make_unique<SimNode>(ctx);
+  };
+  spec.add_options = [](CLI::App& app) {
+    kite::svc::add_runtime_options(app, &g_opt.rt);
+    app.add_option("--udp-port", g_opt.udp_port, "UDP port of sensor_acquisition on 127.0.0.1")
+        ->check(CLI::Range(1024, 65535))
+        ->capture_default_str();
+    app.add_option("--rate", g_opt.rate, "sim seconds per wall second")
+        ->check(CLI::Range(0.1, 20.0))
+        ->capture_default_str();
+    app.add_option("--inject-faults-at", g_opt.inject_at_s,
+                   "sim time [s] of a burst of corrupt frames (bad CRC, truncated, NaN, "
+                   "out of range, duplicated, reordered), < 0: none")
+        ->capture_default_str();
+  };
+  return kite::service::run_service(argc, argv, spec);
+}

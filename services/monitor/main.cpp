@@ -1,0 +1,367 @@
+// kite-monitor: watches a running system over DDS and reports what an operator (and the
+// system tests) need: end-to-end latency (steering/command publication - measurement
+// stamp), deadline misses per topic and rejected frames (from system/health), the path
+// error of the true kite (sim/truth) against the reference in force, kite safety, mode
+// transitions of the tracking loop. Not in the control loop; allocates freely.
+//
+// Outputs: --csv FILE  time series, one row per sim/truth sample (header: see kCsvHeader)
+//          --events FILE  one line per event: "<wall_ns> <kind> <details>", kinds
+//                   mode (steering mode change), health (service state change), start
+//          --summary FILE  JSON written at exit (see write_summary)
+// Runs for --duration seconds (0: until SIGTERM).
+#include "dds/data_waiter.hpp"
+#include "dds/messages.hpp"
+#include "dds/stamp.hpp"
+#include "model/kinematics.hpp"
+#include "service/service.hpp"
+#include "svc_common/runtime.hpp"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct MonitorOptions {
+  kite::svc::RuntimeOptions rt;
+  double duration_s = 0.0;
+  double settle_s = 10.0;  // [s] path error counted from this long after the first path
+  std::string csv;
+  std::string events;
+  std::string summary;
+};
+MonitorOptions g_opt;
+
+constexpr const char* kCsvHeader =
+    "time_s,theta_meas,phi_meas,r_meas,theta_true,phi_true,r_true,gamma_est,gamma_true,"
+    "gamma_cmd,delta,mode,ref_theta,ref_phi,path_error_rad,l_r,c0,K_id,t_d_id,v_id,K_true,"
+    "t_d_true,qp_iterations,qp_time_us,latency_us";
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                           std::floor(q * static_cast<double>(v.size()))));
+  return v[i];
+}
+
+// Great-circle distance between two (theta, phi) points of the unit sphere [rad].
+double sphere_distance(double th1, double ph1, double th2, double ph2) {
+  const double c = std::sin(th1) * std::sin(th2) + std::cos(th1) * std::cos(th2) * std::cos(ph1 - ph2);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+const char* mode_name(uint8_t m) {
+  return m == kite_msgs::STEERING_NORMAL ? "NORMAL" : m == kite_msgs::STEERING_FALLBACK ? "FALLBACK" : "FAULT";
+}
+const char* state_name(int s) {
+  static const char* const kNames[] = {"STARTING", "RUNNING", "DEGRADED", "FAULT", "STOPPING"};
+  return s >= 0 && s < 5 ? kNames[s] : "?";
+}
+
+class MonitorNode : public kite::service::Node {
+ public:
+  explicit MonitorNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
+
+  std::string configure(const kite::config::SystemConfig& /*config*/) override {
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "monitor");
+    if (!p) return p.error();
+    participant_ = std::move(*p);
+    namespace d = kite::dds;
+    using W = d::ReaderMode;
+    auto h = d::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>::create(*participant_, d::kHealth, W::kWait);
+    if (!h) return h.error();
+    health_r_ = std::move(*h);
+    auto s = d::SteeringCommandReader::create(*participant_, d::kSteeringCommand, W::kWait);
+    if (!s) return s.error();
+    steer_r_ = std::move(*s);
+    auto t = d::Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>::create(*participant_, d::kSimTruth, W::kWait);
+    if (!t) return t.error();
+    truth_r_ = std::move(*t);
+    auto m = d::MeasurementReader::create(*participant_, d::kMeasurement);
+    if (!m) return m.error();
+    meas_r_ = std::move(*m);
+    auto ks = d::KiteStateReader::create(*participant_, d::kKiteState);
+    if (!ks) return ks.error();
+    state_r_ = std::move(*ks);
+    auto hc = d::HeadingCommandReader::create(*participant_, d::kHeadingCommand);
+    if (!hc) return hc.error();
+    cmd_r_ = std::move(*hc);
+    auto rp = d::ReferencePathReader::create(*participant_, d::kReferencePath);
+    if (!rp) return rp.error();
+    path_r_ = std::move(*rp);
+    auto lim = d::TrackingLimitsReader::create(*participant_, d::kTrackingLimits);
+    if (!lim) return lim.error();
+    limits_r_ = std::move(*lim);
+    auto par = d::ModelParametersReader::create(*participant_, d::kModelParameters);
+    if (!par) return par.error();
+    params_r_ = std::move(*par);
+    for (d::ReaderBase* r : {static_cast<d::ReaderBase*>(health_r_.get()),
+                             static_cast<d::ReaderBase*>(steer_r_.get()),
+                             static_cast<d::ReaderBase*>(truth_r_.get())}) {
+      if (auto e = waiter_.add(*r); !e.empty()) return e;
+    }
+    if (!g_opt.csv.empty()) {
+      csv_ = std::fopen(g_opt.csv.c_str(), "w");
+      if (csv_ == nullptr) return "cannot write " + g_opt.csv;
+      std::fprintf(csv_, "%s\n", kCsvHeader);
+    }
+    if (!g_opt.events.empty()) {
+      events_ = std::fopen(g_opt.events.c_str(), "w");
+      if (events_ == nullptr) return "cannot write " + g_opt.events;
+      setvbuf(events_, nullptr, _IOLBF, 0);
+    }
+    return {};
+  }
+
+  std::string activate() override {
+    start_ = std::chrono::steady_clock::now();
+    event("start", "monitor");
+    return {};
+  }
+
+  kite::service::StepResult step() override {
+    waiter_.wait(std::chrono::milliseconds(50));
+    take_health();
+    take_steering();
+    take_truth();
+    if (g_opt.duration_s > 0.0 &&
+        std::chrono::steady_clock::now() - start_ > std::chrono::duration<double>(g_opt.duration_s)) {
+      return kite::service::StepResult::kFinished;
+    }
+    return kite::service::StepResult::kContinue;
+  }
+
+  void deactivate() override {
+    if (csv_ != nullptr) std::fclose(csv_);
+    if (events_ != nullptr) std::fclose(events_);
+    csv_ = events_ = nullptr;
+    write_summary();
+  }
+
+ private:
+  void event(const char* kind, const std::string& text) {
+    if (events_ == nullptr) return;
+    std::fprintf(events_, "%llu %s %s\n", static_cast<unsigned long long>(kite::dds::now_ns()), kind,
+                 text.c_str());
+  }
+
+  void take_health() {
+    kite_msgs::Health h;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (health_r_->raw()->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::string svc = h.service().to_string();
+      auto& s = services_[svc];
+      const int st = static_cast<int>(h.state());
+      if (st != s.state) event("health", svc + " " + state_name(st) + " " + h.text().to_string());
+      s.state = st;
+      s.reports++;
+      s.text = h.text().to_string();
+      s.rejected_frames = std::max<uint64_t>(s.rejected_frames, h.rejected_frames());
+      s.rejected_inputs = std::max<uint64_t>(s.rejected_inputs, h.rejected_inputs());
+      s.cycle_p99_us = std::max<uint32_t>(s.cycle_p99_us, h.cycle_time_p99_us());
+      s.cycle_max_us = std::max<uint32_t>(s.cycle_max_us, h.cycle_time_max_us());
+      if (h.cycle_time_p50_us() > 0) s.cycle_p50_us = h.cycle_time_p50_us();
+      for (const auto& d : h.deadlines()) {
+        auto& v = s.deadlines[d.topic().to_string()];
+        v = std::max<uint64_t>(v, d.missed_deadlines());
+      }
+      if (svc == "sensor_acquisition") frames_text_ = s.text;
+    }
+  }
+
+  void take_steering() {
+    kite_msgs::SteeringCommand c;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (steer_r_->raw()->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (c.mode() != last_mode_) {
+        event("mode", std::string(mode_name(c.mode())) + " stamp " + std::to_string(c.header().stamp_ns()));
+        last_mode_ = c.mode();
+      }
+      mode_counts_[c.mode()]++;
+      last_steer_ = c;
+      have_steer_ = true;
+      if (c.mode() != kite_msgs::STEERING_FAULT && c.header().stamp_ns() > 0 &&
+          c.header().publish_stamp_ns() >= c.header().stamp_ns()) {
+        const double us = static_cast<double>(c.header().publish_stamp_ns() - c.header().stamp_ns()) * 1e-3;
+        latency_us_.push_back(us);
+        last_latency_us_ = us;
+      }
+    }
+  }
+
+  void take_truth() {
+    kite_msgs::SimTruth t;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (truth_r_->raw()->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      on_truth(t);
+    }
+  }
+
+  void on_truth(const kite_msgs::SimTruth& t) {
+    bool fresh = false;
+    const auto* path = path_r_->latest(&fresh);
+    if (path != nullptr && fresh && first_path_s_ < 0.0) first_path_s_ = t.sim_time();
+    const auto* meas = meas_r_->latest();
+    const auto* state = state_r_->latest();
+    const auto* cmd = cmd_r_->latest();
+    const auto* lim = limits_r_->latest();
+    const auto* par = params_r_->latest();
+    // Path error: distance to the nearest reference point on the sphere [rad].
+    double err = std::nan("");
+    double ref_th = std::nan(""), ref_ph = std::nan("");
+    if (path != nullptr && !path->points().empty()) {
+      double best = 1e9;
+      for (const auto& p : path->points()) {
+        const double dd = sphere_distance(t.theta(), t.phi(), p.theta(), p.phi());
+        if (dd < best) {
+          best = dd;
+          ref_th = p.theta();
+          ref_ph = p.phi();
+        }
+      }
+      err = best;
+      if (first_path_s_ >= 0.0 && t.sim_time() >= first_path_s_ + g_opt.settle_s) {
+        err_sq_ += err * err;
+        err_max_ = std::max(err_max_, err);
+        ++err_n_;
+      }
+    }
+    min_theta_ = std::min(min_theta_, t.theta());
+    if (t.theta() <= 0.0 || t.p_GK_G_z() <= 0.0) crashed_ = true;
+    // Figure-eight: azimuth sign changes in both directions.
+    if (t.sim_time() > 5.0) {
+      if (last_phi_ > 0.0 && t.phi() <= 0.0) ++crossings_neg_;
+      if (last_phi_ < 0.0 && t.phi() >= 0.0) ++crossings_pos_;
+    }
+    last_phi_ = t.phi();
+    last_sim_time_ = t.sim_time();
+    ++truth_samples_;
+    if (csv_ == nullptr) return;
+    const double nan = std::nan("");
+    std::fprintf(csv_,
+                 "%.3f,%.6f,%.6f,%.3f,%.6f,%.6f,%.3f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.4f,"
+                 "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%u,%u,%.1f\n",
+                 t.sim_time(), meas ? meas->theta() : nan, meas ? meas->phi() : nan,
+                 meas ? meas->r() : nan, t.theta(), t.phi(), t.r(), state ? state->gamma() : nan,
+                 t.gamma(), have_steer_ ? last_steer_.gamma_cmd() : nan,
+                 have_steer_ ? last_steer_.delta() : nan, have_steer_ ? last_steer_.mode() : -1, ref_th,
+                 ref_ph, err, lim ? lim->l_r() : nan, lim ? lim->c0() : nan, par ? par->params().K() : nan,
+                 par ? par->params().t_d() : nan, par ? par->params().v() : nan, t.k_effective(),
+                 t.t_d_effective(), cmd ? cmd->solver().iterations() : 0U,
+                 cmd ? cmd->solver().solve_time_us() : 0U, last_latency_us_);
+  }
+
+  void write_summary() {
+    if (g_opt.summary.empty()) return;
+    nlohmann::json j;
+    j["latency_us"] = {{"p50", percentile(latency_us_, 0.5)},
+                       {"p99", percentile(latency_us_, 0.99)},
+                       {"max", latency_us_.empty() ? 0.0 : *std::max_element(latency_us_.begin(), latency_us_.end())},
+                       {"samples", latency_us_.size()}};
+    nlohmann::json dl = nlohmann::json::object();
+    nlohmann::json svcs = nlohmann::json::object();
+    uint64_t frames = 0;
+    for (const auto& [name, s] : services_) {
+      for (const auto& [topic, n] : s.deadlines) {
+        dl[topic] = dl.value(topic, uint64_t{0}) + n;
+      }
+      if (name == "sensor_acquisition") frames = s.rejected_frames;
+      svcs[name] = {{"state", state_name(s.state)},   {"reports", s.reports},
+                    {"text", s.text},                 {"cycle_p50_us", s.cycle_p50_us},
+                    {"cycle_p99_us", s.cycle_p99_us}, {"cycle_max_us", s.cycle_max_us},
+                    {"rejected_inputs", s.rejected_inputs}, {"deadlines", s.deadlines}};
+    }
+    j["deadline_missed"] = dl;
+    j["frames_rejected"] = frames;
+    j["frames_rejected_by_reason"] = frames_text_;
+    j["path_error_rms_rad"] = err_n_ > 0 ? std::sqrt(err_sq_ / static_cast<double>(err_n_)) : -1.0;
+    j["path_error_max_rad"] = err_n_ > 0 ? err_max_ : -1.0;
+    j["path_error_samples"] = err_n_;
+    j["min_elevation_rad"] = truth_samples_ > 0 ? min_theta_ : 0.0;
+    j["crashed"] = crashed_;
+    j["sim_time_s"] = last_sim_time_;
+    j["truth_samples"] = truth_samples_;
+    j["azimuth_crossings"] = {{"to_negative", crossings_neg_}, {"to_positive", crossings_pos_}};
+    j["steering_modes"] = {{"normal", mode_counts_[0]}, {"fallback", mode_counts_[1]}, {"fault", mode_counts_[2]}};
+    j["services"] = svcs;
+    std::ofstream f(g_opt.summary);
+    f << j.dump(2) << "\n";
+  }
+
+  struct ServiceSeen {
+    int state = -1;
+    uint64_t reports = 0;
+    std::string text;
+    uint64_t rejected_frames = 0;
+    uint64_t rejected_inputs = 0;
+    uint32_t cycle_p50_us = 0, cycle_p99_us = 0, cycle_max_us = 0;
+    std::map<std::string, uint64_t> deadlines;
+  };
+
+  std::shared_ptr<spdlog::logger> log_;
+  std::unique_ptr<kite::dds::Participant> participant_;
+  std::unique_ptr<kite::dds::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>> health_r_;
+  std::unique_ptr<kite::dds::SteeringCommandReader> steer_r_;
+  std::unique_ptr<kite::dds::Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>> truth_r_;
+  std::unique_ptr<kite::dds::MeasurementReader> meas_r_;
+  std::unique_ptr<kite::dds::KiteStateReader> state_r_;
+  std::unique_ptr<kite::dds::HeadingCommandReader> cmd_r_;
+  std::unique_ptr<kite::dds::ReferencePathReader> path_r_;
+  std::unique_ptr<kite::dds::TrackingLimitsReader> limits_r_;
+  std::unique_ptr<kite::dds::ModelParametersReader> params_r_;
+  kite::dds::DataWaiter waiter_;
+  std::chrono::steady_clock::time_point start_;
+  std::FILE* csv_ = nullptr;
+  std::FILE* events_ = nullptr;
+  std::map<std::string, ServiceSeen> services_;
+  std::string frames_text_;
+  std::vector<double> latency_us_;
+  double last_latency_us_ = 0.0;
+  kite_msgs::SteeringCommand last_steer_;
+  bool have_steer_ = false;
+  uint8_t last_mode_ = 255;
+  uint64_t mode_counts_[3] = {0, 0, 0};
+  double first_path_s_ = -1.0;
+  double err_sq_ = 0.0, err_max_ = 0.0;
+  uint64_t err_n_ = 0;
+  double min_theta_ = 10.0;
+  bool crashed_ = false;
+  double last_phi_ = 0.0;
+  double last_sim_time_ = 0.0;
+  uint64_t truth_samples_ = 0;
+  uint64_t crossings_neg_ = 0, crossings_pos_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  kite::service::ServiceSpec spec;
+  spec.name = "monitor";
+  spec.description = "observer: latency, deadlines, rejected frames, path error, modes";
+  spec.factory = [](const kite::service::ServiceContext& ctx) {
+    return std::make_unique<MonitorNode>(ctx);
+  };
+  spec.add_options = [](CLI::App& app) {
+    kite::svc::add_runtime_options(app, &g_opt.rt);
+    app.add_option("--duration", g_opt.duration_s, "seconds to run, 0 = until SIGTERM")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--settle", g_opt.settle_s, "path error counted from this long after the first path [s]");
+    app.add_option("--csv", g_opt.csv, "time series CSV");
+    app.add_option("--events", g_opt.events, "event log");
+    app.add_option("--summary", g_opt.summary, "summary JSON written at exit");
+  };
+  return kite::service::run_service(argc, argv, spec);
+}

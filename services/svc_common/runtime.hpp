@@ -1,0 +1,43 @@
+// Options every service shell shares beyond run_service's (--config, --set, ...): the DDS
+// domain (one per run, so parallel tests never meet), the periodic-topic deadline, and the
+// real-time levers (SCHED_FIFO priority, CPU affinity, locked memory). Out-of-range values
+// are command-line errors: exit 2 before any DDS entity exists.
+//
+//   static kite::svc::RuntimeOptions rt;                   // outlives run_service
+//   spec.add_options = [](CLI::App& app) { kite::svc::add_runtime_options(app, &rt); };
+//   ... in configure(): kite::svc::apply_realtime(rt, *logger);   // BEFORE the participant
+//                       auto p = dds::Participant::create(kite::svc::dds_settings(rt), name);
+#pragma once
+
+#include "dds/settings.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+namespace spdlog {
+class logger;
+}  // namespace spdlog
+
+namespace kite::svc {
+
+struct RuntimeOptions {
+  std::uint32_t domain_id = 0;  // [-] DDS domain, 0..232
+  double deadline_ms = 16.0;    // [ms] requested/offered deadline of the 100 Hz topics
+  int rt_priority = 0;          // [-] SCHED_FIFO priority 1..99, 0: normal scheduling
+  int cpu = -1;                 // [-] pin the process to this CPU, -1: no affinity
+  bool mlock = false;           // lock all current and future memory (mlockall)
+};
+
+void add_runtime_options(CLI::App& app, RuntimeOptions* o);
+
+// Applies priority, affinity and memory locking to the calling thread / process; each
+// refusal is logged as a warning and the service runs without that lever.
+void apply_realtime(const RuntimeOptions& o, spdlog::logger& log);
+
+// The project DDS profile with this run's domain and deadline.
+dds::DdsSettings dds_settings(const RuntimeOptions& o);
+
+}  // namespace kite::svc
