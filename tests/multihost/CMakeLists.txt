@@ -1,0 +1,30 @@
+# Multi-host tests: two "hosts" = two network namespaces joined by a veth pair, both
+# inside one outer `unshare -n` namespace the test creates (tests/multihost/two_hosts.sh),
+# so no packet can reach the real network. Writer/reader: the tests/dds pair with the
+# network options (--allowed, --discovery-server).
+foreach(_p mh_writer mh_reader)
+  add_executable(${_p} ${_p}.cpp)
+  target_link_libraries(${_p} PRIVATE kite_dds kite_warnings)
+endforeach()
+
+find_program(KITE_IP_TOOL ip PATHS /usr/sbin /sbin)
+find_program(KITE_UNSHARE unshare)
+if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
+  set(_mh ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(_case initial_peers excluded_whitelist discovery_server)
+    add_test(NAME multihost_${_case}
+             COMMAND ${_mh}/two_hosts.sh ${_case} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+    set_tests_properties(multihost_${_case} PROPERTIES LABELS integration TIMEOUT 60)
+  endforeach()
+endif()
+
+# Host maps and systemd units: render every host of every shipped map, verify the units.
+find_package(Python3 COMPONENTS Interpreter)
+if(KITE_BUILD_TESTS AND Python3_Interpreter_FOUND)
+  add_test(NAME deploy_hosts_render
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${CMAKE_SOURCE_DIR})
+  set_tests_properties(deploy_hosts_render PROPERTIES LABELS unit TIMEOUT 30)
+  add_test(NAME deploy_systemd_verify
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh ${CMAKE_SOURCE_DIR})
+  set_tests_properties(deploy_systemd_verify PROPERTIES LABELS unit TIMEOUT 30)
+endif()

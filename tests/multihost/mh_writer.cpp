@@ -1,0 +1,154 @@
+// Multi-host test program (copy of tests/dds/dds_test_writer.cpp with the network
+// options: --allowed = DdsSettings::allowed_addresses, --discovery-server ADDR:PORT).
+// publishes kite/measurement at a fixed rate over the project profile.
+//
+//   mh_writer --domain D [--allowed A,B,...] [--discovery-server ADDR:PORT] --count N [--period-ms 10] [--skip K] [--wait-match-ms 5000]
+//                   [--rt-priority P]
+//
+// Waits for a matched reader, then writes samples seq = 0..N-1 every period on an
+// absolute CLOCK_MONOTONIC schedule; sample K (if given) is deliberately not written.
+// stamp_ns = publish_stamp_ns = now_ns() at write. Prints key=value lines, among them
+// late_writes: writes that came more than the deadline after the previous one because
+// this process was descheduled (the reader's deadline then fires rightly).
+#include "dds/messages.hpp"
+#include "dds/realtime.hpp"
+#include "dds/socket_check.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+long arg_long(int argc, char** argv, const char* name, long def) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], name) == 0) return std::strtol(argv[i + 1], nullptr, 10);
+  }
+  return def;
+}
+
+void add_ns(timespec& t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+}
+
+
+// Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
+std::vector<std::string> arg_list(int argc, char** argv, const char* name) {
+  std::vector<std::string> out;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], name) != 0) continue;
+    std::string s = argv[i + 1];
+    std::size_t b = 0;
+    while (b <= s.size()) {
+      const std::size_t e = std::min(s.find(',', b), s.size());
+      if (e > b) out.push_back(s.substr(b, e - b));
+      b = e + 1;
+    }
+  }
+  return out;
+}
+
+// Applies --allowed LIST and --discovery-server ADDRESS:PORT to the settings.
+void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
+  if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
+    const std::string v = argv[i + 1];
+    const std::size_t c = v.find(':');
+    s.discovery_server.enabled = true;
+    s.discovery_server.address = v.substr(0, c);
+    if (c != std::string::npos) {
+      s.discovery_server.port = static_cast<uint16_t>(std::strtol(v.c_str() + c + 1, nullptr, 10));
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  kite::dds::DdsSettings s;
+  s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
+  apply_network_args(argc, argv, s);
+  const long count = arg_long(argc, argv, "--count", 1000);
+  const long period_ms = arg_long(argc, argv, "--period-ms", 10);
+  const long skip = arg_long(argc, argv, "--skip", -1);
+  const long wait_match_ms = arg_long(argc, argv, "--wait-match-ms", 5000);
+
+  // Before the participant, so that the Fast DDS threads inherit it.
+  const std::string rt =
+      kite::dds::set_realtime_priority(static_cast<int>(arg_long(argc, argv, "--rt-priority", 0)));
+  std::printf("rt=%s\n", rt.empty() ? "ok" : rt.c_str());
+  auto p = kite::dds::Participant::create(s, "mh_writer");
+  if (!p) {
+    std::fprintf(stderr, "writer: %s\n", p.error().c_str());
+    return 1;
+  }
+  auto w = kite::dds::MeasurementWriter::create(**p, kite::dds::kMeasurement);
+  if (!w) {
+    std::fprintf(stderr, "writer: %s\n", w.error().c_str());
+    return 1;
+  }
+  for (long i = 0; i < wait_match_ms && (*w)->matched_readers() == 0; ++i) {
+    timespec d{0, 1000000L};
+    nanosleep(&d, nullptr);
+  }
+  if ((*w)->matched_readers() == 0) {
+    std::fprintf(stderr, "writer: no reader matched within %ld ms\n", wait_match_ms);
+    return 3;
+  }
+  // Matching is not symmetric in time: give the reader side a moment too.
+  timespec settle{0, 200000000L};
+  nanosleep(&settle, nullptr);
+  std::printf("matched=1\n");
+  std::fflush(stdout);
+
+  kite_msgs::Measurement m;
+  m.theta_valid(true);
+  m.phi_valid(true);
+  m.r_valid(true);
+  m.line_force_valid(true);
+  m.reel_speed_valid(true);
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  long written = 0, late_writes = 0;
+  timespec last_write{};
+  const long deadline_ns = static_cast<long>(s.deadline_ms()) * 1000000L;
+  for (long i = 0; i < count; ++i) {
+    add_ns(next, period_ms * 1000000L);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    if (i == skip) continue;
+    m.header().seq(static_cast<uint64_t>(i));
+    m.header().stamp_ns(kite::dds::now_ns());
+    m.frame_seq(static_cast<uint32_t>(i));
+    m.theta(0.5 + 1e-4 * static_cast<double>(i % 1000));
+    m.phi(0.1);
+    m.r(150.0);
+    m.line_force(3000.0);
+    m.reel_speed(0.2);
+    if ((*w)->write(m)) ++written;
+    // Was this write later than the deadline after the previous one (the writer itself
+    // descheduled)? Then the reader's deadline rightly fires.
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const long gap =
+        (now.tv_sec - last_write.tv_sec) * 1000000000L + (now.tv_nsec - last_write.tv_nsec);
+    if (written > 1 && i != skip + 1 && gap > deadline_ns) ++late_writes;
+    last_write = now;
+  }
+  std::printf("written=%ld\nlate_writes=%ld\nwriter_missed_deadlines=%llu\n", written, late_writes,
+              static_cast<unsigned long long>((*w)->missed_deadlines()));
+  const std::string sc = kite::dds::check_udp_sockets(s.allowed_addresses);
+  std::printf("socket_check=%s\n", sc.empty() ? "ok" : sc.c_str());
+  std::fflush(stdout);
+  return 0;
+}

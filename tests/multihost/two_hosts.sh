@@ -1,0 +1,192 @@
+#!/bin/bash
+# two_hosts.sh CASE BIN_DIR SOURCE_DIR
+#
+# Two ground-station "hosts" on one machine: network namespaces A and B joined by a veth
+# pair (A: vethA 10.231.0.1/30, B: vethB 10.231.0.2/30, a test subnet that exists only
+# inside these namespaces). Everything lives inside an outer `unshare -n` namespace made
+# here, so no packet can reach the real network or another test; the holders of A and B
+# are killed by a trap on any exit, which removes the namespaces and the veth pair with
+# them. Multicast is switched off on both veth ends. Bounded by `timeout`.
+#
+# CASE:
+#   initial_peers       writer on A, reader on B, simple discovery by unicast initial
+#                       peers; both with allowed addresses = the two host addresses.
+#   excluded_whitelist  the reader's whitelist excludes its own veth address
+#                       (127.0.0.1,10.231.0.1): nothing arrives, the writer never matches,
+#                       B binds nothing on the veth; plus 0.0.0.0 is refused up front.
+#   discovery_server    server on A (deploy/discovery/kite-discovery-server on
+#                       10.231.0.1:11811), writer on A and reader on B as its clients.
+# Checks: exit codes, samples, deadline misses explained by late samples (tests/dds
+# logic), the participant's own socket check, and from outside every UDP socket of each
+# namespace (/proc/<pid>/net/udp) on that host's allowed addresses, no udp6.
+# Prints `latency_p50_us=... latency_p99_us=...` of the cross-namespace one-way latency.
+set -u
+CASE=$1
+BIN=$2
+SRC=$3
+ADDR_A=10.231.0.1
+ADDR_B=10.231.0.2
+IP=$(command -v ip || echo /usr/sbin/ip)
+
+if [ "${KITE_MH_INNER:-}" != "1" ]; then
+  unset FASTRTPS_DEFAULT_PROFILES_FILE ROS_DISCOVERY_SERVER 2>/dev/null || true
+  export SKIP_DEFAULT_XML_FILE=1 KITE_MH_INNER=1
+  if [ "$(id -u)" -eq 0 ]; then UNSHARE="unshare -n"; else UNSHARE="unshare -r -n"; fi
+  exec timeout -k 5 55 $UNSHARE /bin/bash "$(readlink -f "$0")" "$@"
+fi
+
+OUT=$(mktemp -d)
+PIDS=""
+cleanup() {
+  for p in $PIDS; do kill -9 "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  rm -rf "$OUT"
+}
+trap cleanup EXIT
+trap 'exit 124' TERM INT
+fail=0
+die() { echo "FAIL: $*"; fail=1; }
+
+"$IP" link set lo up
+# A namespace holder: a process in a fresh child network namespace (nested in ours).
+holder() {
+  unshare -n sleep 120 </dev/null >/dev/null 2>&1 &
+  local pid=$!
+  PIDS="$PIDS $pid"
+  local me
+  me=$(readlink /proc/self/ns/net)
+  for _ in $(seq 100); do
+    [ "$(readlink /proc/$pid/ns/net 2>/dev/null)" != "$me" ] && break
+    sleep 0.02
+  done
+  echo "$pid"
+}
+NS_A=$(holder)
+NS_B=$(holder)
+PIDS="$NS_A $NS_B"
+inA() { nsenter -t "$NS_A" -n "$@"; }
+inB() { nsenter -t "$NS_B" -n "$@"; }
+
+"$IP" link add vethA type veth peer name vethB || { echo "FAIL: veth"; exit 1; }
+"$IP" link set vethA netns "$NS_A"
+"$IP" link set vethB netns "$NS_B"
+inA "$IP" link set lo up
+inB "$IP" link set lo up
+inA "$IP" addr add $ADDR_A/30 dev vethA
+inB "$IP" addr add $ADDR_B/30 dev vethB
+inA "$IP" link set vethA multicast off up
+inB "$IP" link set vethB multicast off up
+# Participants read the whitelist once: the link must be up (carrier) first.
+for _ in $(seq 100); do
+  inB ping -c1 -W1 $ADDR_A >/dev/null 2>&1 && break
+  sleep 0.05
+done
+inB ping -c1 -W1 $ADDR_A >/dev/null 2>&1 || echo "note: ping A from B failed (no ping?)"
+
+# /proc/net/udp prints addresses as little-endian hex.
+hexip() { IFS=. read -r a b c d <<<"$1"; printf '%02X%02X%02X%02X' "$d" "$c" "$b" "$a"; }
+# check_ns NAME PID ALLOWED_CSV: every UDP socket of PID's namespace on an allowed address.
+check_ns() {
+  local name=$1 pid=$2 allowed=$3 ok hx a
+  local socks
+  socks=$(awk 'NR > 1 { print $2 }' /proc/$pid/net/udp | cut -d: -f1 | sort -u)
+  echo "$name UDP local addresses (hex): $(echo $socks)"
+  for hx in $socks; do
+    ok=0
+    for a in ${allowed//,/ }; do [ "$hx" = "$(hexip $a)" ] && ok=1; done
+    [ $ok -eq 1 ] || die "$name: a UDP socket is bound to $hx (hex), not in $allowed"
+  done
+  [ -z "$(awk 'NR > 1' /proc/$pid/net/udp6)" ] || die "$name: udp6 sockets present"
+}
+kv() { sed -n "s/^$1=//p" "$2" | tail -1; }
+# The deadline logic of tests/dds/two_process_test.cpp: every miss while streaming must be
+# explained by a late sample; all punctual -> exactly no miss, no gap.
+check_stream() {
+  local r=$1 count=$2 min=$3
+  local rec gaps missed jit late
+  rec=$(kv received "$r"); gaps=$(kv seq_gaps "$r")
+  missed=$(kv missed_deadlines_while_streaming "$r"); jit=$(kv jitter_events "$r")
+  [ "${rec:-0}" -ge "$min" ] || die "received ${rec:-none} of $count (want >= $min)"
+  [ "${missed:-1}" -le "${jit:-0}" ] || die "missed deadlines $missed > late-sample events $jit"
+  if [ "${jit:-1}" -eq 0 ]; then
+    [ "$missed" -eq 0 ] && [ "$gaps" -eq 0 ] && [ "$rec" -eq "$count" ] ||
+      die "all samples punctual but missed=$missed gaps=$gaps received=$rec/$count"
+  fi
+  grep -q '^socket_check=ok' "$r" || die "reader socket check: $(kv socket_check "$r")"
+}
+
+ALLOWED="$ADDR_A,$ADDR_B"
+DOMAIN=$((40 + RANDOM % 150))
+COUNT=500
+case "$CASE" in
+  initial_peers | discovery_server)
+    NET_A=(--allowed "$ALLOWED")
+    NET_B=(--allowed "$ALLOWED")
+    if [ "$CASE" = discovery_server ]; then
+      inA "$SRC/deploy/discovery/kite-discovery-server" --listen $ADDR_A --port 11811 --id 0 \
+        --allowed "$ALLOWED" > "$OUT/ds.out" 2>&1 &
+      DS=$!
+      PIDS="$PIDS $DS"
+      sleep 1
+      NET_A+=(--discovery-server $ADDR_A:11811)
+      NET_B+=(--discovery-server $ADDR_A:11811)
+    fi
+    inB "$BIN/mh_reader" --domain $DOMAIN "${NET_B[@]}" --rt-priority 20 --linger-ms 400 \
+      --timeout-ms 30000 > "$OUT/r.out" 2> "$OUT/r.err" &
+    R=$!
+    PIDS="$PIDS $R"
+    sleep 0.3
+    inA "$BIN/mh_writer" --domain $DOMAIN "${NET_A[@]}" --rt-priority 20 --count $COUNT \
+      --wait-match-ms 10000 > "$OUT/w.out" 2> "$OUT/w.err" &
+    W=$!
+    PIDS="$PIDS $W"
+    # Sockets of both namespaces while everything is alive (after matching).
+    for _ in $(seq 200); do grep -q '^matched=1' "$OUT/w.out" && break; sleep 0.05; done
+    sleep 0.5
+    check_ns "host A" "$NS_A" "$ADDR_A"
+    check_ns "host B" "$NS_B" "$ADDR_B"
+    wait $W; wrc=$?
+    wait $R; rrc=$?
+    [ "$CASE" = discovery_server ] && { head -5 "$OUT/ds.out"; }
+    echo "writer: $(tr '\n' ' ' < "$OUT/w.out") $(head -3 "$OUT/w.err")"
+    echo "reader: $(tr '\n' ' ' < "$OUT/r.out") $(head -5 "$OUT/r.err")"
+    [ $wrc -eq 0 ] || die "writer exit $wrc"
+    [ $rrc -eq 0 ] || die "reader exit $rrc"
+    grep -q '^socket_check=ok' "$OUT/w.out" || die "writer socket check"
+    check_stream "$OUT/r.out" $COUNT $((COUNT * 9 / 10))
+    ;;
+  excluded_whitelist)
+    # Refused before any entity: 0.0.0.0 in the list.
+    inA "$BIN/mh_writer" --domain $DOMAIN --allowed 0.0.0.0 --count 1 > "$OUT/z.out" 2>&1
+    zrc=$?
+    echo "0.0.0.0: exit $zrc: $(head -2 "$OUT/z.out" | tr '\n' ' ')"
+    [ $zrc -ne 0 ] || die "allowed 0.0.0.0 accepted"
+    grep -q "0.0.0.0" "$OUT/z.out" || die "refusal does not name 0.0.0.0"
+    # B's whitelist lacks its own veth address: it may only bind loopback.
+    inB "$BIN/mh_reader" --domain $DOMAIN --allowed "127.0.0.1,$ADDR_A" --linger-ms 300 \
+      --timeout-ms 5000 > "$OUT/r.out" 2> "$OUT/r.err" &
+    R=$!
+    PIDS="$PIDS $R"
+    sleep 0.3
+    inA "$BIN/mh_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 100 \
+      --wait-match-ms 4000 > "$OUT/w.out" 2> "$OUT/w.err" &
+    W=$!
+    PIDS="$PIDS $W"
+    sleep 2
+    check_ns "host A" "$NS_A" "$ADDR_A"
+    check_ns "host B" "$NS_B" "127.0.0.1"
+    wait $W; wrc=$?
+    wait $R; rrc=$?
+    echo "writer: exit $wrc $(tr '\n' ' ' < "$OUT/w.out") $(head -2 "$OUT/w.err")"
+    echo "reader: exit $rrc $(tr '\n' ' ' < "$OUT/r.out")"
+    [ $wrc -eq 3 ] || die "writer exit $wrc, expected 3 (no reader matched)"
+    [ $rrc -eq 0 ] || die "reader exit $rrc"
+    [ "$(kv received "$OUT/r.out")" = "0" ] || die "reader on the excluded host received samples"
+    ;;
+  *)
+    echo "unknown case $CASE"
+    exit 2
+    ;;
+esac
+[ $fail -eq 0 ] && echo "PASS ($CASE)"
+exit $fail
