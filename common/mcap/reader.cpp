@@ -340,7 +340,6 @@ bool McapReader::read_summary() {
     c.skip(len);
   }
   // Loose messages or missing statistics cannot be served from the summary.
-  uint64_t chunk_end_max = 0;
   for (const ChunkIndex& ci : chunks) {
     if (ci.chunk_start_offset > footer_.summary_start ||
         ci.chunk_length > footer_.summary_start - ci.chunk_start_offset) {
@@ -348,7 +347,6 @@ bool McapReader::read_summary() {
                                      "ChunkIndex points outside the data section; scanning"));
       return false;
     }
-    chunk_end_max = std::max(chunk_end_max, ci.chunk_start_offset + ci.chunk_length);
   }
   if (!have_stats || (stats_.message_count > 0 && chunks.empty())) {
     stats_ = {};
@@ -366,7 +364,6 @@ bool McapReader::read_summary() {
   scan_.readable_end = size_;
   scan_.found_data_end = true;
   scan_.found_footer = true;
-  (void)chunk_end_max;
   return true;
 }
 

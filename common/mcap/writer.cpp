@@ -389,7 +389,6 @@ Status McapWriter::close() {
       put_u64(scratch_, g.length);
       end_record(scratch_, a);
     }
-    const size_t footer_at = scratch_.size();
     put_u8(scratch_, static_cast<uint8_t>(Opcode::kFooter));
     put_u64(scratch_, 8 + 8 + 4);
     put_u64(scratch_, summary_start);
@@ -399,7 +398,6 @@ Status McapWriter::close() {
     const uint32_t summary_crc = static_cast<uint32_t>(
         crc32(0L, scratch_.data() + crc_from, static_cast<uInt>(scratch_.size() - crc_from)));
     put_u32(scratch_, summary_crc);
-    (void)footer_at;
     put_raw(scratch_, kMagic, kMagicSize);
     s = write_buffer(scratch_);
   }

@@ -180,5 +180,25 @@ TEST_F(Cli, ErrorsExitOneForBadFilesAndTwoForUsage) {
   std::remove(bad.c_str());
 }
 
+TEST(CliStrings, NonUtf8StringsAreReplacedNotFatal) {
+  const std::string path = temp_path("cli_utf8.mcap");
+  {
+    McapWriter w;
+    ASSERT_TRUE(w.open(path).ok());
+    uint16_t s = w.add_schema("m::S", "omgidl",
+                              std::string("module m { struct S { string s; char c; }; };"));
+    uint16_t c = w.add_channel("bytes", s, "cdr");
+    test::CdrBuilder b;
+    b.str("ok\xff\xfe");
+    b.u8(0xE9);
+    ASSERT_TRUE(w.write(c, 0, 1, 1, b.bytes()).ok());
+    ASSERT_TRUE(w.close().ok());
+  }
+  CliRun r = run("cat " + path);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"s\":\"ok"), std::string::npos) << r.out;
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace kite::mcap

@@ -31,6 +31,11 @@ namespace mc = kite::mcap;
 constexpr int kExitBadFile = 1;
 constexpr int kExitUsage = 2;
 
+// Recorded strings may hold bytes that are not UTF-8: replace them instead of throwing.
+std::string safe_dump(const Json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
 int fail(const std::string& msg) {
   std::cerr << "kite-mcap: " << msg << "\n";
   return kExitBadFile;
@@ -133,7 +138,7 @@ int cmd_info(const std::string& path, bool as_json) {
     j["metadata"] = st.metadata_count;
     j["problems"] = Json::array();
     for (const mc::Status& p : r.problems()) j["problems"].push_back(p.message);
-    std::cout << j.dump(2) << "\n";
+    std::cout << safe_dump(j, 2) << "\n";
     return 0;
   }
   std::printf("library:     %s\n", r.header().library.c_str());
@@ -264,7 +269,7 @@ int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uin
         line["publish_time"] = m.publish_time;
         line["sequence"] = m.sequence;
         line["data"] = std::move(data);
-        std::cout << line.dump() << "\n";
+        std::cout << safe_dump(line) << "\n";
         ++n;
         return true;
       },
