@@ -34,6 +34,18 @@ TEST(ReferenceSearch, CrossingStaysOnCurrentBranch) {
       EXPECT_FALSE(r.global);
       EXPECT_EQ(r.index, path.wrap(branch + j)) << "branch " << branch << " j " << j;
     }
+    // At the crossing, a kite on this branch displaced towards the other branch's point:
+    // a plain global nearest-point search jumps lobes, the continued search does not.
+    const int other = branch == cr.i ? cr.j : cr.i;
+    rs.find(path.xi[branch - 1], 0.0, -1, path.xi.data(), path.gamma.data(), n, s);
+    const model::Vec2 q = 0.2 * path.xi[branch] + 0.8 * path.xi[other];
+    r = rs.find(q, 0.0, 1, path.xi.data(), path.gamma.data(), n, s);
+    EXPECT_LE(std::abs(r.index - branch), 3);
+    SearchSettings plain = s;
+    plain.heading_weight = 0.0;
+    ReferenceSearch fresh;
+    const auto g = fresh.find(q, 0.0, -1, path.xi.data(), path.gamma.data(), n, plain);
+    EXPECT_LE(std::abs(g.index - other), 3) << "the negative control must jump";
   }
 }
 
