@@ -13,6 +13,7 @@ if(KITE_LZ4_LIB AND KITE_ZSTD_LIB AND KITE_LZ4_INC AND KITE_ZSTD_INC)
 
   kite_test(NAME mcap_test SOURCES test/mcap_test.cpp DEPS kite_mcap LABELS unit)
   kite_test(NAME mcap_idl_cdr_test SOURCES test/idl_cdr_test.cpp DEPS kite_mcap LABELS unit)
+  kite_test(NAME mcap_writer_alloc_test SOURCES test/writer_alloc_test.cpp DEPS kite_mcap LABELS unit)
   if(TARGET kite_msgs)
     kite_test(NAME mcap_kite_msgs_test SOURCES test/kite_msgs_cdr_test.cpp
               DEPS kite_mcap kite_msgs LABELS unit)
