@@ -3,7 +3,8 @@
 // reads kite/measurement with the project wrappers (ReaderMode::kWait and
 // DataWaiter), measures one-way latency from the header stamps and watches deadlines.
 //
-//   mh_reader --domain D [--allowed A,B,...] [--discovery-server ADDR:PORT] [--timeout-ms 20000] [--linger-ms 300] [--rt-priority P]
+//   mh_reader --domain D [--allowed A,B,...] [--discovery-server ADDR:PORT] [--timeout-ms 20000]
+//   [--linger-ms 300] [--rt-priority P]
 //                   [--watch-seq K]
 //
 // Runs until `linger-ms` after the last sample (once one arrived) or `timeout-ms`.
@@ -45,7 +46,6 @@ double percentile_us(std::vector<int64_t> v, double q) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return static_cast<double>(v[k]) * 1e-3;
 }
-
 
 // Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
 std::vector<std::string> arg_list(int argc, char** argv, const char* name) {

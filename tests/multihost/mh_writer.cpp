@@ -2,7 +2,8 @@
 // options: --allowed = DdsSettings::allowed_addresses, --discovery-server ADDR:PORT).
 // publishes kite/measurement at a fixed rate over the project profile.
 //
-//   mh_writer --domain D [--allowed A,B,...] [--discovery-server ADDR:PORT] --count N [--period-ms 10] [--skip K] [--wait-match-ms 5000]
+//   mh_writer --domain D [--allowed A,B,...] [--discovery-server ADDR:PORT] --count N [--period-ms
+//   10] [--skip K] [--wait-match-ms 5000]
 //                   [--rt-priority P]
 //
 // Waits for a matched reader, then writes samples seq = 0..N-1 every period on an
@@ -40,7 +41,6 @@ void add_ns(timespec& t, long ns) {
     ++t.tv_sec;
   }
 }
-
 
 // Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
 std::vector<std::string> arg_list(int argc, char** argv, const char* name) {

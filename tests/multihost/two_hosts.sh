@@ -76,12 +76,13 @@ inA "$IP" addr add $ADDR_A/30 dev vethA
 inB "$IP" addr add $ADDR_B/30 dev vethB
 inA "$IP" link set vethA multicast off up
 inB "$IP" link set vethB multicast off up
-# Participants read the whitelist once: the link must be up (carrier) first.
+# Participants read the whitelist once: both ends must be up with carrier first.
 for _ in $(seq 100); do
-  inB ping -c1 -W1 $ADDR_A >/dev/null 2>&1 && break
+  inA "$IP" -o link show vethA | grep -q LOWER_UP && inB "$IP" -o link show vethB | grep -q LOWER_UP &&
+    break
   sleep 0.05
 done
-inB ping -c1 -W1 $ADDR_A >/dev/null 2>&1 || echo "note: ping A from B failed (no ping?)"
+inB "$IP" -o link show vethB | grep -q LOWER_UP || { echo "FAIL: veth has no carrier"; exit 1; }
 
 # /proc/net/udp prints addresses as little-endian hex.
 hexip() { IFS=. read -r a b c d <<<"$1"; printf '%02X%02X%02X%02X' "$d" "$c" "$b" "$a"; }
