@@ -18,7 +18,8 @@
 #                       10.231.0.1:11811), writer on A and reader on B as its clients.
 # Checks: exit codes, samples, deadline misses explained by late samples (tests/dds
 # logic), the participant's own socket check, and from outside every UDP socket of each
-# namespace (/proc/<pid>/net/udp) on that host's allowed addresses, no udp6.
+# namespace (/proc/<pid>/net/udp) on that host's allowed addresses, no udp6; B's UDP
+# InDatagrams >= the samples (they crossed the veth, not the shared /dev/shm).
 # Prints `latency_p50_us=... latency_p99_us=...` of the cross-namespace one-way latency.
 set -u
 CASE=$1
@@ -148,6 +149,11 @@ case "$CASE" in
     check_ns "host B" "$NS_B" "$ADDR_B"
     wait $W; wrc=$?
     wait $R; rrc=$?
+    # Did the samples cross the veth (UDP) or take SHM (shared /dev/shm)? B's UDP counters.
+    # (/dev/shm is shared by the namespaces; the test must exercise the network path.)
+    indg=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
+    echo "host B UDP InDatagrams: $indg"
+    [ "${indg:-0}" -ge $((COUNT * 9 / 10)) ] || die "B received $indg UDP datagrams: samples did not cross the veth"
     [ "$CASE" = discovery_server ] && { head -5 "$OUT/ds.out"; }
     echo "writer: $(tr '\n' ' ' < "$OUT/w.out") $(head -3 "$OUT/w.err")"
     echo "reader: $(tr '\n' ' ' < "$OUT/r.out") $(head -5 "$OUT/r.err")"
