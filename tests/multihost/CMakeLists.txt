@@ -16,6 +16,11 @@ if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
              COMMAND ${_mh}/two_hosts.sh ${_case} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
     set_tests_properties(multihost_${_case} PROPERTIES LABELS integration TIMEOUT 60)
   endforeach()
+  # The real services across the two hosts (system_map.yaml), 20 s of flight; skipped
+  # (77) until the kite-* executables are built and bind the `dds` config section.
+  add_test(NAME multihost_system
+           COMMAND ${_mh}/two_hosts_system.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 20)
+  set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()
 
 # Host maps and systemd units: render every host of every shipped map, verify the units.
