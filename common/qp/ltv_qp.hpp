@@ -75,6 +75,11 @@ struct QpStats {
   double dual_residual = 0.0;    // inf-norm of the Lagrangian gradient
   double duality_gap = 0.0;      // mean complementarity  s'z / m
   double objective = 0.0;        // value of the cost above at the solution
+  // Added by the solver (defaults keep aggregate users compiling): the culprit of
+  // kInvalidInput / kInfeasible / kNumericalError as a static string ("" when solved),
+  // and the stage index it refers to (-1 when not stage-specific).
+  const char* message = "";
+  int stage = -1;
 };
 
 template <int NX, int NU>
@@ -87,10 +92,29 @@ struct LtvQpSolution {
     x.assign(n, VecX::Zero());
     u.assign(n, VecU::Zero());
     e.assign(n, VecX::Zero());
+    pi.assign(n, VecX::Zero());
+    lam_umin.assign(n, VecU::Zero());
+    lam_umax.assign(n, VecU::Zero());
+    lam_dumin.assign(n, VecU::Zero());
+    lam_dumax.assign(n, VecU::Zero());
+    lam_xmin.assign(n, VecX::Zero());
+    lam_xmax.assign(n, VecX::Zero());
+    lam_e.assign(n, VecX::Zero());
   }
   std::vector<VecX> x;  // x_0 .. x_H
   std::vector<VecU> u;  // u_0 .. u_{H-1} (u_H unused)
   std::vector<VecX> e;  // slacks e_1 .. e_H (e_0 unused)
+
+  // Multipliers (added by the solver; optional for users). With the Lagrangian
+  //   L = J + sum_i pi_{i+1}' (A_i x_i + B_i u_i + c_i - x_{i+1})
+  //         - sum lam_umin (u - umin) - sum lam_umax (umax - u)
+  //         - sum lam_dumin (du - dumin) - sum lam_dumax (dumax - du)
+  //         - sum lam_xmin (x - xmin + e) - sum lam_xmax (xmax - x + e) - sum lam_e e
+  // every lam_* >= 0 and is 0 for a bound side that is off; pi_i (i = 1..H) is the
+  // multiplier of the dynamics that define x_i (pi_0 unused). Units: [cost / bound unit].
+  std::vector<VecX> pi;
+  std::vector<VecU> lam_umin, lam_umax, lam_dumin, lam_dumax;  // stages 0..H-1
+  std::vector<VecX> lam_xmin, lam_xmax, lam_e;                 // stages 1..H
 };
 
 }  // namespace kite::qp

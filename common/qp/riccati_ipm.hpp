@@ -1,0 +1,165 @@
+// Structured primal-dual interior-point solver (Mehrotra predictor-corrector) for the
+// LTV QP of the path-following MPC, paper eq. (10), as defined in qp/ltv_qp.hpp.
+// Full derivation, stopping rules and measured figures: docs/qp-solver.md.
+//
+// Formulation. The input-rate bounds are handled as in the paper (section 4, after
+// FORCES Pro): the state is augmented with the previous input, z_i = [x_i; w_i] with
+// w_i = u_{i-1} (w_0 = u_prev), so that
+//     z_{i+1} = [A_i 0; 0 0] z_i + [B_i; I] u_i + [c_i; 0]
+// and du_i = u_i - w_i is a constraint on (z_i, u_i) of the same stage. Every
+// inequality is then stage-local and the Newton system of each iteration is an LQ
+// problem in (z, u) with a stage cross term, factored by a backward Riccati recursion
+// over the horizon: O(H (NX+NU)^3) per iteration, no dense factorisation.
+// Inequalities (only finite sides exist, no dummy rows):
+//     u - umin >= 0,  umax - u >= 0,  du - dumin >= 0,  dumax - du >= 0   (i = 0..H-1)
+//     x - xmin + e >= 0,  xmax - x + e >= 0,  e >= 0                      (i = 1..H)
+// Soft bounds: a component of e_i exists only if one of its sides is finite. Its Newton
+// equation does not couple to other stages, so it is eliminated per stage in closed form
+// (no cancellation even for S = 1e5 Q and large barrier weights); the Riccati recursion
+// only sees a modified diagonal state Hessian and gradient.
+//
+// Inputs: LtvQp<NX, NU> (units of the MPC deviation variables: rad for kite states and
+// heading). Outputs: LtvQpSolution (primal x, u, e and all multipliers) and QpStats.
+// Memory: everything is allocated in the constructor for one horizon; solve() performs
+// no heap allocation, never throws, and reports bad input as kInvalidInput with a
+// message naming the culprit.
+#pragma once
+
+#include "qp/ltv_qp.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace kite::qp {
+
+struct IpmSettings {
+  int max_iterations = 30;    // [-] 1..1000
+  double tol_primal = 1e-8;   // inf-norm of dynamics and bound residuals, (0, 1)
+  double tol_dual = 1e-8;     // inf-norm of the Lagrangian gradient, relative to
+                              // max(1, size of its largest term), (0, 1)
+  // Mean complementarity t'lam / m, (0, 1). 1e-10 rather than 1e-8: at a weakly inactive
+  // rate bound the error in u is about mu / (t * 2 R), and 1e-8 left errors of 1e-3 rad
+  // in u_0 on kite instances, for about 1.5 iterations saved.
+  double tol_gap = 1e-10;
+  double step_fraction = 0.995;  // fraction to the boundary, [0.5, 1)
+  // Cold start: v0 satisfies the dynamics exactly and the input and rate bounds when
+  // they are feasible; slacks t = max(g(v0), init_slack), multipliers lam =
+  // init_dual * max(1, |grad J(v0)|_inf) (violated soft bounds: 2 S e + s). (0, 1e6)
+  double init_slack = 0.1;
+  double init_dual = 1.0;
+  // Warm start: take the solver's own last iterate shifted by one stage (stage i gets
+  // what was stage i+1, the last stage repeats), with slacks and multipliers pushed up
+  // to at least warm_floor. Only used after a kSolved call on the same solver; if the
+  // warm-started iteration does not converge, the same call restarts cold.
+  bool warm_start = false;
+  double warm_floor = 1e-2;  // (0, 1e6)
+
+  // Empty when fine, else names the field and its allowed range.
+  std::string validate() const;
+};
+
+template <int NX, int NU>
+class RiccatiIpm {
+ public:
+  static constexpr int NZ = NX + NU;
+  using Qp = LtvQp<NX, NU>;
+  using Solution = LtvQpSolution<NX, NU>;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using VecZ = Eigen::Matrix<double, NZ, 1>;
+  using MatZ = Eigen::Matrix<double, NZ, NZ>;
+  using MatUZ = Eigen::Matrix<double, NU, NZ>;
+  using MatU = Eigen::Matrix<double, NU, NU>;
+
+  // horizon >= 1. Invalid horizon or settings make every solve() return kInvalidInput.
+  explicit RiccatiIpm(int horizon, IpmSettings settings = IpmSettings());
+
+  // Solves qp (qp.H must equal horizon()) into *solution (sized for horizon(), e.g.
+  // LtvQpSolution(horizon())). No allocation, no exception.
+  QpStats solve(const Qp& qp, Solution* solution) noexcept;
+
+  int horizon() const { return horizon_; }
+  const IpmSettings& settings() const { return settings_; }
+  // Drops the stored iterate so that the next solve is a cold start.
+  void reset_warm_start() { have_warm_ = false; }
+
+ private:
+  // One family of scalar bounds (e.g. all "u - umin >= 0"), N components per stage.
+  template <int N>
+  struct Bounds {
+    using Vec = Eigen::Matrix<double, N, 1>;
+    const char* name = "";
+    std::vector<std::array<bool, N>> on;
+    std::vector<Vec> t, lam, dt, dlam, dt_aff, dlam_aff, rp, sig, beta, t_best, lam_best;
+    void resize(std::size_t n) {
+      on.assign(n, std::array<bool, N>{});
+      for (auto* v : {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best,
+                      &lam_best})
+        v->assign(n, Vec::Zero());
+    }
+  };
+
+  const char* validate_qp(const Qp& qp, const Solution* sol, int* stage) const;
+  const char* check_hard_feasibility(const Qp& qp, int* stage) const;
+  void setup_masks(const Qp& qp);
+  void cold_start(const Qp& qp);
+  void warm_start(const Qp& qp);
+  void constraint_values(const Qp& qp);  // rp = g(v) - t
+  void residuals(const Qp& qp);          // dual and dynamics residuals, norms, mu
+  bool factor(const Qp& qp);             // Hessian and Riccati matrices
+  void solve_step(const Qp& qp, bool corrector, double sigma_mu);
+  double max_step(bool affine) const;
+  void take_step(double alpha);
+  double objective(const Qp& qp) const;
+  void iterate(const Qp& qp, QpStats* st);  // the Mehrotra loop from the current point
+  void save_best();
+  void restore_best();
+  void write_solution(Solution* sol) const;
+
+  int horizon_;
+  IpmSettings settings_;
+  std::string settings_error_;
+  bool have_warm_ = false;
+  int m_ = 0;  // number of inequality rows that exist
+
+  // Iterate. x_[0] = x0, u_[i] for i < H, e_[i] and pi_[i] for i >= 1.
+  std::vector<VecX> x_, e_, pi_;
+  std::vector<VecU> u_;
+  std::vector<VecX> x_best_, e_best_, pi_best_;  // best iterate so far (safeguard)
+  std::vector<VecU> u_best_;
+  std::vector<std::array<bool, NX>> e_on_;
+  Bounds<NU> umin_, umax_, dumin_, dumax_;
+  Bounds<NX> xmin_, xmax_, esl_;
+
+  // Residuals.
+  std::vector<VecX> rdx_, rde_, rdyn_;
+  std::vector<VecU> rdu_;
+  double res_primal_ = 0, res_dual_ = 0, dual_scale_ = 1, mu_ = 0;
+
+  // Newton system: stage matrices, Riccati factors, reduced gradients, direction.
+  std::vector<VecX> qxx_;  // diagonal state Hessian after slack elimination
+  std::vector<VecU> ww_;   // diagonal rate weight sig_dumin + sig_dumax (w-w, -w-u)
+  std::vector<VecU> ruu_;  // diagonal input Hessian
+  std::vector<VecX> hxe_, hee_, rte_;  // slack elimination coefficients, e-gradient
+  std::vector<MatZ> P_;
+  std::vector<VecZ> p_;
+  std::vector<MatUZ> K_;
+  std::vector<Eigen::LLT<MatU>> llt_;
+  std::vector<VecX> rtx_;  // reduced x gradient
+  std::vector<VecU> rtu_, rtw_;
+  std::vector<VecX> dx_, de_, dpi_;
+  std::vector<VecU> du_, k_;
+};
+
+const char* to_string(QpStatus s);
+
+extern template class RiccatiIpm<2, 1>;
+extern template class RiccatiIpm<3, 2>;
+
+}  // namespace kite::qp
+
+#include "qp/riccati_ipm_impl.hpp"
