@@ -30,11 +30,12 @@ struct MpcSettings {
   double l_m = 2.5;   // [rad], l_m < pi
   double l_r = 0.99;  // [rad/s], paper Fig. 5/6 value; normally set online via set_limits
 
-  // Soft position bounds xi_min <= xi <= xi_max [rad] (section 3.2).
-  double theta_min = 0.2;
+  // Soft position bounds xi_min <= xi <= xi_max [rad] (section 3.2). Same defaults as
+  // planner::PlannerSettings, so that every planned path lies inside them.
+  double theta_min = 0.1;
   double theta_max = 1.3;
-  double phi_min = -1.4;
-  double phi_max = 1.4;
+  double phi_min = -1.2;
+  double phi_max = 1.2;
 
   // Lobe-aware closest reference point search (see docs/mpc.md).
   int search_back = 25;          // [steps] window behind l_prev + elapsed
