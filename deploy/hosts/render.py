@@ -13,10 +13,12 @@ The keys are those of kite::dds::DdsSettings (common/dds/settings.hpp) under a `
 config section: dds.domain_id, dds.allowed_addresses, dds.discovery_server.{enabled,
 address, port, server_id, super_client}. Rules applied (docs/deployment.md):
 - every participant that talks to another uses the same whitelist (Fast DDS 2.9), so
-  every host gets allowed_addresses = the union of all host addresses in map order;
-  Fast DDS binds the local ones and uses the others as initial peers;
-- 127.0.0.1 only in a single-host map (a loopback locator announced across hosts would
-  make the receiver talk to itself); the map is refused if it mixes them;
+  every host gets allowed_addresses = 127.0.0.1 (unless dds.loopback: false) + the union
+  of all host addresses in map order; Fast DDS binds the local ones (and loopback) and
+  uses the others as initial peers. Loopback is needed by the processes that hold a UDP
+  socket on 127.0.0.1 (the sensor link: the participant factory checks every socket of
+  the process) and by local tools;
+- hosts.*.addresses of a multi-host map are the hosts' network addresses, not loopback;
 - addresses: unicast IPv4 (no 0.0.0.0, multicast, broadcast, names), unique per host;
 - a service runs on exactly one host; kite_sim and sensor_acquisition share one (their
   sensor link is UDP on loopback); the discovery server address belongs to its host;
@@ -59,7 +61,7 @@ def load(path):
             raise MapError(f"{path}: unknown key '{k}' (allowed: name, dds, hosts)")
     dds = m.get("dds") or {}
     for k in dds:
-        if k not in ("domain_id", "discovery", "discovery_server", "super_clients"):
+        if k not in ("domain_id", "discovery", "discovery_server", "super_clients", "loopback"):
             raise MapError(f"{path}: unknown key 'dds.{k}'")
     domain = dds.get("domain_id", 0)
     if not isinstance(domain, int) or not 0 <= domain <= 232:
@@ -100,6 +102,11 @@ def load(path):
     if loop and len(m["hosts"]) > 1:
         raise MapError(f"{path}: loopback address {loop[0]} in a multi-host map: use each host's "
                        "own network address (a loopback locator would make peers talk to themselves)")
+    loopback = dds.get("loopback", True)
+    if not isinstance(loopback, bool):
+        raise MapError(f"{path}: dds.loopback = {loopback!r}: true or false")
+    if loopback and "127.0.0.1" not in union:
+        union.insert(0, "127.0.0.1")
     ds = None
     if mode == "discovery_server":
         ds = dds.get("discovery_server") or {}

@@ -4,11 +4,11 @@
 # computers replace the addresses by those of the station's private control network.
 #
 # Whitelisting rule (Fast DDS 2.9, DDS-NOTES): every participant that talks to another
-# uses the same whitelist, so every host gets dds.allowed_addresses = the union of all
-# host addresses, in map order; Fast DDS binds only the ones local to the host (the
-# others are its initial peers / discovery targets). 127.0.0.1 is not in a multi-host
-# list: a loopback locator announced by A would make B talk to itself. Same-host
-# participants find each other over the host's own address and SHM.
+# uses the same whitelist, so every host gets dds.allowed_addresses = 127.0.0.1 + the
+# union of all host addresses, in map order; Fast DDS binds only the ones local to the
+# host (the others are its initial peers / discovery targets). Loopback stays in the
+# list for the sensor link (UDP on 127.0.0.1 in sensor_acquisition, whose sockets the
+# participant factory checks) and local tools; `dds.loopback: false` drops it.
 name: two_hosts_netns
 dds:
   domain_id: 0

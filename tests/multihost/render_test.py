@@ -32,6 +32,8 @@ for m in maps:
     expect(rc == 0, f"{m}: --check exit {rc}: {err}")
     doc = yaml.safe_load(open(m))
     all_addr = [a for h in doc["hosts"].values() for a in h["addresses"]]
+    if doc.get("dds", {}).get("loopback", True) and "127.0.0.1" not in all_addr:
+        all_addr.insert(0, "127.0.0.1")
     placed = []
     for host, h in doc["hosts"].items():
         rc, out, err = run(m, host)
@@ -61,6 +63,14 @@ for m in maps:
             expect(bool(env) == on_host, f"{m} {host}: discovery-server.env '{env}'")
     expect(len(placed) == len(set(placed)), f"{m}: a service on two hosts")
 
+# dds.loopback: false keeps the list to the host addresses.
+with tempfile.TemporaryDirectory() as d:
+    p = os.path.join(d, "noloop.yaml")
+    open(p, "w").write("dds: {loopback: false}\nhosts: {a: {addresses: [10.0.0.1], services: [estimator]}, "
+                       "b: {addresses: [10.0.0.2]}}\n")
+    rc, out, err = run(p, "a")
+    expect(rc == 0 and "dds.allowed_addresses=[10.0.0.1, 10.0.0.2]" in out, f"loopback false: {rc} {out} {err}")
+
 # Refusals: each bad map -> exit 2 and the named culprit in the message.
 BAD = {
     "0.0.0.0": "hosts: {a: {addresses: [0.0.0.0], services: [estimator]}}",
@@ -75,6 +85,7 @@ BAD = {
     "dds.discovery_server.address": "dds: {discovery: discovery_server, discovery_server: {host: a, "
                                     "address: 10.0.0.9}}\nhosts: {a: {addresses: [10.0.0.1]}}",
     "dds.domain_id": "dds: {domain_id: 300}\nhosts: {a: {addresses: [10.0.0.1]}}",
+    "dds.loopback": "dds: {loopback: maybe}\nhosts: {a: {addresses: [10.0.0.1]}}",
     "hosts.a.adresses": "hosts: {a: {adresses: [10.0.0.1]}}",
 }
 with tempfile.TemporaryDirectory() as d:

@@ -11,10 +11,12 @@
 # CASE:
 #   initial_peers       writer on A, reader on B, simple discovery by unicast initial
 #                       peers; both with allowed addresses = the two host addresses.
+#   initial_peers_loopback  the same with 127.0.0.1 in both lists (as render.py deploys it):
+#                       sockets on the host address and loopback only.
 #   excluded_whitelist  the reader's whitelist excludes its own veth address
 #                       (127.0.0.1,10.231.0.1): nothing arrives, the writer never matches,
 #                       B binds nothing on the veth; plus 0.0.0.0 is refused up front.
-#   discovery_server    server on A (deploy/discovery/kite-discovery-server on
+#   discovery_server    lists with 127.0.0.1 as deployed; server on A (deploy/discovery/kite-discovery-server on
 #                       10.231.0.1:11811), writer on A and reader on B as its clients.
 # Checks: exit codes, samples, deadline misses explained by late samples (tests/dds
 # logic), the participant's own socket check, and from outside every UDP socket of each
@@ -44,6 +46,14 @@ check_stream() {
 }
 
 ALLOWED="$ADDR_A,$ADDR_B"
+# The deployed form (deploy/hosts/render.py): 127.0.0.1 plus all host addresses, the same
+# list on both hosts (loopback for the sensor link and local tools).
+LOOP=""
+if [ "$CASE" = initial_peers_loopback ] || [ "$CASE" = discovery_server ]; then
+  ALLOWED="127.0.0.1,$ALLOWED"
+  LOOP=",127.0.0.1"
+  [ "$CASE" = initial_peers_loopback ] && CASE=initial_peers
+fi
 DOMAIN=$((40 + RANDOM % 150))
 COUNT=500
 case "$CASE" in
@@ -71,8 +81,8 @@ case "$CASE" in
     # Sockets of both namespaces while everything is alive (after matching).
     for _ in $(seq 200); do grep -q '^matched=1' "$OUT/w.out" && break; sleep 0.05; done
     sleep 0.5
-    check_ns "host A" "$NS_A" "$ADDR_A"
-    check_ns "host B" "$NS_B" "$ADDR_B"
+    check_ns "host A" "$NS_A" "$ADDR_A$LOOP"
+    check_ns "host B" "$NS_B" "$ADDR_B$LOOP"
     wait $W; wrc=$?
     wait $R; rrc=$?
     # Did the samples cross the veth (UDP) or take SHM (shared /dev/shm)? B's UDP counters.
