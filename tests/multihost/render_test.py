@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """render_test.py SOURCE_DIR: every shipped host map renders for every host, and bad maps
 are refused with exit 2 and a message naming the key (deploy/hosts/render.py)."""
+import contextlib
 import glob
+import importlib.util
+import io
 import os
 import subprocess
 import sys
@@ -10,11 +13,24 @@ import tempfile
 SRC = sys.argv[1]
 RENDER = os.path.join(SRC, "deploy", "hosts", "render.py")
 fails = []
+_spec = importlib.util.spec_from_file_location("render", RENDER)
+render = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(render)
 
 
 def run(*args):
-    p = subprocess.run([sys.executable, RENDER, *args], capture_output=True, text=True, timeout=20)
-    return p.returncode, p.stdout, p.stderr
+    """render.py's main() in this process (a subprocess per call is slow on a loaded VM)."""
+    out, err = io.StringIO(), io.StringIO()
+    saved = sys.argv
+    sys.argv = [RENDER, *args]
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = render.main()
+    except SystemExit as e:
+        rc = e.code if isinstance(e.code, int) else 2
+    finally:
+        sys.argv = saved
+    return rc, out.getvalue(), err.getvalue()
 
 
 def expect(cond, what):
@@ -96,5 +112,8 @@ with tempfile.TemporaryDirectory() as d:
         expect(rc == 2 and culprit in err, f"bad map ({culprit}): exit {rc}, '{err.strip()}'")
     rc, _, err = run(maps[0], "nohost")
     expect(rc == 2 and "nohost" in err, f"unknown host: exit {rc} {err}")
+# Once as a real process (shebang, exit code).
+p = subprocess.run([RENDER, maps[0], "--check"], capture_output=True, text=True, timeout=20)
+expect(p.returncode == 0, f"render.py as a process: exit {p.returncode} {p.stderr}")
 print("FAIL" if fails else "PASS", f"({len(maps)} maps)")
 sys.exit(1 if fails else 0)
