@@ -23,6 +23,7 @@
 #include "dds/messages.hpp"
 #include "dds/realtime.hpp"
 #include "dds/socket_check.hpp"
+#include "mh_args.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -47,43 +48,12 @@ double percentile_us(std::vector<int64_t> v, double q) {
   return static_cast<double>(v[k]) * 1e-3;
 }
 
-// Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
-std::vector<std::string> arg_list(int argc, char** argv, const char* name) {
-  std::vector<std::string> out;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], name) != 0) continue;
-    std::string s = argv[i + 1];
-    std::size_t b = 0;
-    while (b <= s.size()) {
-      const std::size_t e = std::min(s.find(',', b), s.size());
-      if (e > b) out.push_back(s.substr(b, e - b));
-      b = e + 1;
-    }
-  }
-  return out;
-}
-
-// Applies --allowed LIST and --discovery-server ADDRESS:PORT to the settings.
-void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
-  if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
-    const std::string v = argv[i + 1];
-    const std::size_t c = v.find(':');
-    s.discovery_server.enabled = true;
-    s.discovery_server.address = v.substr(0, c);
-    if (c != std::string::npos) {
-      s.discovery_server.port = static_cast<uint16_t>(std::strtol(v.c_str() + c + 1, nullptr, 10));
-    }
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
-  apply_network_args(argc, argv, s);
+  kite::multihost::apply_network_args(argc, argv, s);
   const auto timeout_ns =
       static_cast<uint64_t>(arg_long(argc, argv, "--timeout-ms", 20000)) * 1000000ull;
   const auto linger_ns =

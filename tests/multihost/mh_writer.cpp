@@ -14,6 +14,7 @@
 #include "dds/messages.hpp"
 #include "dds/realtime.hpp"
 #include "dds/socket_check.hpp"
+#include "mh_args.hpp"
 
 #include <time.h>
 
@@ -42,43 +43,12 @@ void add_ns(timespec& t, long ns) {
   }
 }
 
-// Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
-std::vector<std::string> arg_list(int argc, char** argv, const char* name) {
-  std::vector<std::string> out;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], name) != 0) continue;
-    std::string s = argv[i + 1];
-    std::size_t b = 0;
-    while (b <= s.size()) {
-      const std::size_t e = std::min(s.find(',', b), s.size());
-      if (e > b) out.push_back(s.substr(b, e - b));
-      b = e + 1;
-    }
-  }
-  return out;
-}
-
-// Applies --allowed LIST and --discovery-server ADDRESS:PORT to the settings.
-void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
-  if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
-    const std::string v = argv[i + 1];
-    const std::size_t c = v.find(':');
-    s.discovery_server.enabled = true;
-    s.discovery_server.address = v.substr(0, c);
-    if (c != std::string::npos) {
-      s.discovery_server.port = static_cast<uint16_t>(std::strtol(v.c_str() + c + 1, nullptr, 10));
-    }
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
-  apply_network_args(argc, argv, s);
+  kite::multihost::apply_network_args(argc, argv, s);
   const long count = arg_long(argc, argv, "--count", 1000);
   const long period_ms = arg_long(argc, argv, "--period-ms", 10);
   const long skip = arg_long(argc, argv, "--skip", -1);

@@ -90,7 +90,7 @@ with tempfile.TemporaryDirectory() as d:
 # Refusals: each bad map -> exit 2 and the named culprit in the message.
 BAD = {
     "0.0.0.0": "hosts: {a: {addresses: [0.0.0.0], services: [estimator]}}",
-    "239.255.0.1": "hosts: {a: {addresses: [239.255.0.1], services: [estimator]}}",
+    "224.1.2.3": "hosts: {a: {addresses: [224.1.2.3], services: [estimator]}}",
     "loopback address 127.0.0.1": "hosts: {a: {addresses: [127.0.0.1]}, b: {addresses: [10.231.0.2]}}",
     "already an address": "hosts: {a: {addresses: [10.231.0.1]}, b: {addresses: [10.231.0.1]}}",
     "is on host a and on host b": "hosts: {a: {addresses: [10.0.0.1], services: [estimator]}, "

@@ -1,0 +1,48 @@
+// Network options of the multi-host test programs (mh_writer, mh_reader):
+//   --allowed A,B,...            DdsSettings::allowed_addresses
+//   --discovery-server ADDR:PORT  DdsSettings::discovery_server (client of server id 0)
+#pragma once
+
+#include "dds/settings.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace kite::multihost {
+
+// Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
+inline std::vector<std::string> arg_list(int argc, char** argv, const char* name) {
+  std::vector<std::string> out;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], name) != 0) continue;
+    std::string s = argv[i + 1];
+    std::size_t b = 0;
+    while (b <= s.size()) {
+      const std::size_t e = std::min(s.find(',', b), s.size());
+      if (e > b) out.push_back(s.substr(b, e - b));
+      b = e + 1;
+    }
+  }
+  return out;
+}
+
+// Applies --allowed LIST and --discovery-server ADDRESS:PORT to the settings.
+inline void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
+  if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
+    const std::string v = argv[i + 1];
+    const std::size_t c = v.find(':');
+    s.discovery_server.enabled = true;
+    s.discovery_server.address = v.substr(0, c);
+    if (c != std::string::npos) {
+      s.discovery_server.port = static_cast<uint16_t>(std::strtol(v.c_str() + c + 1, nullptr, 10));
+    }
+  }
+}
+
+}  // namespace kite::multihost
