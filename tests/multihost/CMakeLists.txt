@@ -11,7 +11,7 @@ find_program(KITE_IP_TOOL ip PATHS /usr/sbin /sbin)
 find_program(KITE_UNSHARE unshare)
 if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
   set(_mh ${CMAKE_CURRENT_SOURCE_DIR})
-  foreach(_case initial_peers initial_peers_loopback excluded_whitelist discovery_server)
+  foreach(_case initial_peers initial_peers_loopback excluded_whitelist link_failover discovery_server)
     add_test(NAME multihost_${_case}
              COMMAND ${_mh}/two_hosts.sh ${_case} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
     set_tests_properties(multihost_${_case} PROPERTIES LABELS integration TIMEOUT 60)

@@ -16,6 +16,8 @@
 #   excluded_whitelist  the reader's whitelist excludes its own veth address
 #                       (127.0.0.1,10.231.0.1): nothing arrives, the writer never matches,
 #                       B binds nothing on the veth; plus 0.0.0.0 is refused up front.
+#   link_failover       the veth goes down for 4 s (> 3 s lease) mid-stream: a gap of
+#                       ~400 samples, deadline misses, then rediscovery and resumption.
 #   discovery_server    lists with 127.0.0.1 as deployed; server on A (deploy/discovery/kite-discovery-server on
 #                       10.231.0.1:11811), writer on A and reader on B as its clients.
 # Checks: exit codes, samples, deadline misses explained by late samples (tests/dds
@@ -125,6 +127,45 @@ case "$CASE" in
     [ $wrc -eq 3 ] || die "writer exit $wrc, expected 3 (no reader matched)"
     [ $rrc -eq 0 ] || die "reader exit $rrc"
     [ "$(kv received "$OUT/r.out")" = "0" ] || die "reader on the excluded host received samples"
+    ;;
+  link_failover)
+    # The network between the hosts fails for longer than the participant lease (3 s):
+    # the reader's deadline fires, the participants drop each other, and when the link
+    # comes back the initial-peer announcements rediscover them and the stream resumes.
+    OUTAGE=4
+    inB "$BIN/mh_reader" --domain $DOMAIN --allowed "$ALLOWED" --linger-ms 6000 \
+      --timeout-ms 30000 > "$OUT/r.out" 2> "$OUT/r.err" &
+    R=$!
+    PIDS="$PIDS $R"
+    sleep 0.3
+    inA "$BIN/mh_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 1000 \
+      --wait-match-ms 10000 > "$OUT/w.out" 2> "$OUT/w.err" &
+    W=$!
+    PIDS="$PIDS $W"
+    for _ in $(seq 200); do grep -q '^matched=1' "$OUT/w.out" && break; sleep 0.05; done
+    sleep 1.5
+    inA "$IP" link set vethA down
+    sleep $OUTAGE
+    inA "$IP" link set vethA up
+    wait $W; wrc=$?
+    wait $R; rrc=$?
+    echo "writer: $(tr '\n' ' ' < "$OUT/w.out")"
+    echo "reader: $(tr '\n' ' ' < "$OUT/r.out")"
+    grep '^gap' "$OUT/r.err" | head -5
+    [ $wrc -eq 0 ] || die "writer exit $wrc"
+    [ $rrc -eq 0 ] || die "reader exit $rrc"
+    # The outage gap: "gap: after seq X got Y, Z ms after the previous sample".
+    read -r x y ms <<<"$(sed -n 's/^gap: after seq \([0-9]*\) got \([0-9]*\), \([0-9.]*\) ms.*/\1 \2 \3/p' \
+      "$OUT/r.err" | sort -k3 -n -r | head -1)"
+    rec=$(kv received "$OUT/r.out")
+    if [ -z "${x:-}" ]; then
+      die "no gap seen across a ${OUTAGE} s link outage"
+    else
+      echo "outage gap: seq $x -> $y, ${ms} ms; recovery after link up: $(echo "$ms $OUTAGE" | awk '{ printf "%.0f", $1 - $2 * 1000 }') ms (upper bound)"
+      [ $((y - x)) -ge $((OUTAGE * 100 - 50)) ] || die "gap of $((y - x)) samples, expected about $((OUTAGE * 100))"
+      [ $((rec - x - 1)) -ge 100 ] || die "only $((rec - x - 1)) samples after the outage: stream did not resume"
+    fi
+    [ "$(kv missed_deadlines_total "$OUT/r.out")" -ge 1 ] || die "no deadline miss during the outage"
     ;;
   *)
     echo "unknown case $CASE"
