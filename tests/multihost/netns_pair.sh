@@ -3,7 +3,8 @@
 # builds two "hosts" in it: child namespaces (holder processes $NS_A, $NS_B) joined by a
 # veth pair, vethA $ADDR_A/30 and vethB $ADDR_B/30, lo up, multicast off, carrier
 # awaited. inA/inB CMD run CMD in a host; add background pids to $PIDS: the EXIT trap
-# kills them all, which removes the namespaces and the veth pair. $OUT is a scratch dir.
+# kills them all, which removes the namespaces and the veth pair; the PID namespace
+# kills whatever is left when the script ends. $OUT is a scratch dir.
 # Needs: the caller's "$0" and "$@" (re-exec), bash.
 ADDR_A=10.231.0.1
 ADDR_B=10.231.0.2
@@ -13,7 +14,12 @@ if [ "${KITE_MH_INNER:-}" != "1" ]; then
   unset FASTRTPS_DEFAULT_PROFILES_FILE ROS_DISCOVERY_SERVER 2>/dev/null || true
   export SKIP_DEFAULT_XML_FILE=1 KITE_MH_INNER=1
   if [ "$(id -u)" -eq 0 ]; then UNSHARE="unshare -n"; else UNSHARE="unshare -r -n"; fi
-  exec timeout -k 5 "${KITE_MH_TIMEOUT:-55}" $UNSHARE /bin/bash "$(readlink -f "$0")" "$@"
+  # Also a PID namespace (with its own /proc) whose init is this script: when it ends,
+  # for whatever reason, the kernel kills every process still inside (discovery server
+  # children, services), so nothing outlives the test. --kill-child: timeout's signal
+  # to unshare reaches the script.
+  exec timeout -k 5 "${KITE_MH_TIMEOUT:-55}" $UNSHARE -p --kill-child --mount-proc \
+    /bin/bash "$(readlink -f "$0")" "$@"
 fi
 
 OUT=$(mktemp -d)

@@ -63,7 +63,7 @@ case "$CASE" in
     NET_A=(--allowed "$ALLOWED")
     NET_B=(--allowed "$ALLOWED")
     if [ "$CASE" = discovery_server ]; then
-      inA "$SRC/deploy/discovery/kite-discovery-server" --listen $ADDR_A --port 11811 --id 0 \
+      TMPDIR="$OUT" inA "$SRC/deploy/discovery/kite-discovery-server" --listen $ADDR_A --port 11811 --id 0 \
         --allowed "$ALLOWED" > "$OUT/ds.out" 2>&1 &
       DS=$!
       PIDS="$PIDS $DS"
