@@ -186,7 +186,16 @@ class MonitorNode : public kite::service::Node {
     while (steer_r_->raw()->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (c.mode() != last_mode_) {
-        event("mode", std::string(mode_name(c.mode())) + " stamp " + std::to_string(c.header().stamp_ns()));
+        // Stamps of what the tracking loop had (as seen here): the tests check the
+        // fallback latency from stamps, not from the wall clock.
+        const auto* hc = cmd_r_->latest();
+        const auto* ks = state_r_->latest();
+        const auto* ms = meas_r_->latest();
+        event("mode", std::string(mode_name(c.mode())) + " stamp " + std::to_string(c.header().stamp_ns()) +
+                          " delta " + std::to_string(c.delta()) + " cmd_stamp " +
+                          std::to_string(hc ? hc->header().stamp_ns() : 0) + " state_stamp " +
+                          std::to_string(ks ? ks->header().stamp_ns() : 0) + " meas_stamp " +
+                          std::to_string(ms ? ms->header().stamp_ns() : 0));
         last_mode_ = c.mode();
       }
       mode_counts_[c.mode()]++;

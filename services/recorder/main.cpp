@@ -37,6 +37,7 @@ struct RecorderOptions {
   double flush_s = 1.0;
   double duration_s = 0.0;  // 0: until stopped
   uint32_t domain = 0;
+  double deadline_ms = 16.0;
   int rt_priority = 0;
 };
 
@@ -73,6 +74,7 @@ class RecorderNode : public kite::service::Node {
       }
     }
     settings_.domain_id = opt_.domain;
+    settings_.deadline_s = opt_.deadline_ms * 1e-3;
     if (auto e = settings_.validate(); !e.empty()) return e;
 
     std::string topic_list;
@@ -186,7 +188,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--duration-s", opt->duration_s, "[s] stop after this long (0: on signal)")
         ->capture_default_str();
-    app.add_option("--domain", opt->domain, "DDS domain id")->capture_default_str();
+    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")->capture_default_str();
+    app.add_option("--deadline-ms", opt->deadline_ms,
+                   "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
+        ->capture_default_str();
     app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
         ->capture_default_str();
   };

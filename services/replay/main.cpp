@@ -62,6 +62,7 @@ struct ReplayOptions {
   bool compare = false;
   double wait_match_s = -1.0;  // <0: 2 s timed, 10 s lockstep
   uint32_t domain = 0;
+  double deadline_ms = 16.0;
   int rt_priority = 0;
   std::string timing_csv;
 };
@@ -155,6 +156,7 @@ class ReplayNode : public kite::service::Node {
       }
     }
     settings_.domain_id = opt_.domain;
+    settings_.deadline_s = opt_.deadline_ms * 1e-3;
     if (auto e = settings_.validate(); !e.empty()) return e;
     auto p = kite::dds::Participant::create(settings_, ctx_.name);
     if (!p) return p.error();
@@ -546,7 +548,10 @@ int main(int argc, char** argv) {
                  "Compare the outputs with the recording (header.seq, all but publish_stamp_ns)");
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
-    app.add_option("--domain", opt->domain, "DDS domain id")->capture_default_str();
+    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")->capture_default_str();
+    app.add_option("--deadline-ms", opt->deadline_ms,
+                   "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
+        ->capture_default_str();
     app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
         ->capture_default_str();
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");

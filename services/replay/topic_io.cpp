@@ -29,6 +29,10 @@ fdds::DataReaderQos recording_reader_qos(const dds::TopicSpec& spec, const dds::
   q.resource_limits().max_samples = depth;
   q.resource_limits().max_samples_per_instance = depth;
   q.resource_limits().allocated_samples = depth < 100 ? depth : 100;
+  // No data-sharing: with it the reader reads from the WRITER's pool, whose KEEP_LAST 1
+  // slot the next sample overwrites if this reader was late (lost under load). Off, the
+  // sample is copied into this reader's deep history on arrival.
+  q.data_sharing().off();
   return q;
 }
 

@@ -60,7 +60,8 @@ class SampleWriter {
 };
 
 // The reader QoS of the recorder for `spec`: registry QoS, no deadline, KEEP_LAST
-// `depth` so that a burst between two callbacks is not overwritten.
+// `depth` so that a burst between two callbacks is not overwritten, data-sharing off
+// (a late reader would lose samples overwritten in the writer's depth-1 pool).
 eprosima::fastdds::dds::DataReaderQos recording_reader_qos(const dds::TopicSpec& spec,
                                                             const dds::DdsSettings& s,
                                                             int32_t depth = 1000);
