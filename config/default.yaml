@@ -100,7 +100,7 @@ smith:  # common/tracking/smith_predictor.hpp, eq. (5); ts = timing.ts_s
 cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
   initial:
     K: -2.3  # [rad/(s m)] until the first identification: typical K_eff of the kite
-    t_d: 0.6  # [s] typical fitted delay (t_d_eff + ~0.1 s)
+    t_d: 0.55  # [s] typical fitted delay (t_d_eff 0.46..0.61 s on the paper scenario)
     v: 32  # [m/s] typical v_theta_phi
     r: 124  # [m] line length at the start of the paper scenario
   c0_policy: robust_stability_max  # robust_stability_max | maximise_lr
@@ -116,6 +116,8 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
   state_timeout_s: 0.015  # [s] state older -> FAULT (neutral steering)
   safe_heading_rad: 0
   safe_heading_rate: 0.5
+  excitation_m: 0.08      # [m] PRBS steering dither for the identifier (0: off; not in the paper)
+  excitation_bit_s: 0.3   # [s] its bit time
 
 sim:  # common/sim/sim_settings.hpp, docs/kite-model.md; a scenario file overrides these
   seed: 1

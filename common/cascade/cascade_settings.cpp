@@ -55,7 +55,23 @@ std::string CascadeSettings::validate() const {
     return range_error("safe_heading_rad", safe_heading_rad, "in [-1.5, 1.5] rad (upwards)");
   if (!finite(safe_heading_rate) || safe_heading_rate <= 0.0 || safe_heading_rate > 10.0)
     return range_error("safe_heading_rate", safe_heading_rate, "in (0, 10] rad/s");
+  if (!finite(excitation_m) || excitation_m < 0.0 || excitation_m > 0.2)
+    return range_error("excitation_m", excitation_m, "in [0, 0.2] m");
+  if (!finite(excitation_bit_s) || excitation_bit_s < ts || excitation_bit_s > 10.0)
+    return range_error("excitation_bit_s", excitation_bit_s, "in [ts, 10] s");
   return {};
+}
+
+double excitation(const CascadeSettings& s, std::uint64_t stamp_ns) noexcept {
+  if (s.excitation_m <= 0.0) return 0.0;
+  const auto bit_ns = static_cast<std::uint64_t>(std::llround(s.excitation_bit_s * 1e9));
+  std::uint64_t x = stamp_ns / (bit_ns > 0 ? bit_ns : 1);
+  // splitmix64 finaliser: a stateless hash of the bit index.
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  x ^= x >> 31;
+  return (x & 1U) ? s.excitation_m : -s.excitation_m;
 }
 
 }  // namespace kite::cascade

@@ -23,7 +23,7 @@ struct CascadeSettings {
   // typical values of this kite (docs/kite-model.md: K_eff ~ -2.36, t_d_eff 0.46..0.61 s,
   // an eq. (3a) fit sees t_d about 0.1 s longer); v: the mean tangential speed; r: the line
   // length at the start of the paper scenario.
-  model::ModelParams initial{-2.3, 0.6, 32.0, 124.0};
+  model::ModelParams initial{-2.3, 0.55, 32.0, 124.0};
 
   // Planner: C0 and l_r (section 2.2).
   C0Policy c0_policy = C0Policy::kRobustStabilityMax;
@@ -53,9 +53,21 @@ struct CascadeSettings {
   double safe_heading_rad = 0.0;      // [rad] heading of the safe fallback (0 = zenith)
   double safe_heading_rate = 0.5;     // [rad/s] rate at which the fallback turns to it
 
+  // Identification excitation (not in the paper): a pseudo-random binary steering dither
+  // +-excitation_m, switching on a excitation_bit_s grid, a pure function of the measurement
+  // stamp (deterministic, the same in every process). A well-tracked eight is steered so
+  // smoothly that the delay of (3a) is not identifiable (flat residual over the delays);
+  // the dither makes it so (paper scenario: 37 of 39 fits accepted instead of 12 of 38, the
+  // delay error 3 % instead of 7 %, path error unchanged). 0 disables it.
+  double excitation_m = 0.08;      // [m]
+  double excitation_bit_s = 0.3;   // [s]
+
   std::string validate() const;  // empty when fine, else names the field and its range
 };
 
 const char* to_string(C0Policy p);
+
+// The excitation dither [m] at a stamp (see CascadeSettings::excitation_m).
+double excitation(const CascadeSettings& s, std::uint64_t stamp_ns) noexcept;
 
 }  // namespace kite::cascade

@@ -48,6 +48,7 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
   out_.plan.clear();
   out_.plan_rate.clear();
   if (!state.usable() || !have_path_ || !mpc_.configured()) {
+    have_prev_ = false;
     // Hold: the tracking loop treats an invalid command as missing guidance.
     out_.gamma_cmd = started_ ? out_.gamma_cmd : state.gamma;
     return out_;
@@ -59,6 +60,18 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
   const double stamp = static_cast<double>(state.header.stamp_ns) * 1e-9;
   const mpc::GuidanceOutput& g = mpc_.step(stamp, model::Vec2(state.theta, state.phi));
   out_.gamma_cmd = g.gamma_cmd;
+  const double ts = mpc_.settings().ts;
+  const std::uint64_t ts_ns = static_cast<std::uint64_t>(std::llround(ts * 1e9));
+  const bool consecutive = have_prev_ && state.header.stamp_ns > prev_stamp_ns_ &&
+                           state.header.stamp_ns - prev_stamp_ns_ <= ts_ns + ts_ns / 2;
+  if (consecutive && mpc_.settings().constrained && g.status == mpc::GuidanceStatus::kOk) {
+    const double step = l_r_ * ts * (1.0 - 1e-9);
+    const double d = model::wrap_pi(out_.gamma_cmd - prev_cmd_);
+    if (d > step || d < -step) {
+      out_.gamma_cmd = model::wrap_pi(prev_cmd_ + (d > 0.0 ? step : -step));
+      mpc_.replace_last_command(out_.gamma_cmd);
+    }
+  }
   out_.reference_index = static_cast<std::uint32_t>(g.ref_index < 0 ? 0 : g.ref_index);
   out_.path_version = path_version_;
   out_.ref_distance = g.ref_distance;
@@ -87,6 +100,10 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
       break;
   }
   if (out_.plan.size() == 0) out_.plan.push_back(out_.gamma_cmd);
+  out_.plan[0] = out_.gamma_cmd;
+  have_prev_ = out_.valid;
+  prev_stamp_ns_ = state.header.stamp_ns;
+  prev_cmd_ = out_.gamma_cmd;
   return out_;
 }
 

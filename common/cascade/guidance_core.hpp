@@ -7,7 +7,9 @@
 // No solve (valid false, solver status NOT_RUN, gamma_cmd = held value) until the state is
 // usable and a path is set; the command history starts from the estimated heading.
 // step() is allocation-free and noexcept; time from the stamps (missed cycles are detected by
-// the MPC from the stamp spacing).
+// the MPC from the stamp spacing). The command is projected onto |gamma_cmd_k - gamma_cmd_{k-1}|
+// <= l_r Ts (1 - 1e-9): the interior-point solution meets the rate bound only to ~1e-14, and the
+// tracking loop's robust performance (9) is a hard contract.
 #pragma once
 
 #include "cascade/cascade_settings.hpp"
@@ -46,6 +48,9 @@ class GuidanceCore {
   std::uint32_t path_version_ = 0;
   double l_r_ = 0.0;
   double l_m_ = 0.0;
+  bool have_prev_ = false;       // a guided command in the previous cycle
+  std::uint64_t prev_stamp_ns_ = 0;
+  double prev_cmd_ = 0.0;
   HeadingCommandMsg out_;
 };
 

@@ -188,6 +188,8 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get(k("state_timeout_s"), &c->state_timeout_s, kPositive, "s");
   r.get(k("safe_heading_rad"), &c->safe_heading_rad, Range<double>::closed(-1.5, 1.5), "rad");
   r.get(k("safe_heading_rate"), &c->safe_heading_rate, kPositive, "rad/s");
+  r.get(k("excitation_m"), &c->excitation_m, Range<double>::closed(0.0, 0.2), "m");
+  r.get(k("excitation_bit_s"), &c->excitation_bit_s, kPositive, "s");
   r.add_validation(prefix, c->validate());
 }
 

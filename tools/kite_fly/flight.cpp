@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 namespace kite::fly {
 
-const char* const kWallClockKeys[4] = {"wall_s", "realtime_factor", "qp_time_us_p99",
-                                       "qp_time_us_max"};
+const char* const kWallClockKeys[6] = {"wall_s",         "realtime_factor", "cpu_s",
+                                       "realtime_factor_cpu", "qp_time_us_p99", "qp_time_us_max"};
 
 const char* to_string(Ablation a) {
   switch (a) {
@@ -355,12 +356,14 @@ bool Flight::step() {
 
 void Flight::run(const std::function<void(const Flight&)>& progress) {
   double next_progress = 30.0;
+  const std::clock_t c0 = std::clock();
   while (step()) {
     if (progress && time_s() >= next_progress) {
       progress(*this);
       next_progress += 30.0;
     }
   }
+  cpu_s_ += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
 }
 
 const Summary& Flight::summary() {
@@ -369,6 +372,8 @@ const Summary& Flight::summary() {
   s.cycles = static_cast<double>(k_);
   s.wall_s = wall_s_;
   s.realtime_factor = wall_s_ > 0.0 ? s.duration_s / wall_s_ : 0.0;
+  s.cpu_s = cpu_s_;
+  s.realtime_factor_cpu = cpu_s_ > 0.0 ? s.duration_s / cpu_s_ : 0.0;
   const double n = static_cast<double>(std::max(eval_cycles_, 1L));
   s.path_error_rms_rad = std::sqrt(err_sq_ / n);
   s.path_error_rms_m = std::sqrt(err_m_sq_ / n);

@@ -101,7 +101,9 @@ struct IdentRecord {
 struct Summary {
   double duration_s = 0.0;
   double wall_s = 0.0;
-  double realtime_factor = 0.0;
+  double realtime_factor = 0.0;      // duration / wall time
+  double cpu_s = 0.0;                // process CPU time of the flight loop
+  double realtime_factor_cpu = 0.0;  // duration / CPU time (what the machine's load does not change)
   double path_error_rms_rad = 0.0, path_error_max_rad = 0.0, path_error_rms_m = 0.0;
   double min_elevation_rad = 0.0;
   double state_bound_violation_fraction = 0.0;
@@ -122,7 +124,7 @@ struct Summary {
 };
 
 // Keys of summary.json that depend on the wall clock (ignored by the determinism test).
-extern const char* const kWallClockKeys[4];
+extern const char* const kWallClockKeys[6];
 
 class Flight {
  public:
@@ -186,6 +188,7 @@ class Flight {
   int qp_iter_max_ = 0;
   std::vector<double> qp_times_;
   double wall_s_ = 0.0;
+  double cpu_s_ = 0.0;
   double prev_true_phi_ = 0.0;
   int side_ = 0;
   double k_eff_sum_ = 0.0, td_eff_sum_ = 0.0;

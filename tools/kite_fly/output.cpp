@@ -11,6 +11,8 @@ nlohmann::json summary_json(const Summary& s) {
   j["duration_s"] = s.duration_s;
   j["wall_s"] = s.wall_s;
   j["realtime_factor"] = s.realtime_factor;
+  j["cpu_s"] = s.cpu_s;
+  j["realtime_factor_cpu"] = s.realtime_factor_cpu;
   j["path_error_rms_rad"] = s.path_error_rms_rad;
   j["path_error_max_rad"] = s.path_error_max_rad;
   j["path_error_rms_m"] = s.path_error_rms_m;
@@ -66,8 +68,8 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
   nlohmann::json j = summary_json(mf.summary());
   j["ablation"] = to_string(a);
   j["seed"] = c.sim.seed;
-  j["wall_clock_keys"] = {kWallClockKeys[0], kWallClockKeys[1], kWallClockKeys[2],
-                          kWallClockKeys[3]};
+  j["wall_clock_keys"] = nlohmann::json::array();
+  for (const char* k : kWallClockKeys) j["wall_clock_keys"].push_back(k);
   std::string e = write_text(dir + "/summary.json", j.dump(2) + "\n");
   if (!e.empty()) return e;
 
@@ -177,7 +179,9 @@ std::string ablation_table(const std::vector<std::pair<Ablation, Summary>>& rows
        [&](const Summary& s) { return num(s.l_r_min, 2) + ".." + num(s.l_r_max, 2); });
   line("fallback cycles", [](const Summary& s) { return std::to_string(s.fallback_cycles); });
   line("QP iterations max", [](const Summary& s) { return std::to_string(s.qp_iterations_max); });
-  line("realtime factor", [&](const Summary& s) { return num(s.realtime_factor, 0); });
+  line("realtime factor (wall / CPU)", [&](const Summary& s) {
+    return num(s.realtime_factor, 0) + " / " + num(s.realtime_factor_cpu, 0);
+  });
   return o.str();
 }
 
