@@ -92,7 +92,6 @@ class RiccatiIpm {
   template <int N>
   struct Bounds {
     using Vec = Eigen::Matrix<double, N, 1>;
-    const char* name = "";
     std::vector<std::array<bool, N>> on;
     std::vector<Vec> t, lam, dt, dlam, dt_aff, dlam_aff, rp, sig, beta, t_best, lam_best;
     void resize(std::size_t n) {

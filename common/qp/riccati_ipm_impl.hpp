@@ -35,8 +35,6 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
     v->assign(n, VecX::Zero());
   for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_}) v->assign(n, VecU::Zero());
   e_on_.assign(n, std::array<bool, NX>{});
-  umin_.name = "umin"; umax_.name = "umax"; dumin_.name = "dumin"; dumax_.name = "dumax";
-  xmin_.name = "xmin"; xmax_.name = "xmax"; esl_.name = "e";
   umin_.resize(n);
   umax_.resize(n);
   dumin_.resize(n);
@@ -613,10 +611,6 @@ double RiccatiIpm<NX, NU>::max_step(bool affine) const {
         const int jj = static_cast<int>(j);
         if (dt[k][jj] < 0.0) a = std::min(a, -b.t[k][jj] / dt[k][jj]);
         if (dl[k][jj] < 0.0) a = std::min(a, -b.lam[k][jj] / dl[k][jj]);
-#ifdef KITE_QP_TRACE
-        if ((dt[k][jj] < 0.0 && -b.t[k][jj] / dt[k][jj] < 0.05) || (dl[k][jj] < 0.0 && -b.lam[k][jj] / dl[k][jj] < 0.05))
-          std::printf("  block %s k %zu j %zu t %.3g dt %.3g lam %.3g dlam %.3g\n", b.name, k, j, b.t[k][jj], dt[k][jj], b.lam[k][jj], dl[k][jj]);
-#endif
       }
   };
   scan(umin_);
@@ -781,7 +775,6 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
   st.status = QpStatus::kMaxIterations;
   int it = 0;
   double best_merit = std::numeric_limits<double>::infinity();
-  int best_it = 0;
   auto merit = [&]() {
     return std::max({res_primal_ / settings_.tol_primal,
                      res_dual_ / (settings_.tol_dual * dual_scale_), mu_ / settings_.tol_gap});
@@ -797,7 +790,6 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     }
     if (mrt < best_merit) {
       best_merit = mrt;
-      best_it = it;
       save_best();
     }
     if (mrt <= 1.0) {
@@ -850,10 +842,6 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     solve_step(qp, true, sigma * mu_);
     const double a = std::min(1.0, settings_.step_fraction * max_step(false));
     take_step(a);
-#ifdef KITE_QP_TRACE
-    std::printf("it %2d mu %.2e rp %.2e rd %.2e (scale %.1e) a_aff %.3f sigma %.2e a %.3f\n", it, mu_,
-                res_primal_, res_dual_, dual_scale_, a_aff, sigma, a);
-#endif
   }
   if (st.status != QpStatus::kSolved && best_merit < std::numeric_limits<double>::infinity()) {
     restore_best();
@@ -865,7 +853,6 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
   st.dual_residual = res_dual_;
   st.duality_gap = mu_;
   if (st.status == QpStatus::kSolved) st.message = "";
-  (void)best_it;
   st.iterations = it;
 }
 
