@@ -76,11 +76,22 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
   const double path_lr =
       cascade_.rate_bound ? cascade_.path_rate_fraction * lim.l_r : std::numeric_limits<double>::infinity();
   planner::PlannerSettings ps = planner_;
+  const double vr = p.v / p.r;
   if (cascade_.path_width_rad > 0.0) {
-    const planner::OmegaChoice w = planner::omega_for_width(ps, p, cascade_.path_width_rad);
-    if (w.ok) ps.omega = w.omega;
+    if (have_plan_ && last_width_ > 0.0 && last_vr_ > 0.0) {
+      ps.omega = last_omega_ * (vr / last_vr_) * (last_width_ / cascade_.path_width_rad);
+    } else {
+      const planner::OmegaChoice w = planner::omega_for_width(ps, p, cascade_.path_width_rad);
+      if (w.ok) ps.omega = w.omega;
+    }
   }
   planner::PlanResult plan = planner::plan_adaptive(ps, p, path_lr);
+  if (plan.ok) {
+    have_plan_ = true;
+    last_omega_ = plan.path.omega;
+    last_vr_ = vr;
+    last_width_ = plan.width;
+  }
   if (!plan.ok) {
     out_.error = "path: " + plan.error;
     return out_;

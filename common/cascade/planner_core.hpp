@@ -6,8 +6,10 @@
 //  1. C0: policy kRobustStabilityMax: c0_margin x the largest C0 with robust stability
 //     (|W_m T0| < 1 for dK_rel, dtd_rel uncertainty), then l_r = the largest satisfying (9);
 //     policy kMaximiseLr: the robustly stable C0 maximising l_r of (9). l_r capped at l_r_max.
-//  2. the path: planner::plan_adaptive with rate bound path_rate_fraction x l_r (omega* is the
-//     configured one unless the path would turn faster than that).
+//  2. the path: planner::plan_adaptive with rate bound path_rate_fraction x l_r; omega* for the
+//     width path_width_rad: planner::omega_for_width at the first plan, then rescaled from the
+//     last plan (width ~ (v/r)/omega*: one plan per update instead of ~20), unless the path
+//     would turn faster than the rate bound.
 //  3. outputs TrackingLimitsMsg and ReferencePathMsg with path_id + 1.
 // On failure (limits below l_r_min, path refused) the previous path/limits stay in force and
 // the output says why (error). Allocates (not on the 10 ms path). Deterministic.
@@ -46,6 +48,9 @@ class PlannerCore {
   robust::GridSettings grid_;
   CascadeSettings cascade_;
   std::uint32_t next_id_ = 1;
+  // The last plan, to rescale omega* for the width without iterating (the size ~ (v/r)/omega*).
+  bool have_plan_ = false;
+  double last_omega_ = 0.0, last_vr_ = 0.0, last_width_ = 0.0;
   PlannerOutput out_;
 };
 
