@@ -7,6 +7,9 @@
 // is completed with the delta applied over [k-1, k], so the pairing is exact whatever the
 // latency of the steering command.
 // Before the first identification the parameters are CascadeSettings::initial (valid false).
+// A rejected fit (delay not identifiable) still updates v and r (window means of the estimates)
+// with the last accepted K, t_d, so that the planner follows the line length.
+// cascade.adapt = false (ablation): parameters stay at the initial guess.
 // Allocation-free, noexcept, time from the stamps only.
 #pragma once
 
