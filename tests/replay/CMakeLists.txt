@@ -1,0 +1,23 @@
+# Recorder / replay tests against small test publishers over DDS, inside a fresh network
+# namespace (tests/netns/run_in_netns.sh): record everything, killed recorder + recover,
+# timed replay with remap / start / end, lockstep reproduction and a deliberate change.
+if(TARGET kite-recorder AND TARGET kite-replay)
+  add_executable(replay_test_publisher test_publisher.cpp)
+  add_executable(replay_test_echo test_echo.cpp)
+  foreach(_p replay_test_publisher replay_test_echo)
+    target_link_libraries(${_p} PRIVATE kite_dds kite_warnings)
+    set_target_properties(${_p} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  endforeach()
+  if(KITE_BUILD_TESTS)
+    add_executable(replay_process_test replay_test.cpp)
+    set_target_properties(replay_process_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    target_link_libraries(replay_process_test PRIVATE kite_replay_io kite_mcap kite_dds
+                          GTest::gtest GTest::gtest_main kite_warnings)
+    target_compile_definitions(replay_process_test PRIVATE KITE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    add_dependencies(replay_process_test replay_test_publisher replay_test_echo kite-recorder
+                     kite-replay kite-mcap)
+    add_test(NAME replay_process
+             COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:replay_process_test>)
+    set_tests_properties(replay_process PROPERTIES LABELS integration TIMEOUT 120)
+  endif()
+endif()
