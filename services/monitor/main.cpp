@@ -34,17 +34,20 @@ namespace {
 struct MonitorOptions {
   kite::svc::RuntimeOptions rt;
   double duration_s = 0.0;
-  double settle_s = 10.0;  // [s] path error counted from this long after the first path
+  double settle_s = 10.0;  // [s] path error counted from this sim time on (kite-fly: eval_start_s)
   std::string csv;
   std::string events;
   std::string summary;
 };
 MonitorOptions g_opt;
 
+// The columns of kite-fly's timeseries.csv (tools/kite_fly/output.cpp), so that the same
+// plot scripts draw a DDS run, plus latency_us (steering/command publication - stamp).
 constexpr const char* kCsvHeader =
-    "time_s,theta_meas,phi_meas,r_meas,theta_true,phi_true,r_true,gamma_est,gamma_true,"
-    "gamma_cmd,delta,mode,ref_theta,ref_phi,path_error_rad,l_r,c0,K_id,t_d_id,v_id,K_true,"
-    "t_d_true,qp_iterations,qp_time_us,latency_us";
+    "t,meas_theta,meas_phi,meas_r,est_theta,est_phi,est_gamma,true_theta,true_phi,"
+    "true_r,true_gamma,gamma_cmd,gamma_hat,delta,mode,ref_theta,ref_phi,"
+    "path_error_rad,l_r,C0,K,t_d,v,r,K_eff_true,t_d_eff_true,qp_iterations,"
+    "qp_time_us,path_id,latency_us";
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -242,7 +245,7 @@ class MonitorNode : public kite::service::Node {
         }
       }
       err = best;
-      if (first_path_s_ >= 0.0 && t.sim_time() >= first_path_s_ + g_opt.settle_s) {
+      if (t.sim_time() >= g_opt.settle_s) {  // as kite-fly's eval_start_s
         err_sq_ += err * err;
         err_max_ = std::max(err_max_, err);
         ++err_n_;
@@ -261,16 +264,19 @@ class MonitorNode : public kite::service::Node {
     if (csv_ == nullptr) return;
     const double nan = std::nan("");
     std::fprintf(csv_,
-                 "%.3f,%.6f,%.6f,%.3f,%.6f,%.6f,%.3f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.4f,"
-                 "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%u,%u,%.1f\n",
+                 "%.2f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.5f,%d,"
+                 "%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f,%.5f,%.4f,%u,%u,%u,%.1f\n",
                  t.sim_time(), meas ? meas->theta() : nan, meas ? meas->phi() : nan,
-                 meas ? meas->r() : nan, t.theta(), t.phi(), t.r(), state ? state->gamma() : nan,
-                 t.gamma(), have_steer_ ? last_steer_.gamma_cmd() : nan,
+                 meas ? meas->r() : nan, state ? state->theta() : nan, state ? state->phi() : nan,
+                 state ? state->gamma() : nan, t.theta(), t.phi(), t.r(), t.gamma(),
+                 have_steer_ ? last_steer_.gamma_cmd() : nan,
+                 have_steer_ ? last_steer_.gamma_predicted() : nan,
                  have_steer_ ? last_steer_.delta() : nan, have_steer_ ? last_steer_.mode() : -1, ref_th,
                  ref_ph, err, lim ? lim->l_r() : nan, lim ? lim->c0() : nan, par ? par->params().K() : nan,
-                 par ? par->params().t_d() : nan, par ? par->params().v() : nan, t.k_effective(),
-                 t.t_d_effective(), cmd ? cmd->solver().iterations() : 0U,
-                 cmd ? cmd->solver().solve_time_us() : 0U, last_latency_us_);
+                 par ? par->params().t_d() : nan, par ? par->params().v() : nan,
+                 par ? par->params().r() : nan, t.k_effective(), t.t_d_effective(),
+                 cmd ? cmd->solver().iterations() : 0U, cmd ? cmd->solver().solve_time_us() : 0U,
+                 path ? path->path_id() : 0U, last_latency_us_);
   }
 
   void write_summary() {
@@ -367,7 +373,7 @@ int main(int argc, char** argv) {
     kite::svc::add_runtime_options(app, &g_opt.rt);
     app.add_option("--duration", g_opt.duration_s, "seconds to run, 0 = until SIGTERM")
         ->check(CLI::Range(0.0, 1e6));
-    app.add_option("--settle", g_opt.settle_s, "path error counted from this long after the first path [s]");
+    app.add_option("--settle", g_opt.settle_s, "path error counted from this sim time on [s] (as kite-fly)");
     app.add_option("--csv", g_opt.csv, "time series CSV");
     app.add_option("--events", g_opt.events, "event log");
     app.add_option("--summary", g_opt.summary, "summary JSON written at exit");

@@ -1,0 +1,34 @@
+#!/bin/sh
+# bench/system/nominal_run.sh [--rt] [--duration S] [--bin DIR]
+#
+# The 10-minute nominal run of the whole system (all services + the simulator, real
+# time, paper scenario) through deploy/kite-run, then the figures of issue 5: end-to-end
+# latency (measurement stamp -> steering/command publication) p50/p99/max and missed
+# deadlines per topic. --rt turns the real-time levers on (SCHED_FIFO, CPU affinity,
+# mlockall; refused levers are logged as warnings). Not run by CI (10 minutes).
+# Targets on the 2-core machine: p99 <= 2 ms, zero missed deadlines.
+set -eu
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+DURATION=600
+EXTRA=""
+while [ "$#" -gt 0 ]; do
+  case "$1" in
+    --rt) EXTRA="$EXTRA --rt" ;;
+    --duration) DURATION=$2; shift ;;
+    --bin) EXTRA="$EXTRA --bin $2"; shift ;;
+    *) echo "usage: $0 [--rt] [--duration S] [--bin DIR]" >&2; exit 2 ;;
+  esac
+  shift
+done
+OUT=${OUT:-/tmp/kite_bench_system_$$}
+"$ROOT/deploy/kite-run" --duration "$DURATION" --out "$OUT" $EXTRA
+python3 - "$OUT/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+l = s["latency_us"]
+print(f"end-to-end latency [us]: p50 {l['p50']:.0f}  p99 {l['p99']:.0f}  max {l['max']:.0f}  ({l.get('samples', 0)} samples)")
+print("missed deadlines per topic:")
+for t, n in sorted(s["deadline_missed"].items()):
+    print(f"  {t:28s} {n}")
+print(f"rt levers: {s['rt_levers']}, completed: {s['completed']}, crashed: {s['crashed']}")
+PY
