@@ -1,0 +1,45 @@
+#!/bin/sh
+# tests/golden/golden.sh BUILD_DIR [RECORDING]
+#
+# Golden replay tests (docs/replay.md), inside a fresh network namespace:
+#  1. estimator: kite/measurement (+ steering/command, the applied delta it reads) of
+#     the committed flight replayed in lockstep into a fresh kite-estimator must give the
+#     recorded kite/state bit for bit (all but header.publish_stamp_ns);
+#  2. mpc_guidance: kite/state, model/parameters, guidance/reference_path and
+#     guidance/limits replayed in lockstep into a fresh kite-mpc_guidance must give the
+#     recorded guidance/heading_command bit for bit.
+# Exit 0 pass, 1 a difference (kite-replay names the topic and seq), 77 skipped
+# (service binaries or recording missing).
+set -eu
+BUILD=$(readlink -f "${1:-build}")
+HERE=$(readlink -f "$(dirname "$0")")
+REC=$(readlink -f "${2:-$HERE/flight.mcap}" 2>/dev/null || echo "${2:-$HERE/flight.mcap}")
+if [ "${KITE_GOLDEN_INNER:-}" != "1" ]; then
+  KITE_GOLDEN_INNER=1 exec "$HERE/../netns/run_in_netns.sh" /bin/sh "$HERE/golden.sh" "$BUILD" "$REC"
+fi
+BIN=$BUILD/bin
+for b in kite-replay kite-estimator kite-mpc_guidance; do
+  if [ ! -x "$BIN/$b" ]; then echo "golden: $BIN/$b not built: skipped"; exit 77; fi
+done
+if [ ! -f "$REC" ]; then echo "golden: no recording $REC (tests/golden/refresh.sh): skipped"; exit 77; fi
+T=$(mktemp -d /tmp/kite_golden.XXXXXX)
+FAIL=0
+
+lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output
+  "$BIN/kite-$1" --log-level warn > "$T/$1.log" 2>&1 &
+  S=$!
+  if "$BIN/kite-replay" "$REC" --lockstep --topics "$2" --lockstep-trigger "$3" \
+       --lockstep-output "$4" --compare --out "$T/$1_out.mcap" > "$T/$1_replay.out" 2>&1; then
+    echo "golden $1: PASS ($(grep compare_equal "$T/$1_replay.out"))"
+  else
+    echo "golden $1: FAIL"; cat "$T/$1_replay.out"; FAIL=1
+  fi
+  kill -TERM $S 2>/dev/null || true
+  wait $S 2>/dev/null || true
+}
+
+lockstep estimator "kite/measurement,steering/command" kite/measurement kite/state
+lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits" \
+  kite/state guidance/heading_command
+echo "outputs in $T"
+exit $FAIL
