@@ -29,6 +29,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include <array>
 #include <string>
@@ -148,6 +149,7 @@ class RiccatiIpm {
   std::vector<VecZ> p_;
   std::vector<MatUZ> K_;
   std::vector<Eigen::LLT<MatU>> llt_;
+  std::vector<MatU> Rinv_;
   std::vector<VecX> rtx_;  // reduced x gradient
   std::vector<VecU> rtu_, rtw_;
   std::vector<VecX> dx_, de_, dpi_;

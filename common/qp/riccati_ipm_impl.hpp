@@ -46,6 +46,7 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
   p_.assign(n, VecZ::Zero());
   K_.assign(n, MatUZ::Zero());
   llt_.assign(n, Eigen::LLT<MatU>(MatU::Identity()));
+  Rinv_.assign(n, MatU::Identity());
 }
 
 template <int NX, int NU>
@@ -467,7 +468,10 @@ bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
       llt_[k].compute(Re);
       if (llt_[k].info() != Eigen::Success) return false;
     }
-    K_[k] = -llt_[k].solve(Se);
+    // Re is NU x NU (1x1 for the kite): its closed-form inverse (Eigen, sizes <= 4) is much
+    // cheaper than the generic triangular solves; the Cholesky above checks positivity.
+    Rinv_[k] = Re.inverse();
+    K_[k] = -Rinv_[k] * Se;
     if (i > 0) {
       const auto Sx = Se.template leftCols<NX>();
       const auto Kx = K_[k].template leftCols<NX>();
@@ -480,7 +484,7 @@ bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
       Pn.template topRightCorner<NX, NU>() = pxw;
       Pn.template bottomLeftCorner<NU, NX>() = pxw.transpose();
       // w-w block: W Re^-1 R0 = W (-K_w)' ... formed as W * solve(R0).
-      const MatU pww = ww_[k].asDiagonal() * llt_[k].solve(R0);
+      const MatU pww = ww_[k].asDiagonal() * (Rinv_[k] * R0);
       Pn.template bottomRightCorner<NU, NU>() = 0.5 * (pww + pww.transpose());
     }
   }
@@ -531,7 +535,7 @@ void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_m
     const VecZ pe = P_[k + 1].template leftCols<NX>() * rdyn_[k] + p_[k + 1];
     const VecU rue = rtu_[k] + qp.B[k].transpose() * pe.template head<NX>() +
                      pe.template tail<NU>();
-    k_[k] = -llt_[k].solve(rue);
+    k_[k] = -Rinv_[k] * rue;
     if (i > 0) {
       VecZ qe;
       qe.template head<NX>() = rtx_[k] + qp.A[k].transpose() * pe.template head<NX>();
