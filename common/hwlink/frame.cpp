@@ -59,17 +59,28 @@ double counts_to_angle(std::int32_t counts) {
 
 const char* to_string(Reject r) {
   switch (r) {
-    case Reject::kNone: return "none";
-    case Reject::kLength: return "length";
-    case Reject::kBadMagic: return "magic";
-    case Reject::kBadVersion: return "version";
-    case Reject::kCrc: return "crc";
-    case Reject::kNotFinite: return "not_finite";
-    case Reject::kRange: return "range";
-    case Reject::kDuplicate: return "duplicate";
-    case Reject::kReordered: return "reordered";
-    case Reject::kStamp: return "stamp";
-    case Reject::kCount: break;
+    case Reject::kNone:
+      return "none";
+    case Reject::kLength:
+      return "length";
+    case Reject::kBadMagic:
+      return "magic";
+    case Reject::kBadVersion:
+      return "version";
+    case Reject::kCrc:
+      return "crc";
+    case Reject::kNotFinite:
+      return "not_finite";
+    case Reject::kRange:
+      return "range";
+    case Reject::kDuplicate:
+      return "duplicate";
+    case Reject::kReordered:
+      return "reordered";
+    case Reject::kStamp:
+      return "stamp";
+    case Reject::kCount:
+      break;
   }
   return "unknown";
 }

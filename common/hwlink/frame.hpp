@@ -54,15 +54,15 @@ double counts_to_angle(std::int32_t counts);
 // Why a frame was rejected. kGap is not a rejection: it counts lost frames.
 enum class Reject : std::uint8_t {
   kNone = 0,
-  kLength,     // datagram size != kFrameSize
-  kBadMagic,   // wrong magic
-  kBadVersion, // unsupported version
-  kCrc,        // CRC mismatch
-  kNotFinite,  // NaN or infinity in a float field
-  kRange,      // a value outside its physical range (RangeLimits)
-  kDuplicate,  // sequence number equal to the last accepted one
-  kReordered,  // sequence number older than the last accepted one
-  kStamp,      // sensor stamp not increasing
+  kLength,      // datagram size != kFrameSize
+  kBadMagic,    // wrong magic
+  kBadVersion,  // unsupported version
+  kCrc,         // CRC mismatch
+  kNotFinite,   // NaN or infinity in a float field
+  kRange,       // a value outside its physical range (RangeLimits)
+  kDuplicate,   // sequence number equal to the last accepted one
+  kReordered,   // sequence number older than the last accepted one
+  kStamp,       // sensor stamp not increasing
   kCount
 };
 const char* to_string(Reject r);

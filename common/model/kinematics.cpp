@@ -12,8 +12,7 @@ Vec3 position(double theta, double phi, double r) {
 double heading(double theta, double theta_dot, double phi_dot, double gamma_fallback,
                double min_rate) {
   const double east = std::cos(theta) * phi_dot;
-  if (std::hypot(east, theta_dot) < min_rate || !std::isfinite(east) ||
-      !std::isfinite(theta_dot)) {
+  if (std::hypot(east, theta_dot) < min_rate || !std::isfinite(east) || !std::isfinite(theta_dot)) {
     return gamma_fallback;
   }
   return std::atan2(east, theta_dot);

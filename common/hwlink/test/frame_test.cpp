@@ -75,9 +75,9 @@ TEST(HwLink, RejectsEachCorruptionByReason) {
   const Bytes bs = encode(stale);
   EXPECT_EQ(v.accept(bs.data(), bs.size(), &s), Reject::kStamp);
 
-  for (auto r : {Reject::kCrc, Reject::kLength, Reject::kBadMagic, Reject::kBadVersion,
-                 Reject::kNotFinite, Reject::kRange, Reject::kDuplicate, Reject::kReordered,
-                 Reject::kStamp}) {
+  for (auto r :
+       {Reject::kCrc, Reject::kLength, Reject::kBadMagic, Reject::kBadVersion, Reject::kNotFinite,
+        Reject::kRange, Reject::kDuplicate, Reject::kReordered, Reject::kStamp}) {
     EXPECT_EQ(v.rejected(r), 1U) << to_string(r);
   }
   EXPECT_EQ(v.rejected_total(), 9U);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace kite::model {
 namespace {
@@ -32,7 +33,7 @@ TEST(Kinematics, HeadingAllFourQuadrants) {
 
 TEST(Kinematics, HeadingFallbackAtRest) {
   EXPECT_EQ(heading(0.5, 0.0, 0.0, 1.25), 1.25);
-  EXPECT_EQ(heading(0.5, NAN, 0.1, -0.5), -0.5);
+  EXPECT_EQ(heading(0.5, std::numeric_limits<double>::quiet_NaN(), 0.1, -0.5), -0.5);
 }
 
 TEST(Kinematics, HeadingInvertsRates) {
