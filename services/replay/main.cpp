@@ -17,6 +17,7 @@
 #include "dds/realtime.hpp"
 #include "dds/stamp.hpp"
 #include "dds/topics.hpp"
+#include "mcap/cdr.hpp"
 #include "mcap/reader.hpp"
 #include "recorder/recording_file.hpp"
 #include "replay/topic_io.hpp"
@@ -60,6 +61,7 @@ struct ReplayOptions {
   int settle_us = 2000;
   std::string out;
   bool compare = false;
+  std::vector<std::string> compare_ignore;  // dotted member paths, e.g. solver.solve_time_us
   double wait_match_s = -1.0;  // <0: 2 s timed, 10 s lockstep
   uint32_t domain = 0;
   double deadline_ms = 16.0;
@@ -454,6 +456,43 @@ class ReplayNode : public kite::service::Node {
     uint64_t equal = 0, differ = 0, unmatched = 0, missing = 0;
     for (const auto& t : opt_.outputs) {
       const auto& rec = recorded_[t];
+      // Decoder for --compare-ignore: bytes that differ are compared member by member.
+      mc::ChannelDecoder decoder;
+      bool have_decoder = false;
+      if (!opt_.compare_ignore.empty()) {
+        const auto* ch = reader_.channel_by_topic(t);
+        auto sc = ch != nullptr ? reader_.schemas().find(ch->schema_id) : reader_.schemas().end();
+        have_decoder = sc != reader_.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok();
+        if (!have_decoder) ctx_.logger->warn("--compare-ignore: no decodable schema for '{}'", t);
+      }
+      auto strip = [&](mc::Json& j) {
+        for (const auto& path : opt_.compare_ignore) {
+          mc::Json* node = &j;
+          size_t pos = 0;
+          while (node != nullptr && node->is_object()) {
+            const size_t dot = path.find('.', pos);
+            const std::string key = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+            if (dot == std::string::npos) {
+              node->erase(key);
+              break;
+            }
+            auto it = node->find(key);
+            node = it == node->end() ? nullptr : &*it;
+            pos = dot + 1;
+          }
+        }
+        if (j.contains("header") && j["header"].is_object()) j["header"].erase("publish_stamp_ns");
+      };
+      auto same_ignoring = [&](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+        if (!have_decoder) return false;
+        mc::Json ja, jb;
+        if (!decoder.decode(a.data(), a.size(), ja).ok() || !decoder.decode(b.data(), b.size(), jb).ok()) {
+          return false;
+        }
+        strip(ja);
+        strip(jb);
+        return ja == jb;
+      };
       std::set<uint64_t> seen;
       for (const auto& [name, smp] : samples) {
         if (name != t) continue;
@@ -467,8 +506,10 @@ class ReplayNode : public kite::service::Node {
         }
         bool same = false;
         for (const auto& r : it->second) {
-          same = same || kite::replay::same_except_publish_stamp(r.data(), r.size(), smp.data.data(),
-                                                                  smp.data.size());
+          same = same ||
+                 kite::replay::same_except_publish_stamp(r.data(), r.size(), smp.data.data(),
+                                                         smp.data.size()) ||
+                 same_ignoring(r, smp.data);
         }
         if (same) {
           ++equal;
@@ -546,6 +587,9 @@ int main(int argc, char** argv) {
     app.add_option("--out", opt->out, "Record the received outputs into this MCAP file");
     app.add_flag("--compare", opt->compare,
                  "Compare the outputs with the recording (header.seq, all but publish_stamp_ns)");
+    app.add_option("--compare-ignore", opt->compare_ignore,
+                   "Member left out of --compare (wall-clock diagnostics), e.g. solver.solve_time_us")
+        ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
     app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")->capture_default_str();

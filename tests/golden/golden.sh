@@ -25,11 +25,11 @@ if [ ! -f "$REC" ]; then echo "golden: no recording $REC (tests/golden/refresh.s
 T=$(mktemp -d /tmp/kite_golden.XXXXXX)
 FAIL=0
 
-lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output
+lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output, $5 extra replay options
   "$BIN/kite-$1" --log-level warn > "$T/$1.log" 2>&1 &
   S=$!
   if "$BIN/kite-replay" "$REC" --lockstep --topics "$2" --lockstep-trigger "$3" \
-       --lockstep-output "$4" --compare --out "$T/$1_out.mcap" > "$T/$1_replay.out" 2>&1; then
+       --lockstep-output "$4" ${5:-} --compare --out "$T/$1_out.mcap" > "$T/$1_replay.out" 2>&1; then
     echo "golden $1: PASS ($(grep compare_equal "$T/$1_replay.out"))"
   else
     echo "golden $1: FAIL"; cat "$T/$1_replay.out"; FAIL=1
@@ -39,7 +39,7 @@ lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output
 }
 
 lockstep estimator "kite/measurement,steering/command" kite/measurement kite/state
-lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits" \
-  kite/state guidance/heading_command
+lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits,steering/command" \
+  kite/state guidance/heading_command "--compare-ignore solver.solve_time_us"  # wall time of the solve: diagnostics
 echo "outputs in $T"
 exit $FAIL
