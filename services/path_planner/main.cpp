@@ -84,7 +84,14 @@ class PlannerNode : public kite::service::Node {
     return kite::service::StepResult::kContinue;
   }
 
-  void deactivate() override { health_.stopping(header_); }
+  void deactivate() override {
+    health_.stopping(header_);
+    // Endpoints before the participant, explicitly (teardown order of the large
+    // reliable reference-path writer matters).
+    path_w_.reset();
+    limits_w_.reset();
+    params_r_.reset();
+  }
 
  private:
   std::shared_ptr<spdlog::logger> log_;
