@@ -15,7 +15,7 @@ BUILD=$(readlink -f "${1:-build}")
 HERE=$(readlink -f "$(dirname "$0")")
 REC=$(readlink -f "${2:-$HERE/flight.mcap}" 2>/dev/null || echo "${2:-$HERE/flight.mcap}")
 if [ "${KITE_GOLDEN_INNER:-}" != "1" ]; then
-  KITE_GOLDEN_INNER=1 exec "$HERE/../netns/run_in_netns.sh" /bin/sh "$HERE/golden.sh" "$BUILD" "$REC"
+  KITE_GOLDEN_INNER=1 exec "$HERE/../netns/run_in_netns.sh" /bin/sh "$HERE/golden.sh" "$BUILD" "$REC" "${3:-all}"
 fi
 BIN=$BUILD/bin
 for b in kite-replay kite-estimator kite-mpc_guidance; do
@@ -38,7 +38,12 @@ lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output, $5 extra replay op
   wait $S 2>/dev/null || true
 }
 
-lockstep estimator "kite/measurement,steering/command" kite/measurement kite/state
+# $3 selects one service (estimator | mpc_guidance | all); CTest runs them as two tests.
+WHICH=${3:-all}
+if [ "$WHICH" = estimator ] || [ "$WHICH" = all ]; then
+  lockstep estimator "kite/measurement,steering/command" kite/measurement kite/state
+fi
+[ "$WHICH" = mpc_guidance ] || [ "$WHICH" = all ] || { echo "outputs in $T"; exit $FAIL; }
 lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits,steering/command" \
   kite/state guidance/heading_command "--compare-ignore solver.solve_time_us"  # wall time of the solve: diagnostics
 echo "outputs in $T"
