@@ -104,7 +104,9 @@ void expect_airborne(const nlohmann::json& s) {
 
 TEST(System, FullFlight) {
   const std::string out = out_dir("full");
-  ASSERT_EQ(kite_run(out, 30, ""), 0) << "see " << out;
+  // With the real-time levers (SCHED_FIFO, affinity; refused levers only warn): without
+  // them a loaded 2-core machine delays the loop enough to double the path error.
+  ASSERT_EQ(kite_run(out, 30, "--rt"), 0) << "see " << out;
   const auto s = read_json(out + "/summary.json");
   ASSERT_FALSE(s.is_discarded());
   expect_airborne(s);
