@@ -15,8 +15,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <random>
 #include <ctime>
+#include <random>
 #include <vector>
 
 namespace {
@@ -67,9 +67,11 @@ void BM_Solve(benchmark::State& state, InstanceKind kind) {
   state.counters["iterations"] = benchmark::Counter(static_cast<double>(its) / std::max(1L, n));
 }
 BENCHMARK_CAPTURE(BM_Solve, kite, InstanceKind::kKite)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Solve, tight_inputs, InstanceKind::kTightInputs)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Solve, tight_inputs, InstanceKind::kTightInputs)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Solve, tight_rates, InstanceKind::kTightRates)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Solve, violated_soft, InstanceKind::kViolatedSoft)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Solve, violated_soft, InstanceKind::kViolatedSoft)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Solve, generic, InstanceKind::kGeneric)->Unit(benchmark::kMicrosecond);
 
 double pct(std::vector<double> v, double p) {
@@ -108,12 +110,14 @@ int figures(int n, bool warm, bool stress) {
     unsolved += st.status != QpStatus::kSolved;
   }
   std::printf(
-      "{\"solver\": \"RiccatiIpm<2,1>\", \"horizon\": %d, \"instances\": %zu, \"families\": \"%s\", "
+      "{\"solver\": \"RiccatiIpm<2,1>\", \"horizon\": %d, \"instances\": %zu, \"families\": "
+      "\"%s\", "
       "\"warm_start\": %s, \"unsolved\": %d,\n"
       " \"qp_solve_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"mean\": %.2f},\n"
       " \"qp_solve_cpu_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f},\n"
       " \"iterations\": {\"p50\": %.0f, \"p99\": %.0f, \"max\": %.0f}}\n",
-      kH, qps.size(), stress ? "generic+partial_bounds" : "kite(60%)+tight_inputs+tight_rates+violated_soft",
+      kH, qps.size(),
+      stress ? "generic+partial_bounds" : "kite(60%)+tight_inputs+tight_rates+violated_soft",
       warm ? "true" : "false", unsolved, pct(us, 0.5), pct(us, 0.99), pct(us, 1.0),
       [&] {
         double m = 0;

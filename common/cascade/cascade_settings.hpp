@@ -12,7 +12,8 @@ namespace kite::cascade {
 
 // How the planner chooses the Smith-predictor gain C0 (paper section 4 / issue 4).
 enum class C0Policy : std::uint8_t {
-  kRobustStabilityMax,  // C0 = c0_margin x the largest C0 with robust stability, then l_r max of (9)
+  kRobustStabilityMax,  // C0 = c0_margin x the largest C0 with robust stability, then l_r max of
+                        // (9)
   kMaximiseLr           // the C0 (robustly stable) that maximises l_r of (9)
 };
 
@@ -29,9 +30,9 @@ struct CascadeSettings {
   C0Policy c0_policy = C0Policy::kRobustStabilityMax;
   // The pure robust-stability maximum leaves no room for l_r in (9) (|W_m T0| -> 1 makes the
   // RHS of (9) reach 1 at any l_r), so C0 is this fraction of it (documented margin).
-  double c0_margin = 0.5;    // [-] in (0, 1]
-  double l_r_max = 3.0;      // [rad/s] cap on l_r (the bound of (9) grows without limit for tiny t_d)
-  double l_r_min = 0.2;      // [rad/s] below this the limits are flagged invalid and the old ones kept
+  double c0_margin = 0.5;  // [-] in (0, 1]
+  double l_r_max = 3.0;    // [rad/s] cap on l_r (the bound of (9) grows without limit for tiny t_d)
+  double l_r_min = 0.2;  // [rad/s] below this the limits are flagged invalid and the old ones kept
   // The reference path is planned for path_rate_fraction x l_r, so that the MPC keeps room
   // in the rate bound to correct deviations.
   double path_rate_fraction = 0.8;  // [-] in (0, 1]
@@ -39,8 +40,8 @@ struct CascadeSettings {
   // width for the identified v/r (planner::omega_for_width), then capped by the rate bound
   // (the path grows when l_r is small). 0: planner.omega as configured.
   double path_width_rad = 1.2;
-  bool rate_bound = true;    // false (ablation): l_r = 1e3 rad/s in the MPC, path rate unbounded
-  bool adapt = true;         // false (ablation): parameters frozen at `initial`
+  bool rate_bound = true;  // false (ablation): l_r = 1e3 rad/s in the MPC, path rate unbounded
+  bool adapt = true;       // false (ablation): parameters frozen at `initial`
   // Identified parameters accepted by the planner only within these bounds (else ignored).
   double min_quality = 0.0;  // [-]
 
@@ -59,8 +60,8 @@ struct CascadeSettings {
   // smoothly that the delay of (3a) is not identifiable (flat residual over the delays);
   // the dither makes it so (paper scenario: 37 of 39 fits accepted instead of 12 of 38, the
   // delay error 3 % instead of 7 %, path error unchanged). 0 disables it.
-  double excitation_m = 0.08;      // [m]
-  double excitation_bit_s = 0.3;   // [s]
+  double excitation_m = 0.08;     // [m]
+  double excitation_bit_s = 0.3;  // [s]
 
   std::string validate() const;  // empty when fine, else names the field and its range
 };

@@ -21,9 +21,9 @@
 namespace kite::cascade {
 
 struct EstimatorOutput {
-  KiteStateMsg state;          // kite/state of this sample
-  bool params_updated = false; // a new model/parameters sample this step
-  ModelParametersMsg params;   // latest parameters (initial guess until the first update)
+  KiteStateMsg state;           // kite/state of this sample
+  bool params_updated = false;  // a new model/parameters sample this step
+  ModelParametersMsg params;    // latest parameters (initial guess until the first update)
   estimation::IdentifierEvent event = estimation::IdentifierEvent::kNone;
 };
 

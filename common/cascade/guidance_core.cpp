@@ -87,8 +87,8 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
   out_.solver.cost = g.qp.objective;
   switch (g.status) {
     case mpc::GuidanceStatus::kOk:
-      out_.solver.status = g.qp.status == qp::QpStatus::kMaxIterations ? kSolverMaxIterations
-                                                                        : kSolverOptimal;
+      out_.solver.status =
+          g.qp.status == qp::QpStatus::kMaxIterations ? kSolverMaxIterations : kSolverOptimal;
       out_.valid = true;
       break;
     case mpc::GuidanceStatus::kSolverFallback:

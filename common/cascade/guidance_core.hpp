@@ -48,7 +48,7 @@ class GuidanceCore {
   std::uint32_t path_version_ = 0;
   double l_r_ = 0.0;
   double l_m_ = 0.0;
-  bool have_prev_ = false;       // a guided command in the previous cycle
+  bool have_prev_ = false;  // a guided command in the previous cycle
   std::uint64_t prev_stamp_ns_ = 0;
   double prev_cmd_ = 0.0;
   HeadingCommandMsg out_;

@@ -63,22 +63,22 @@ struct KiteStateMsg {
 
 // model/parameters (idl/model_parameters.idl).
 struct ModelParametersMsg {
-  Header header;               // last measurement used by the identification
-  model::ModelParams params;   // K [rad/(s m)], t_d [s], v [m/s], r [m] of eq. (3)
-  float quality = 0.0F;        // [-] fit quality
+  Header header;                   // last measurement used by the identification
+  model::ModelParams params;       // K [rad/(s m)], t_d [s], v [m/s], r [m] of eq. (3)
+  float quality = 0.0F;            // [-] fit quality
   std::uint32_t update_count = 0;  // [-] 0 = the configured initial guess
-  bool valid = false;          // false: initial guess from the config, not identified
+  bool valid = false;              // false: initial guess from the config, not identified
 };
 
 // guidance/limits (idl/tracking_limits.idl).
 struct TrackingLimitsMsg {
-  Header header;                     // model/parameters sample the limits derive from
-  double c0 = 0.0;                   // [m/rad] nominal Smith-predictor gain C0 of (5)
-  double l_r = 0.0;                  // [rad/s] bound on |d gamma_cmd/dt|
-  double l_m = 0.0;                  // [rad] bound on |gamma_cmd|
-  double b_e = 0.0;                  // [rad]
-  double delta_k_rel = 0.0;          // [-]
-  double delta_t_d_rel = 0.0;        // [-]
+  Header header;                           // model/parameters sample the limits derive from
+  double c0 = 0.0;                         // [m/rad] nominal Smith-predictor gain C0 of (5)
+  double l_r = 0.0;                        // [rad/s] bound on |d gamma_cmd/dt|
+  double l_m = 0.0;                        // [rad] bound on |gamma_cmd|
+  double b_e = 0.0;                        // [rad]
+  double delta_k_rel = 0.0;                // [-]
+  double delta_t_d_rel = 0.0;              // [-]
   double robust_stability_margin = 0.0;    // [-] 1 - sup |W_m T0|
   double robust_performance_margin = 0.0;  // [-] 1 - sup RHS(9)
   double c0_max_robust_stability = 0.0;    // [m/rad] the largest robustly stable C0 (diagnostic)
@@ -89,9 +89,9 @@ struct TrackingLimitsMsg {
 // guidance/reference_path (idl/reference_path.idl): path.xi / path.gamma are the points,
 // path.ts, path.omega and path.params the rest. Allocates (slow topic).
 struct ReferencePathMsg {
-  Header header;               // model/parameters sample the path was planned from
-  std::uint32_t path_id = 0;   // [-] increments with every new path (0 = none yet)
-  std::uint32_t version = 0;   // [-] same as path_id here (every plan is a new shape)
+  Header header;              // model/parameters sample the path was planned from
+  std::uint32_t path_id = 0;  // [-] increments with every new path (0 = none yet)
+  std::uint32_t version = 0;  // [-] same as path_id here (every plan is a new shape)
   planner::ReferencePath path;
 };
 
@@ -116,12 +116,12 @@ struct SolverStatsMsg {
 
 // guidance/heading_command (idl/heading_command.idl).
 struct HeadingCommandMsg {
-  Header header;                       // kite/state sample the MPC solved from
-  double gamma_cmd = 0.0;              // [rad] gamma_cmd_k
-  std::uint32_t reference_index = 0;   // [-] l
-  std::uint32_t path_version = 0;      // [-] ReferencePathMsg::version used
-  double ref_distance = 0.0;           // [rad] |xi_hat_{k+d} - xi*_l| on the sphere
-  int delay_steps = 0;                 // [-] d
+  Header header;                      // kite/state sample the MPC solved from
+  double gamma_cmd = 0.0;             // [rad] gamma_cmd_k
+  std::uint32_t reference_index = 0;  // [-] l
+  std::uint32_t path_version = 0;     // [-] ReferencePathMsg::version used
+  double ref_distance = 0.0;          // [rad] |xi_hat_{k+d} - xi*_l| on the sphere
+  int delay_steps = 0;                // [-] d
   // Delay prediction xi_k, xi_hat_{k+1..k+d} (section 3.1) and MPC prediction
   // xi_hat_{k+d+i}, i = 0..H (Fig. 5) [rad].
   mpc::FixedVector<model::Vec2, mpc::kMaxDelaySteps + 1> delay_prediction;
@@ -140,8 +140,8 @@ enum : std::uint8_t { kSteeringNormal = 0, kSteeringFallback = 1, kSteeringFault
 
 // steering/command (idl/steering_command.idl).
 struct SteeringCommandMsg {
-  Header header;                 // kite/state sample (or measurement, in FAULT) it follows
-  double delta = 0.0;            // [m] line length difference
+  Header header;       // kite/state sample (or measurement, in FAULT) it follows
+  double delta = 0.0;  // [m] line length difference
   std::uint8_t mode = kSteeringFault;
   double gamma_cmd = 0.0;        // [rad] heading command actually tracked this cycle
   double gamma_predicted = 0.0;  // [rad] Smith prediction gamma_hat_{t_d}

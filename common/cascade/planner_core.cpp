@@ -73,8 +73,8 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
   out_.limits_updated = true;
 
   // 2. Reference path for the rate bound left to the path (section 2.1).
-  const double path_lr =
-      cascade_.rate_bound ? cascade_.path_rate_fraction * lim.l_r : std::numeric_limits<double>::infinity();
+  const double path_lr = cascade_.rate_bound ? cascade_.path_rate_fraction * lim.l_r
+                                             : std::numeric_limits<double>::infinity();
   planner::PlannerSettings ps = planner_;
   const double vr = p.v / p.r;
   if (cascade_.path_width_rad > 0.0) {

@@ -92,8 +92,7 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
   }
   out_.mode = mode;
   out_.gamma_cmd = gamma_cmd;
-  out_.delta = smith_.step(gamma_cmd, state->gamma) +
-               excitation(cascade_, state->header.stamp_ns);
+  out_.delta = smith_.step(gamma_cmd, state->gamma) + excitation(cascade_, state->header.stamp_ns);
   out_.gamma_predicted = smith_.prediction();
   last_gamma_cmd_ = gamma_cmd;
   return out_;

@@ -38,10 +38,10 @@
 namespace kite::qp {
 
 struct IpmSettings {
-  int max_iterations = 30;    // [-] 1..1000
-  double tol_primal = 1e-8;   // inf-norm of dynamics and bound residuals, (0, 1)
-  double tol_dual = 1e-8;     // inf-norm of the Lagrangian gradient, relative to
-                              // max(1, size of its largest term), (0, 1)
+  int max_iterations = 30;   // [-] 1..1000
+  double tol_primal = 1e-8;  // inf-norm of dynamics and bound residuals, (0, 1)
+  double tol_dual = 1e-8;    // inf-norm of the Lagrangian gradient, relative to
+                             // max(1, size of its largest term), (0, 1)
   // Mean complementarity t'lam / m, (0, 1). 1e-10 rather than 1e-8: at a weakly inactive
   // rate bound the error in u is about mu / (t * 2 R), and 1e-8 left errors of 1e-3 rad
   // in u_0 on kite instances, for about 1.5 iterations saved.
@@ -97,8 +97,8 @@ class RiccatiIpm {
     std::vector<Vec> t, lam, dt, dlam, dt_aff, dlam_aff, rp, sig, beta, t_best, lam_best;
     void resize(std::size_t n) {
       on.assign(n, std::array<bool, N>{});
-      for (auto* v : {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best,
-                      &lam_best})
+      for (auto* v :
+           {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best, &lam_best})
         v->assign(n, Vec::Zero());
     }
   };
@@ -141,9 +141,9 @@ class RiccatiIpm {
   double res_primal_ = 0, res_dual_ = 0, dual_scale_ = 1, mu_ = 0;
 
   // Newton system: stage matrices, Riccati factors, reduced gradients, direction.
-  std::vector<VecX> qxx_;  // diagonal state Hessian after slack elimination
-  std::vector<VecU> ww_;   // diagonal rate weight sig_dumin + sig_dumax (w-w, -w-u)
-  std::vector<VecU> ruu_;  // diagonal input Hessian
+  std::vector<VecX> qxx_;              // diagonal state Hessian after slack elimination
+  std::vector<VecU> ww_;               // diagonal rate weight sig_dumin + sig_dumax (w-w, -w-u)
+  std::vector<VecU> ruu_;              // diagonal input Hessian
   std::vector<VecX> hxe_, hee_, rte_;  // slack elimination coefficients, e-gradient
   std::vector<MatZ> P_;
   std::vector<VecZ> p_;

@@ -30,10 +30,11 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
     return;
   }
   const auto n = static_cast<std::size_t>(horizon_ + 1);
-  for (auto* v : {&x_, &e_, &pi_, &x_best_, &e_best_, &pi_best_, &rdx_, &rde_, &rdyn_, &qxx_, &hxe_, &hee_, &rte_, &rtx_,
-                  &dx_, &de_, &dpi_})
+  for (auto* v : {&x_, &e_, &pi_, &x_best_, &e_best_, &pi_best_, &rdx_, &rde_, &rdyn_, &qxx_, &hxe_,
+                  &hee_, &rte_, &rtx_, &dx_, &de_, &dpi_})
     v->assign(n, VecX::Zero());
-  for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_}) v->assign(n, VecU::Zero());
+  for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_})
+    v->assign(n, VecU::Zero());
   e_on_.assign(n, std::array<bool, NX>{});
   umin_.resize(n);
   umax_.resize(n);
@@ -50,16 +51,15 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
 }
 
 template <int NX, int NU>
-const char* RiccatiIpm<NX, NU>::validate_qp(const Qp& qp, const Solution* sol,
-                                            int* stage) const {
+const char* RiccatiIpm<NX, NU>::validate_qp(const Qp& qp, const Solution* sol, int* stage) const {
   *stage = -1;
   if (sol == nullptr) return "solution pointer is null";
   if (qp.H != horizon_) return "qp.H does not match the solver horizon";
   const auto n = static_cast<std::size_t>(horizon_ + 1);
-  if (qp.A.size() < n || qp.B.size() < n || qp.c.size() < n || qp.Q.size() < n ||
-      qp.q.size() < n || qp.R.size() < n || qp.r.size() < n || qp.S.size() < n ||
-      qp.s.size() < n || qp.xmin.size() < n || qp.xmax.size() < n || qp.umin.size() < n ||
-      qp.umax.size() < n || qp.dumin.size() < n || qp.dumax.size() < n)
+  if (qp.A.size() < n || qp.B.size() < n || qp.c.size() < n || qp.Q.size() < n || qp.q.size() < n ||
+      qp.R.size() < n || qp.r.size() < n || qp.S.size() < n || qp.s.size() < n ||
+      qp.xmin.size() < n || qp.xmax.size() < n || qp.umin.size() < n || qp.umax.size() < n ||
+      qp.dumin.size() < n || qp.dumax.size() < n)
     return "qp arrays are shorter than H+1 (use LtvQp::resize)";
   if (sol->x.size() < n || sol->u.size() < n || sol->e.size() < n || sol->pi.size() < n ||
       sol->lam_umin.size() < n || sol->lam_umax.size() < n || sol->lam_dumin.size() < n ||
@@ -334,7 +334,8 @@ void RiccatiIpm<NX, NU>::residuals(const Qp& qp) {
     const VecX hx = 2.0 * qp.Q[k].cwiseProduct(x_[k]);
     VecX r = hx + qp.q[k] - pi_[k] - xmin_.lam[k] + xmax_.lam[k];
     scale = amax(scale, amax(inf_norm(hx), inf_norm(qp.q[k])));
-    scale = amax(scale, amax(inf_norm(pi_[k]), amax(inf_norm(xmin_.lam[k]), inf_norm(xmax_.lam[k]))));
+    scale =
+        amax(scale, amax(inf_norm(pi_[k]), amax(inf_norm(xmin_.lam[k]), inf_norm(xmax_.lam[k]))));
     if (i < H) {
       const VecX ap = qp.A[k].transpose() * pi_[k + 1];
       r += ap;
@@ -476,7 +477,8 @@ bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
       const auto Sx = Se.template leftCols<NX>();
       const auto Kx = K_[k].template leftCols<NX>();
       MatZ& Pn = P_[k];
-      Eigen::Matrix<double, NX, NX> pxx = A.transpose() * PA.template topRows<NX>() + Sx.transpose() * Kx;
+      Eigen::Matrix<double, NX, NX> pxx =
+          A.transpose() * PA.template topRows<NX>() + Sx.transpose() * Kx;
       pxx.diagonal() += qxx_[k];
       Pn.template topLeftCorner<NX, NX>() = 0.5 * (pxx + pxx.transpose());
       // x-w block: -Sx' Re^-1 (-W) = -Kx' W ... written via K: Sx' K_w with K_w = Re^-1 W.
@@ -533,8 +535,8 @@ void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_m
   for (int i = H - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const VecZ pe = P_[k + 1].template leftCols<NX>() * rdyn_[k] + p_[k + 1];
-    const VecU rue = rtu_[k] + qp.B[k].transpose() * pe.template head<NX>() +
-                     pe.template tail<NU>();
+    const VecU rue =
+        rtu_[k] + qp.B[k].transpose() * pe.template head<NX>() + pe.template tail<NU>();
     k_[k] = -Rinv_[k] * rue;
     if (i > 0) {
       VecZ qe;
@@ -828,8 +830,8 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
         for (std::size_t j = 0; j < b.on[k].size(); ++j)
           if (b.on[k][j]) {
             const int jj = static_cast<int>(j);
-            comp_aff += (b.t[k][jj] + a_aff * b.dt_aff[k][jj]) *
-                        (b.lam[k][jj] + a_aff * b.dlam_aff[k][jj]);
+            comp_aff +=
+                (b.t[k][jj] + a_aff * b.dt_aff[k][jj]) * (b.lam[k][jj] + a_aff * b.dlam_aff[k][jj]);
           }
     };
     acc(umin_);

@@ -75,18 +75,20 @@ class EstimatorNode : public kite::service::Node {
       if (out.params_updated) {
         kite::svc::to_idl(out.params, &params_);
         params_w_->write(params_);
-        log_->info("identified K = {:.3f} rad/(s m), t_d = {:.3f} s, v = {:.1f} m/s, r = {:.1f} m "
-                   "(update {}, quality {:.2f})",
-                   out.params.params.K, out.params.params.t_d, out.params.params.v,
-                   out.params.params.r, out.params.update_count, out.params.quality);
+        log_->info(
+            "identified K = {:.3f} rad/(s m), t_d = {:.3f} s, v = {:.1f} m/s, r = {:.1f} m "
+            "(update {}, quality {:.2f})",
+            out.params.params.K, out.params.params.t_d, out.params.params.v, out.params.params.r,
+            out.params.update_count, out.params.quality);
       }
       last_rx_ = std::chrono::steady_clock::now();
       have_data_ = true;
     }
     uint8_t st = kite_msgs::SERVICE_STARTING;
     if (have_data_) {
-      const bool fresh = std::chrono::steady_clock::now() - last_rx_ < std::chrono::milliseconds(50);
-      st = !fresh ? kite_msgs::SERVICE_DEGRADED
+      const bool fresh =
+          std::chrono::steady_clock::now() - last_rx_ < std::chrono::milliseconds(50);
+      st = !fresh                                      ? kite_msgs::SERVICE_DEGRADED
            : state_.status() == kite_msgs::ESTIMATE_OK ? kite_msgs::SERVICE_RUNNING
                                                        : kite_msgs::SERVICE_DEGRADED;
     }

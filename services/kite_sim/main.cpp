@@ -12,9 +12,9 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
-#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -81,8 +81,8 @@ class SimNode : public kite::service::Node {
   kite::service::StepResult step() override {
     ++tick_;
     const auto wall_period = std::chrono::duration<double>(ts_ / g_opt.rate);
-    const auto due =
-        t0_wall_ + std::chrono::duration_cast<Clock::duration>(wall_period * static_cast<double>(tick_));
+    const auto due = t0_wall_ + std::chrono::duration_cast<Clock::duration>(
+                                    wall_period * static_cast<double>(tick_));
     std::this_thread::sleep_until(due);
     health_.cycle_begin();
     // Actuator input: the latest steering command (held when none arrives).
@@ -125,8 +125,7 @@ class SimNode : public kite::service::Node {
       crash_logged_ = true;
     }
     const uint8_t state = t.crashed ? kite_msgs::SERVICE_FAULT : kite_msgs::SERVICE_RUNNING;
-    health_.poll(state, truth_.header(), rejected_commands_, 0,
-                 t.crashed ? "crashed" : "");
+    health_.poll(state, truth_.header(), rejected_commands_, 0, t.crashed ? "crashed" : "");
     return kite::service::StepResult::kContinue;
   }
 
@@ -144,7 +143,9 @@ class SimNode : public kite::service::Node {
   void send_frame(const kite::hwlink::Frame& f) {
     const kite::hwlink::Bytes good = kite::hwlink::encode(f);
     const double t = static_cast<double>(tick_) * ts_;
-    const int k = g_opt.inject_at_s >= 0.0 ? static_cast<int>(std::lround((t - g_opt.inject_at_s) / ts_)) : -1;
+    const int k = g_opt.inject_at_s >= 0.0
+                      ? static_cast<int>(std::lround((t - g_opt.inject_at_s) / ts_))
+                      : -1;
     if (held_) {  // reorder: the newer frame went first, now the older one
       send_raw(good.data(), good.size());
       send_raw(held_frame_.data(), held_frame_.size());

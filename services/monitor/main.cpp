@@ -16,9 +16,9 @@
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -52,19 +52,22 @@ constexpr const char* kCsvHeader =
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           std::floor(q * static_cast<double>(v.size()))));
+  const auto i = static_cast<std::size_t>(std::min<double>(
+      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
   return v[i];
 }
 
 // Great-circle distance between two (theta, phi) points of the unit sphere [rad].
 double sphere_distance(double th1, double ph1, double th2, double ph2) {
-  const double c = std::sin(th1) * std::sin(th2) + std::cos(th1) * std::cos(th2) * std::cos(ph1 - ph2);
+  const double c =
+      std::sin(th1) * std::sin(th2) + std::cos(th1) * std::cos(th2) * std::cos(ph1 - ph2);
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
 const char* mode_name(uint8_t m) {
-  return m == kite_msgs::STEERING_NORMAL ? "NORMAL" : m == kite_msgs::STEERING_FALLBACK ? "FALLBACK" : "FAULT";
+  return m == kite_msgs::STEERING_NORMAL     ? "NORMAL"
+         : m == kite_msgs::STEERING_FALLBACK ? "FALLBACK"
+                                             : "FAULT";
 }
 const char* state_name(int s) {
   static const char* const kNames[] = {"STARTING", "RUNNING", "DEGRADED", "FAULT", "STOPPING"};
@@ -81,13 +84,15 @@ class MonitorNode : public kite::service::Node {
     participant_ = std::move(*p);
     namespace d = kite::dds;
     using W = d::ReaderMode;
-    auto h = d::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>::create(*participant_, d::kHealth, W::kWait);
+    auto h = d::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>::create(
+        *participant_, d::kHealth, W::kWait);
     if (!h) return h.error();
     health_r_ = std::move(*h);
     auto s = d::SteeringCommandReader::create(*participant_, d::kSteeringCommand, W::kWait);
     if (!s) return s.error();
     steer_r_ = std::move(*s);
-    auto t = d::Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>::create(*participant_, d::kSimTruth, W::kWait);
+    auto t = d::Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>::create(
+        *participant_, d::kSimTruth, W::kWait);
     if (!t) return t.error();
     truth_r_ = std::move(*t);
     auto m = d::MeasurementReader::create(*participant_, d::kMeasurement);
@@ -108,9 +113,9 @@ class MonitorNode : public kite::service::Node {
     auto par = d::ModelParametersReader::create(*participant_, d::kModelParameters);
     if (!par) return par.error();
     params_r_ = std::move(*par);
-    for (d::ReaderBase* r : {static_cast<d::ReaderBase*>(health_r_.get()),
-                             static_cast<d::ReaderBase*>(steer_r_.get()),
-                             static_cast<d::ReaderBase*>(truth_r_.get())}) {
+    for (d::ReaderBase* r :
+         {static_cast<d::ReaderBase*>(health_r_.get()), static_cast<d::ReaderBase*>(steer_r_.get()),
+          static_cast<d::ReaderBase*>(truth_r_.get())}) {
       if (auto e = waiter_.add(*r); !e.empty()) return e;
     }
     if (!g_opt.csv.empty()) {
@@ -137,8 +142,8 @@ class MonitorNode : public kite::service::Node {
     take_health();
     take_steering();
     take_truth();
-    if (g_opt.duration_s > 0.0 &&
-        std::chrono::steady_clock::now() - start_ > std::chrono::duration<double>(g_opt.duration_s)) {
+    if (g_opt.duration_s > 0.0 && std::chrono::steady_clock::now() - start_ >
+                                      std::chrono::duration<double>(g_opt.duration_s)) {
       return kite::service::StepResult::kFinished;
     }
     return kite::service::StepResult::kContinue;
@@ -154,8 +159,8 @@ class MonitorNode : public kite::service::Node {
  private:
   void event(const char* kind, const std::string& text) {
     if (events_ == nullptr) return;
-    std::fprintf(events_, "%llu %s %s\n", static_cast<unsigned long long>(kite::dds::now_ns()), kind,
-                 text.c_str());
+    std::fprintf(events_, "%llu %s %s\n", static_cast<unsigned long long>(kite::dds::now_ns()),
+                 kind, text.c_str());
   }
 
   void take_health() {
@@ -194,8 +199,9 @@ class MonitorNode : public kite::service::Node {
         const auto* hc = cmd_r_->latest();
         const auto* ks = state_r_->latest();
         const auto* ms = meas_r_->latest();
-        event("mode", std::string(mode_name(c.mode())) + " stamp " + std::to_string(c.header().stamp_ns()) +
-                          " delta " + std::to_string(c.delta()) + " cmd_stamp " +
+        event("mode", std::string(mode_name(c.mode())) + " stamp " +
+                          std::to_string(c.header().stamp_ns()) + " delta " +
+                          std::to_string(c.delta()) + " cmd_stamp " +
                           std::to_string(hc ? hc->header().stamp_ns() : 0) + " state_stamp " +
                           std::to_string(ks ? ks->header().stamp_ns() : 0) + " meas_stamp " +
                           std::to_string(ms ? ms->header().stamp_ns() : 0));
@@ -206,7 +212,8 @@ class MonitorNode : public kite::service::Node {
       have_steer_ = true;
       if (c.mode() != kite_msgs::STEERING_FAULT && c.header().stamp_ns() > 0 &&
           c.header().publish_stamp_ns() >= c.header().stamp_ns()) {
-        const double us = static_cast<double>(c.header().publish_stamp_ns() - c.header().stamp_ns()) * 1e-3;
+        const double us =
+            static_cast<double>(c.header().publish_stamp_ns() - c.header().stamp_ns()) * 1e-3;
         latency_us_.push_back(us);
         last_latency_us_ = us;
       }
@@ -263,29 +270,30 @@ class MonitorNode : public kite::service::Node {
     ++truth_samples_;
     if (csv_ == nullptr) return;
     const double nan = std::nan("");
-    std::fprintf(csv_,
-                 "%.2f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.5f,%d,"
-                 "%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f,%.5f,%.4f,%u,%u,%u,%.1f\n",
-                 t.sim_time(), meas ? meas->theta() : nan, meas ? meas->phi() : nan,
-                 meas ? meas->r() : nan, state ? state->theta() : nan, state ? state->phi() : nan,
-                 state ? state->gamma() : nan, t.theta(), t.phi(), t.r(), t.gamma(),
-                 have_steer_ ? last_steer_.gamma_cmd() : nan,
-                 have_steer_ ? last_steer_.gamma_predicted() : nan,
-                 have_steer_ ? last_steer_.delta() : nan, have_steer_ ? last_steer_.mode() : -1, ref_th,
-                 ref_ph, err, lim ? lim->l_r() : nan, lim ? lim->c0() : nan, par ? par->params().K() : nan,
-                 par ? par->params().t_d() : nan, par ? par->params().v() : nan,
-                 par ? par->params().r() : nan, t.k_effective(), t.t_d_effective(),
-                 cmd ? cmd->solver().iterations() : 0U, cmd ? cmd->solver().solve_time_us() : 0U,
-                 path ? path->path_id() : 0U, last_latency_us_);
+    std::fprintf(
+        csv_,
+        "%.2f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.5f,%d,"
+        "%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f,%.5f,%.4f,%u,%u,%u,%.1f\n",
+        t.sim_time(), meas ? meas->theta() : nan, meas ? meas->phi() : nan, meas ? meas->r() : nan,
+        state ? state->theta() : nan, state ? state->phi() : nan, state ? state->gamma() : nan,
+        t.theta(), t.phi(), t.r(), t.gamma(), have_steer_ ? last_steer_.gamma_cmd() : nan,
+        have_steer_ ? last_steer_.gamma_predicted() : nan, have_steer_ ? last_steer_.delta() : nan,
+        have_steer_ ? last_steer_.mode() : -1, ref_th, ref_ph, err, lim ? lim->l_r() : nan,
+        lim ? lim->c0() : nan, par ? par->params().K() : nan, par ? par->params().t_d() : nan,
+        par ? par->params().v() : nan, par ? par->params().r() : nan, t.k_effective(),
+        t.t_d_effective(), cmd ? cmd->solver().iterations() : 0U,
+        cmd ? cmd->solver().solve_time_us() : 0U, path ? path->path_id() : 0U, last_latency_us_);
   }
 
   void write_summary() {
     if (g_opt.summary.empty()) return;
     nlohmann::json j;
-    j["latency_us"] = {{"p50", percentile(latency_us_, 0.5)},
-                       {"p99", percentile(latency_us_, 0.99)},
-                       {"max", latency_us_.empty() ? 0.0 : *std::max_element(latency_us_.begin(), latency_us_.end())},
-                       {"samples", latency_us_.size()}};
+    j["latency_us"] = {
+        {"p50", percentile(latency_us_, 0.5)},
+        {"p99", percentile(latency_us_, 0.99)},
+        {"max",
+         latency_us_.empty() ? 0.0 : *std::max_element(latency_us_.begin(), latency_us_.end())},
+        {"samples", latency_us_.size()}};
     nlohmann::json dl = nlohmann::json::object();
     nlohmann::json svcs = nlohmann::json::object();
     uint64_t frames = 0;
@@ -294,10 +302,14 @@ class MonitorNode : public kite::service::Node {
         dl[topic] = dl.value(topic, uint64_t{0}) + n;
       }
       if (name == "sensor_acquisition") frames = s.rejected_frames;
-      svcs[name] = {{"state", state_name(s.state)},   {"reports", s.reports},
-                    {"text", s.text},                 {"cycle_p50_us", s.cycle_p50_us},
-                    {"cycle_p99_us", s.cycle_p99_us}, {"cycle_max_us", s.cycle_max_us},
-                    {"rejected_inputs", s.rejected_inputs}, {"deadlines", s.deadlines}};
+      svcs[name] = {{"state", state_name(s.state)},
+                    {"reports", s.reports},
+                    {"text", s.text},
+                    {"cycle_p50_us", s.cycle_p50_us},
+                    {"cycle_p99_us", s.cycle_p99_us},
+                    {"cycle_max_us", s.cycle_max_us},
+                    {"rejected_inputs", s.rejected_inputs},
+                    {"deadlines", s.deadlines}};
     }
     j["deadline_missed"] = dl;
     j["frames_rejected"] = frames;
@@ -310,7 +322,8 @@ class MonitorNode : public kite::service::Node {
     j["sim_time_s"] = last_sim_time_;
     j["truth_samples"] = truth_samples_;
     j["azimuth_crossings"] = {{"to_negative", crossings_neg_}, {"to_positive", crossings_pos_}};
-    j["steering_modes"] = {{"normal", mode_counts_[0]}, {"fallback", mode_counts_[1]}, {"fault", mode_counts_[2]}};
+    j["steering_modes"] = {
+        {"normal", mode_counts_[0]}, {"fallback", mode_counts_[1]}, {"fault", mode_counts_[2]}};
     j["services"] = svcs;
     std::ofstream f(g_opt.summary);
     f << j.dump(2) << "\n";
@@ -373,7 +386,8 @@ int main(int argc, char** argv) {
     kite::svc::add_runtime_options(app, &g_opt.rt);
     app.add_option("--duration", g_opt.duration_s, "seconds to run, 0 = until SIGTERM")
         ->check(CLI::Range(0.0, 1e6));
-    app.add_option("--settle", g_opt.settle_s, "path error counted from this sim time on [s] (as kite-fly)");
+    app.add_option("--settle", g_opt.settle_s,
+                   "path error counted from this sim time on [s] (as kite-fly)");
     app.add_option("--csv", g_opt.csv, "time series CSV");
     app.add_option("--events", g_opt.events, "event log");
     app.add_option("--summary", g_opt.summary, "summary JSON written at exit");

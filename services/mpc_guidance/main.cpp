@@ -37,9 +37,9 @@ class GuidanceNode : public kite::service::Node {
     auto s = d::KiteStateReader::create(*participant_, d::kKiteState, d::ReaderMode::kWait);
     if (!s) return s.error();
     state_r_ = std::move(*s);
-    auto path = d::ReferencePathReader::create(*participant_, d::kReferencePath,
-                                               d::ReaderMode::kLatestBox,
-                                               [](kite_msgs::ReferencePath& m) { kite::svc::reserve_bounds(m); });
+    auto path = d::ReferencePathReader::create(
+        *participant_, d::kReferencePath, d::ReaderMode::kLatestBox,
+        [](kite_msgs::ReferencePath& m) { kite::svc::reserve_bounds(m); });
     if (!path) return path.error();
     path_r_ = std::move(*path);
     auto lim = d::TrackingLimitsReader::create(*participant_, d::kTrackingLimits);
@@ -76,9 +76,10 @@ class GuidanceNode : public kite::service::Node {
       }
       kite::svc::to_msg(state_idl_, &state_);
       kite::cascade::HeadingCommandMsg out = core_.step(state_);
-      out.solver.solve_time_us = static_cast<uint32_t>(
-          std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0)
-              .count());
+      out.solver.solve_time_us =
+          static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                    std::chrono::steady_clock::now() - t0)
+                                    .count());
       kite::svc::to_idl(out, paths_.find(out.path_version), &cmd_);
       cmd_w_->write(cmd_);
       health_.cycle_end();

@@ -68,17 +68,18 @@ class PlannerNode : public kite::service::Node {
         log_->warn("plan refused: {}", out.error);
       } else {
         problem_.clear();
-        log_->info("planned path {} ({} points, omega {:.3f} rad/s) for K = {:.3f}, t_d = {:.3f}: "
-                   "C0 = {:.3f} m/rad, l_r = {:.3f} rad/s",
-                   out.path.path_id, out.path.path.size(), out.path.path.omega, params_.params.K,
-                   params_.params.t_d, out.limits.c0, out.limits.l_r);
+        log_->info(
+            "planned path {} ({} points, omega {:.3f} rad/s) for K = {:.3f}, t_d = {:.3f}: "
+            "C0 = {:.3f} m/rad, l_r = {:.3f} rad/s",
+            out.path.path_id, out.path.path.size(), out.path.path.omega, params_.params.K,
+            params_.params.t_d, out.limits.c0, out.limits.l_r);
       }
       header_ = in->header();
       planned_ = planned_ || out.path_updated;
     }
-    const uint8_t st = !planned_            ? kite_msgs::SERVICE_STARTING
-                       : problem_.empty()   ? kite_msgs::SERVICE_RUNNING
-                                            : kite_msgs::SERVICE_DEGRADED;
+    const uint8_t st = !planned_          ? kite_msgs::SERVICE_STARTING
+                       : problem_.empty() ? kite_msgs::SERVICE_RUNNING
+                                          : kite_msgs::SERVICE_DEGRADED;
     health_.poll(st, header_, 0, 0, problem_);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // slow topic: polled
     return kite::service::StepResult::kContinue;

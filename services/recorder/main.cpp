@@ -19,8 +19,8 @@
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 #include <string>
@@ -64,7 +64,8 @@ class RecorderNode : public kite::service::Node {
     } else {
       for (const auto& name : opt_.topics) {
         const auto* t = kite::dds::find_topic(name.c_str());
-        if (t == nullptr) return "--topics: '" + name + "' is not a project topic (common/dds/topics.hpp)";
+        if (t == nullptr)
+          return "--topics: '" + name + "' is not a project topic (common/dds/topics.hpp)";
         specs.push_back(t);
       }
     }
@@ -78,7 +79,8 @@ class RecorderNode : public kite::service::Node {
     if (auto e = settings_.validate(); !e.empty()) return e;
 
     std::string topic_list;
-    for (const auto* t : specs) topic_list += (topic_list.empty() ? "" : ",") + std::string(t->name);
+    for (const auto* t : specs)
+      topic_list += (topic_list.empty() ? "" : ",") + std::string(t->name);
     mc::KeyValueMap run{{"recorder", ctx_.name + " " + ctx_.version},
                         {"config", ctx_.config_path},
                         {"topics", topic_list},
@@ -93,8 +95,8 @@ class RecorderNode : public kite::service::Node {
       if (ch == 0) return file_.error();
       const auto* ops = kite::replay::find_type_ops(t->type_name);
       if (ops == nullptr) return std::string("no type support for ") + t->type_name;
-      auto r = ops->make_reader(*participant_, *t,
-                                [this, ch](const kite::replay::SampleView& v) { queue_.push(ch, v); });
+      auto r = ops->make_reader(
+          *participant_, *t, [this, ch](const kite::replay::SampleView& v) { queue_.push(ch, v); });
       if (!r) return r.error();
       readers_.push_back(std::move(*r));
     }
@@ -139,9 +141,8 @@ class RecorderNode : public kite::service::Node {
     std::vector<uint64_t> lost;
     for (const auto& r : readers_) lost.push_back(r->lost());
     readers_.clear();
-    queue_.drain(std::chrono::nanoseconds(0), [&](const kite::recorder::QueuedSample& s) {
-      (void)file_.write(s);
-    });
+    queue_.drain(std::chrono::nanoseconds(0),
+                 [&](const kite::recorder::QueuedSample& s) { (void)file_.write(s); });
     participant_.reset();
     const auto& stats = file_.writer().statistics();
     const uint64_t messages = stats.message_count;
@@ -188,7 +189,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--duration-s", opt->duration_s, "[s] stop after this long (0: on signal)")
         ->capture_default_str();
-    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")->capture_default_str();
+    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")
+        ->capture_default_str();
     app.add_option("--deadline-ms", opt->deadline_ms,
                    "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
         ->capture_default_str();

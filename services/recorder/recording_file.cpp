@@ -71,8 +71,7 @@ mcap::KeyValueMap channel_metadata(const dds::TopicSpec& spec, const dds::DdsSet
   const auto& d = q.deadline().period;
   const bool infinite = d == eprosima::fastrtps::c_TimeInfinite;
   m["qos.deadline_ns"] =
-      infinite ? "0"
-               : std::to_string(static_cast<uint64_t>(d.seconds) * 1000000000ULL + d.nanosec);
+      infinite ? "0" : std::to_string(static_cast<uint64_t>(d.seconds) * 1000000000ULL + d.nanosec);
   m["qos.history_depth"] = std::to_string(q.history().depth);
   return m;
 }
@@ -105,7 +104,8 @@ uint16_t RecordingFile::add_topic(const dds::TopicSpec& spec, const std::string&
     }
     schema_ids_[spec.type_name] = schema;
   }
-  const uint16_t ch = writer_.add_channel(topic_name, schema, "cdr", channel_metadata(spec, settings));
+  const uint16_t ch =
+      writer_.add_channel(topic_name, schema, "cdr", channel_metadata(spec, settings));
   if (ch == 0) error_ = writer_.last_error().message;
   return ch;
 }

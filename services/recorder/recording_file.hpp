@@ -30,10 +30,10 @@ namespace kite::recorder {
 
 struct QueuedSample {
   uint16_t channel = 0;
-  uint32_t sequence = 0;       // low 32 bits of header.seq
-  uint64_t log_time = 0;       // [ns] reception
-  uint64_t publish_time = 0;   // [ns] header.publish_stamp_ns (reception if 0)
-  std::vector<uint8_t> data;   // serialized payload
+  uint32_t sequence = 0;      // low 32 bits of header.seq
+  uint64_t log_time = 0;      // [ns] reception
+  uint64_t publish_time = 0;  // [ns] header.publish_stamp_ns (reception if 0)
+  std::vector<uint8_t> data;  // serialized payload
 };
 
 // Multi-producer, single-consumer queue. Never drops: it grows (a recorder must not lose
@@ -44,7 +44,8 @@ class SampleQueue {
   void push(uint16_t channel, const replay::SampleView& v);
   // Waits up to `timeout` for samples, then calls `fn` for every queued one in push
   // order (outside the lock). Returns how many were handed out.
-  size_t drain(std::chrono::nanoseconds timeout, const std::function<void(const QueuedSample&)>& fn);
+  size_t drain(std::chrono::nanoseconds timeout,
+               const std::function<void(const QueuedSample&)>& fn);
   void wake();
   uint64_t pushed() const;
   size_t high_water() const;

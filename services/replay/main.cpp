@@ -23,8 +23,8 @@
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <time.h>
 
@@ -62,7 +62,7 @@ struct ReplayOptions {
   std::string out;
   bool compare = false;
   std::vector<std::string> compare_ignore;  // dotted member paths, e.g. solver.solve_time_us
-  double wait_match_s = -1.0;  // <0: 2 s timed, 10 s lockstep
+  double wait_match_s = -1.0;               // <0: 2 s timed, 10 s lockstep
   uint32_t domain = 0;
   double deadline_ms = 16.0;
   int rt_priority = 0;
@@ -107,7 +107,8 @@ struct OutputLog {
 
 class ReplayNode : public kite::service::Node {
  public:
-  ReplayNode(const kite::service::ServiceContext& ctx, const ReplayOptions& o) : ctx_(ctx), opt_(o) {}
+  ReplayNode(const kite::service::ServiceContext& ctx, const ReplayOptions& o)
+      : ctx_(ctx), opt_(o) {}
 
   std::string configure(const kite::config::SystemConfig&) override {
     if (!(opt_.rate > 0.0) || !std::isfinite(opt_.rate)) return "--rate must be > 0";
@@ -139,7 +140,8 @@ class ReplayNode : public kite::service::Node {
     const std::set<std::string> outputs(opt_.outputs.begin(), opt_.outputs.end());
     std::set<std::string> wanted(opt_.topics.begin(), opt_.topics.end());
     for (const auto& t : wanted) {
-      if (reader_.channel_by_topic(t) == nullptr) return "--topics: '" + t + "' is not in " + opt_.file;
+      if (reader_.channel_by_topic(t) == nullptr)
+        return "--topics: '" + t + "' is not in " + opt_.file;
     }
     for (const auto& t : opt_.triggers) {
       if (opt_.topics.empty() ? reader_.channel_by_topic(t) == nullptr : wanted.count(t) == 0) {
@@ -165,7 +167,8 @@ class ReplayNode : public kite::service::Node {
     participant_ = std::move(*p);
 
     for (const auto& [id, ch] : reader_.channels()) {
-      const bool selected = wanted.empty() ? outputs.count(ch.topic) == 0 : wanted.count(ch.topic) > 0;
+      const bool selected =
+          wanted.empty() ? outputs.count(ch.topic) == 0 : wanted.count(ch.topic) > 0;
       if (!selected) continue;
       const auto* spec = kite::dds::find_topic(ch.topic.c_str());
       if (spec == nullptr || ch.message_encoding != "cdr") {
@@ -183,19 +186,20 @@ class ReplayNode : public kite::service::Node {
       auto rm = remap.find(ch.topic);
       in.topic = rm == remap.end() ? ch.topic : rm->second;
       if (opt_.lockstep) {
-        in.trigger = opt_.triggers.empty()
-                         ? spec->kind == kite::dds::TopicKind::kPeriodic
-                         : std::find(opt_.triggers.begin(), opt_.triggers.end(), ch.topic) !=
-                               opt_.triggers.end();
+        in.trigger = opt_.triggers.empty() ? spec->kind == kite::dds::TopicKind::kPeriodic
+                                           : std::find(opt_.triggers.begin(), opt_.triggers.end(),
+                                                       ch.topic) != opt_.triggers.end();
       }
-      auto w = kite::replay::find_type_ops(spec->type_name)->make_writer(*participant_, *spec, in.topic);
+      auto w =
+          kite::replay::find_type_ops(spec->type_name)->make_writer(*participant_, *spec, in.topic);
       if (!w) return w.error();
       in.writer = std::move(*w);
       inputs_[id] = std::move(in);
     }
     for (const auto& [from, to] : remap) {
       const auto* ch = reader_.channel_by_topic(from);
-      if (ch == nullptr || inputs_.count(ch->id) == 0) return "--remap: '" + from + "' is not replayed";
+      if (ch == nullptr || inputs_.count(ch->id) == 0)
+        return "--remap: '" + from + "' is not replayed";
     }
     if (inputs_.empty()) return "nothing to replay: no selected project topic in " + opt_.file;
     if (opt_.lockstep) {
@@ -207,20 +211,21 @@ class ReplayNode : public kite::service::Node {
     for (const auto& t : outputs) {
       const auto* spec = kite::dds::find_topic(t.c_str());
       const std::string name = t;
-      auto r = kite::replay::find_type_ops(spec->type_name)
-                   ->make_reader(*participant_, *spec, [this, name](const kite::replay::SampleView& v) {
-                     kite::recorder::QueuedSample s;
-                     s.sequence = static_cast<uint32_t>(v.seq & 0xffffffffu);
-                     s.log_time = v.reception_ns;
-                     s.publish_time = v.publish_ns != 0 ? v.publish_ns : v.reception_ns;
-                     s.data.assign(v.data, v.data + v.size);
-                     {
-                       std::lock_guard<std::mutex> lock(outputs_.mutex);
-                       ++outputs_.counts[name];
-                       outputs_.samples.emplace_back(name, std::move(s));
-                     }
-                     outputs_.cv.notify_all();
-                   });
+      auto r =
+          kite::replay::find_type_ops(spec->type_name)
+              ->make_reader(*participant_, *spec, [this, name](const kite::replay::SampleView& v) {
+                kite::recorder::QueuedSample s;
+                s.sequence = static_cast<uint32_t>(v.seq & 0xffffffffu);
+                s.log_time = v.reception_ns;
+                s.publish_time = v.publish_ns != 0 ? v.publish_ns : v.reception_ns;
+                s.data.assign(v.data, v.data + v.size);
+                {
+                  std::lock_guard<std::mutex> lock(outputs_.mutex);
+                  ++outputs_.counts[name];
+                  outputs_.samples.emplace_back(name, std::move(s));
+                }
+                outputs_.cv.notify_all();
+              });
       if (!r) return r.error();
       output_readers_[t] = std::move(*r);
     }
@@ -245,7 +250,8 @@ class ReplayNode : public kite::service::Node {
     if (!missing.empty()) {
       std::string all;
       for (const auto& m : missing) all += (all.empty() ? "" : "; ") + m;
-      if (opt_.lockstep) return "lockstep after " + std::to_string(opt_.wait_match_s) + " s: " + all;
+      if (opt_.lockstep)
+        return "lockstep after " + std::to_string(opt_.wait_match_s) + " s: " + all;
       ctx_.logger->warn("after {} s: {} (replaying anyway)", opt_.wait_match_s, all);
     }
     // Let the readers' first matched heartbeats settle so the first sample is not lost.
@@ -257,8 +263,8 @@ class ReplayNode : public kite::service::Node {
     const auto& stats = reader_.statistics();
     const uint64_t file_start = stats.message_start_time;
     const uint64_t origin = file_start + static_cast<uint64_t>(opt_.start_s * 1e9);
-    const uint64_t end = opt_.end_s < 0.0 ? UINT64_MAX
-                                          : file_start + static_cast<uint64_t>(opt_.end_s * 1e9);
+    const uint64_t end =
+        opt_.end_s < 0.0 ? UINT64_MAX : file_start + static_cast<uint64_t>(opt_.end_s * 1e9);
     std::set<uint16_t> ids;
     for (const auto& [id, in] : inputs_) ids.insert(id);
     if (opt_.compare) {
@@ -289,7 +295,8 @@ class ReplayNode : public kite::service::Node {
       t0 = mono_ns();
       for (auto& [id, bytes] : pending_config) {
         if (!publish(inputs_[id], bytes.data(), bytes.size())) return false;
-        if (opt_.lockstep) inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+        if (opt_.lockstep)
+          inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
       }
       return true;
     };
@@ -357,7 +364,8 @@ class ReplayNode : public kite::service::Node {
         in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
       }
     }
-    if (!opt_.outputs.empty() && !opt_.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (!opt_.outputs.empty() && !opt_.lockstep)
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
 
     report_timing(errors_ns);
     if (!opt_.timing_csv.empty()) {
@@ -380,7 +388,8 @@ class ReplayNode : public kite::service::Node {
  private:
   void wait_outputs(uint64_t expected, uint64_t seq, const std::string& topic) {
     std::unique_lock<std::mutex> lock(outputs_.mutex);
-    const auto timeout = std::chrono::microseconds(static_cast<int64_t>(opt_.lockstep_timeout_s * 1e6));
+    const auto timeout =
+        std::chrono::microseconds(static_cast<int64_t>(opt_.lockstep_timeout_s * 1e6));
     const bool ok = outputs_.cv.wait_for(lock, timeout, [&] {
       for (const auto& t : opt_.outputs) {
         if (outputs_.counts[t] < expected) return false;
@@ -390,8 +399,8 @@ class ReplayNode : public kite::service::Node {
     if (!ok) {
       ++timeouts_;
       if (timeouts_ <= 5) {
-        ctx_.logger->warn("lockstep: no output within {} s for '{}' seq {}", opt_.lockstep_timeout_s,
-                          topic, seq);
+        ctx_.logger->warn("lockstep: no output within {} s for '{}' seq {}",
+                          opt_.lockstep_timeout_s, topic, seq);
       }
       // Resynchronise: a lost sample must not stall every later step.
       for (const auto& t : opt_.outputs) {
@@ -404,13 +413,15 @@ class ReplayNode : public kite::service::Node {
     if (e.empty()) return;
     std::sort(e.begin(), e.end());
     auto q = [&](double p) {
-      const size_t i = std::min(e.size() - 1, static_cast<size_t>(p * static_cast<double>(e.size())));
+      const size_t i =
+          std::min(e.size() - 1, static_cast<size_t>(p * static_cast<double>(e.size())));
       return static_cast<double>(e[i]) * 1e-6;
     };
-    ctx_.logger->info("timing error [ms] (write - schedule, n={}): p50 {:.3f} p99 {:.3f} max {:.3f}",
-                      e.size(), q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
-    std::printf("timing_n=%zu\ntiming_p50_ms=%.4f\ntiming_p99_ms=%.4f\ntiming_max_ms=%.4f\n", e.size(),
-                q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
+    ctx_.logger->info(
+        "timing error [ms] (write - schedule, n={}): p50 {:.3f} p99 {:.3f} max {:.3f}", e.size(),
+        q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
+    std::printf("timing_n=%zu\ntiming_p50_ms=%.4f\ntiming_p99_ms=%.4f\ntiming_max_ms=%.4f\n",
+                e.size(), q(0.5), q(0.99), static_cast<double>(e.back()) * 1e-6);
     std::fflush(stdout);
   }
 
@@ -434,7 +445,8 @@ class ReplayNode : public kite::service::Node {
       kite::recorder::RecordingFile f;
       mc::WriterOptions wo;
       wo.library = "kite_mcap 0.1; kite-replay " + ctx_.version;
-      auto s = f.open(opt_.out, wo, {{"replay_of", opt_.file}, {"lockstep", opt_.lockstep ? "1" : "0"}});
+      auto s =
+          f.open(opt_.out, wo, {{"replay_of", opt_.file}, {"lockstep", opt_.lockstep ? "1" : "0"}});
       std::map<std::string, uint16_t> ch;
       for (const auto& t : opt_.outputs) {
         if (s.ok()) ch[t] = f.add_topic(*kite::dds::find_topic(t.c_str()), t, settings_);
@@ -462,7 +474,8 @@ class ReplayNode : public kite::service::Node {
       if (!opt_.compare_ignore.empty()) {
         const auto* ch = reader_.channel_by_topic(t);
         auto sc = ch != nullptr ? reader_.schemas().find(ch->schema_id) : reader_.schemas().end();
-        have_decoder = sc != reader_.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok();
+        have_decoder =
+            sc != reader_.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok();
         if (!have_decoder) ctx_.logger->warn("--compare-ignore: no decodable schema for '{}'", t);
       }
       auto strip = [&](mc::Json& j) {
@@ -471,7 +484,8 @@ class ReplayNode : public kite::service::Node {
           size_t pos = 0;
           while (node != nullptr && node->is_object()) {
             const size_t dot = path.find('.', pos);
-            const std::string key = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+            const std::string key =
+                path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
             if (dot == std::string::npos) {
               node->erase(key);
               break;
@@ -486,7 +500,8 @@ class ReplayNode : public kite::service::Node {
       auto same_ignoring = [&](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
         if (!have_decoder) return false;
         mc::Json ja, jb;
-        if (!decoder.decode(a.data(), a.size(), ja).ok() || !decoder.decode(b.data(), b.size(), jb).ok()) {
+        if (!decoder.decode(a.data(), a.size(), ja).ok() ||
+            !decoder.decode(b.data(), b.size(), jb).ok()) {
           return false;
         }
         strip(ja);
@@ -525,8 +540,9 @@ class ReplayNode : public kite::service::Node {
                    first < kite::replay::kPublishStampOffset + kite::replay::kPublishStampSize))) {
             ++first;
           }
-          ctx_.logger->error("compare '{}' seq {}: differs from the recording (sizes {} / {}, first byte {})",
-                             t, seq, r.size(), smp.data.size(), first);
+          ctx_.logger->error(
+              "compare '{}' seq {}: differs from the recording (sizes {} / {}, first byte {})", t,
+              seq, r.size(), smp.data.size(), first);
         }
       }
       for (const auto& [seq, v] : rec) {
@@ -565,14 +581,16 @@ int main(int argc, char** argv) {
   spec.add_options = [opt](CLI::App& app) {
     app.add_option("file", opt->file, "MCAP recording")->required();
     app.add_option("--rate", opt->rate, "Speed factor (2: twice as fast)")->capture_default_str();
-    app.add_option("--start", opt->start_s, "[s] start offset from the first message")->capture_default_str();
+    app.add_option("--start", opt->start_s, "[s] start offset from the first message")
+        ->capture_default_str();
     app.add_option("--end", opt->end_s, "[s] end offset from the first message (default: end)");
     app.add_option("--topics", opt->topics, "Topics to replay (default: all but the outputs)")
         ->delimiter(',');
     app.add_option("--remap", opt->remaps, "Publish topic FROM as TO (repeatable)")
         ->type_name("FROM=TO")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    app.add_flag("--lockstep", opt->lockstep, "One trigger input at a time, waiting for the outputs");
+    app.add_flag("--lockstep", opt->lockstep,
+                 "One trigger input at a time, waiting for the outputs");
     app.add_option("--lockstep-output", opt->outputs,
                    "Output topic of the service under test (repeatable)")
         ->delimiter(',');
@@ -587,12 +605,14 @@ int main(int argc, char** argv) {
     app.add_option("--out", opt->out, "Record the received outputs into this MCAP file");
     app.add_flag("--compare", opt->compare,
                  "Compare the outputs with the recording (header.seq, all but publish_stamp_ns)");
-    app.add_option("--compare-ignore", opt->compare_ignore,
-                   "Member left out of --compare (wall-clock diagnostics), e.g. solver.solve_time_us")
+    app.add_option(
+           "--compare-ignore", opt->compare_ignore,
+           "Member left out of --compare (wall-clock diagnostics), e.g. solver.solve_time_us")
         ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
-    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")->capture_default_str();
+    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")
+        ->capture_default_str();
     app.add_option("--deadline-ms", opt->deadline_ms,
                    "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
         ->capture_default_str();

@@ -4,10 +4,10 @@
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <atomic>
 #include <cstring>
@@ -53,8 +53,8 @@ class TypedReader final : public SampleReader, public fdds::DataReaderListener {
     if (!topic) return dds::Error{topic.error()};
     fdds::StatusMask mask = fdds::StatusMask::data_available();
     mask << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
-    r->reader_ = p.subscriber()->create_datareader(
-        *topic, recording_reader_qos(spec, p.settings()), r.get(), mask);
+    r->reader_ = p.subscriber()->create_datareader(*topic, recording_reader_qos(spec, p.settings()),
+                                                   r.get(), mask);
     if (r->reader_ == nullptr) {
       return dds::Error{"could not create the recording reader of '" + r->name_ + "'"};
     }
@@ -213,17 +213,15 @@ const TypeOps* find_type_ops(const std::string& type_name) {
   using namespace kite_msgs;  // NOLINT(google-build-using-namespace): the generated types
   static const Ops<Measurement, MeasurementPubSubType> measurement("kite_msgs::Measurement");
   static const Ops<KiteState, KiteStatePubSubType> state("kite_msgs::KiteState");
-  static const Ops<ModelParameters, ModelParametersPubSubType> params(
-      "kite_msgs::ModelParameters");
+  static const Ops<ModelParameters, ModelParametersPubSubType> params("kite_msgs::ModelParameters");
   static const Ops<ReferencePath, ReferencePathPubSubType> path("kite_msgs::ReferencePath");
   static const Ops<TrackingLimits, TrackingLimitsPubSubType> limits("kite_msgs::TrackingLimits");
-  static const Ops<HeadingCommand, HeadingCommandPubSubType> heading(
-      "kite_msgs::HeadingCommand");
+  static const Ops<HeadingCommand, HeadingCommandPubSubType> heading("kite_msgs::HeadingCommand");
   static const Ops<SteeringCommand, SteeringCommandPubSubType> steering(
       "kite_msgs::SteeringCommand");
   static const Ops<SimTruth, SimTruthPubSubType> truth("kite_msgs::SimTruth");
   static const Ops<Health, HealthPubSubType> health("kite_msgs::Health");
-  static const TypeOps* const all[] = {&measurement, &state,    &params, &path, &limits,
+  static const TypeOps* const all[] = {&measurement, &state,    &params, &path,  &limits,
                                        &heading,     &steering, &truth,  &health};
   for (const TypeOps* o : all) {
     if (type_name == o->type_name()) return o;

@@ -31,10 +31,10 @@ namespace kite::replay {
 struct SampleView {
   const uint8_t* data = nullptr;  // serialized payload incl. encapsulation header
   size_t size = 0;
-  uint64_t reception_ns = 0;      // now_ns() when taken
-  uint64_t publish_ns = 0;        // header.publish_stamp_ns of the sample
-  uint64_t stamp_ns = 0;          // header.stamp_ns
-  uint64_t seq = 0;               // header.seq
+  uint64_t reception_ns = 0;  // now_ns() when taken
+  uint64_t publish_ns = 0;    // header.publish_stamp_ns of the sample
+  uint64_t stamp_ns = 0;      // header.stamp_ns
+  uint64_t seq = 0;           // header.seq
 };
 using SampleSink = std::function<void(const SampleView&)>;
 
@@ -63,8 +63,8 @@ class SampleWriter {
 // `depth` so that a burst between two callbacks is not overwritten, data-sharing off
 // (a late reader would lose samples overwritten in the writer's depth-1 pool).
 eprosima::fastdds::dds::DataReaderQos recording_reader_qos(const dds::TopicSpec& spec,
-                                                            const dds::DdsSettings& s,
-                                                            int32_t depth = 1000);
+                                                           const dds::DdsSettings& s,
+                                                           int32_t depth = 1000);
 
 class TypeOps {
  public:
@@ -76,7 +76,8 @@ class TypeOps {
       const std::string& topic_name = {}) const = 0;
   // Writer of `topic_name` (default spec.name) with the registry writer QoS of `spec`.
   virtual dds::Result<std::unique_ptr<SampleWriter>> make_writer(
-      dds::Participant& p, const dds::TopicSpec& spec, const std::string& topic_name = {}) const = 0;
+      dds::Participant& p, const dds::TopicSpec& spec,
+      const std::string& topic_name = {}) const = 0;
 };
 
 // nullptr if `type_name` is not a project type.

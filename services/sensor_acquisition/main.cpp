@@ -12,9 +12,9 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
-#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include <array>
@@ -46,7 +46,8 @@ class AcquisitionNode : public kite::service::Node {
       return "cannot bind 127.0.0.1:" + std::to_string(g_opt.udp_port) + ": " +
              std::strerror(errno);
     }
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "sensor_acquisition");
+    auto p =
+        kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "sensor_acquisition");
     if (!p) return p.error();
     participant_ = std::move(*p);
     auto w = kite::dds::MeasurementWriter::create(*participant_, kite::dds::kMeasurement);

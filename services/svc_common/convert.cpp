@@ -193,7 +193,8 @@ void to_idl(const cascade::HeadingCommandMsg& in, const planner::ReferencePath* 
   auto& du = out->du_opt();
   du.resize(static_cast<std::size_t>(in.plan_rate.size()));
   const double ts = path != nullptr ? path->ts : 0.01;
-  for (int i = 0; i < in.plan_rate.size(); ++i) du[static_cast<std::size_t>(i)] = in.plan_rate[i] * ts;
+  for (int i = 0; i < in.plan_rate.size(); ++i)
+    du[static_cast<std::size_t>(i)] = in.plan_rate[i] * ts;
   auto& s = out->solver();
   s.status(in.solver.status);
   s.iterations(in.solver.iterations);
@@ -211,7 +212,8 @@ void to_msg(const kite_msgs::HeadingCommand& in, const planner::ReferencePath* p
   out->reference_index = in.reference_index();
   out->path_version = in.path_version();
   out->delay_prediction.clear();
-  for (const auto& p : in.delay_prediction()) out->delay_prediction.push_back(model::Vec2(p.theta(), p.phi()));
+  for (const auto& p : in.delay_prediction())
+    out->delay_prediction.push_back(model::Vec2(p.theta(), p.phi()));
   out->predicted_trajectory.clear();
   for (const auto& p : in.predicted_trajectory()) {
     out->predicted_trajectory.push_back(model::Vec2(p.theta(), p.phi()));

@@ -45,8 +45,7 @@ void HealthReporter::watch(const dds::ReaderBase& reader) {
   watched_.push_back({reader.spec().name, [r] { return r->missed_deadlines(); }});
 }
 
-void HealthReporter::watch_writer(const std::string& topic,
-                                  std::function<std::uint64_t()> missed) {
+void HealthReporter::watch_writer(const std::string& topic, std::function<std::uint64_t()> missed) {
   watched_.push_back({topic, std::move(missed)});
 }
 

@@ -3,8 +3,8 @@
 #include "dds/realtime.hpp"
 
 #include <sched.h>
-#include <sys/mman.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 #include <CLI/CLI.hpp>
 
 #include <cerrno>

@@ -53,14 +53,14 @@ class TrackingNode : public kite::service::Node {
     auto m = d::MeasurementReader::create(*participant_, d::kMeasurement);
     if (!m) return m.error();
     meas_r_ = std::move(*m);
-    auto c = d::HeadingCommandReader::create(*participant_, d::kHeadingCommand,
-                                             d::ReaderMode::kLatestBox,
-                                             [](kite_msgs::HeadingCommand& h) { kite::svc::reserve_bounds(h); });
+    auto c = d::HeadingCommandReader::create(
+        *participant_, d::kHeadingCommand, d::ReaderMode::kLatestBox,
+        [](kite_msgs::HeadingCommand& h) { kite::svc::reserve_bounds(h); });
     if (!c) return c.error();
     cmd_r_ = std::move(*c);
-    auto path = d::ReferencePathReader::create(*participant_, d::kReferencePath,
-                                               d::ReaderMode::kLatestBox,
-                                               [](kite_msgs::ReferencePath& m2) { kite::svc::reserve_bounds(m2); });
+    auto path = d::ReferencePathReader::create(
+        *participant_, d::kReferencePath, d::ReaderMode::kLatestBox,
+        [](kite_msgs::ReferencePath& m2) { kite::svc::reserve_bounds(m2); });
     if (!path) return path.error();
     path_r_ = std::move(*path);
     auto lim = d::TrackingLimitsReader::create(*participant_, d::kTrackingLimits);
@@ -104,7 +104,8 @@ class TrackingNode : public kite::service::Node {
       const bool silent = silent_ns >= deadline_ns_;
       if (silent) {
         uint64_t now = last_now_ + ts_ns_;
-        const bool tick = new_meas || now_wall - last_fault_step_ >= std::chrono::nanoseconds(ts_ns_);
+        const bool tick =
+            new_meas || now_wall - last_fault_step_ >= std::chrono::nanoseconds(ts_ns_);
         if (meas != nullptr && new_meas) now = std::max(now, meas->header().stamp_ns());
         if (have_state_) now = std::max(now, state_.header.stamp_ns + deadline_ns_);
         if (tick) {
@@ -134,7 +135,8 @@ class TrackingNode : public kite::service::Node {
       kite::svc::to_msg(*c, paths_.find(c->path_version()), ts_, &cmd_);
       have_cmd_ = true;
     }
-    const auto& out = core_->step(now, have_state_ ? &state_ : nullptr, have_cmd_ ? &cmd_ : nullptr);
+    const auto& out =
+        core_->step(now, have_state_ ? &state_ : nullptr, have_cmd_ ? &cmd_ : nullptr);
     kite::svc::to_idl(out, &steer_);
     steer_w_->write(steer_);
     health_.cycle_end();

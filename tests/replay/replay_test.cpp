@@ -80,8 +80,8 @@ std::string text(const Child& c) {
 long value(const Child& c, const std::string& key) {
   const std::string t = text(c);
   const auto pos = t.find("\n" + key + "=");
-  const auto at = pos == std::string::npos ? (t.rfind(key + "=", 0) == 0 ? 0 : std::string::npos)
-                                           : pos + 1;
+  const auto at =
+      pos == std::string::npos ? (t.rfind(key + "=", 0) == 0 ? 0 : std::string::npos) : pos + 1;
   if (at == std::string::npos) return -1;
   return std::stol(t.substr(at + key.size() + 1));
 }
@@ -127,8 +127,9 @@ std::string make_recording(const std::string& tag, int count, bool with_echo) {
   if (with_echo) echo = spawn(kTests + "replay_test_echo", {}, tag + "_echo");
   Child rec = spawn(kBin + "kite-recorder", {"--out", file, "--flush-s", "0.2"}, tag + "_rec");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  Child pub = spawn(kTests + "replay_test_publisher", {"--count", std::to_string(count), "--readers", with_echo ? "2" : "1"},
-                    tag + "_pub");
+  Child pub =
+      spawn(kTests + "replay_test_publisher",
+            {"--count", std::to_string(count), "--readers", with_echo ? "2" : "1"}, tag + "_pub");
   EXPECT_EQ(wait_exit(pub), 0) << text(pub);
   EXPECT_EQ(stop(rec), 0) << text(rec);
   if (with_echo) {
@@ -149,7 +150,7 @@ TEST(Recorder, RecordsEverySampleWithSchemasAndQos) {
     seqs.insert(seq_of(m.data));
     uint64_t pub = 0;
     kite::replay::read_header(m.data.data(), m.data.size(), nullptr, nullptr, &pub);
-    EXPECT_EQ(m.publish_time, pub);        // publish time = header.publish_stamp_ns
+    EXPECT_EQ(m.publish_time, pub);         // publish time = header.publish_stamp_ns
     EXPECT_GE(m.log_time, m.publish_time);  // received after it was published (same clock)
   }
   EXPECT_EQ(seqs.size(), static_cast<size_t>(n));
@@ -171,17 +172,19 @@ TEST(Recorder, RecordsEverySampleWithSchemasAndQos) {
   EXPECT_EQ(meas->metadata.at("qos.reliability"), "best_effort");
   EXPECT_EQ(meas->metadata.at("type_name"), "kite_msgs::Measurement");
   EXPECT_NE(meas->metadata.at("qos.deadline_ns"), "0");
-  EXPECT_EQ(r.channel_by_topic("model/parameters")->metadata.at("qos.durability"), "transient_local");
+  EXPECT_EQ(r.channel_by_topic("model/parameters")->metadata.at("qos.durability"),
+            "transient_local");
 }
 
 TEST(Recorder, KilledRecorderIsRecoverableToItsLastChunk) {
   const std::string file = tmp("killed.mcap");
   Child rec = spawn(kBin + "kite-recorder",
-                    {"--out", file, "--chunk-duration-s", "0.1", "--flush-s", "0.1",
-                     "--topics", "kite/measurement"},
+                    {"--out", file, "--chunk-duration-s", "0.1", "--flush-s", "0.1", "--topics",
+                     "kite/measurement"},
                     "killed_rec");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  Child pub = spawn(kTests + "replay_test_publisher", {"--count", "200", "--linger-ms", "600"}, "killed_pub");
+  Child pub = spawn(kTests + "replay_test_publisher", {"--count", "200", "--linger-ms", "600"},
+                    "killed_pub");
   ASSERT_EQ(wait_exit(pub), 0);
   EXPECT_EQ(stop(rec, SIGKILL), 128 + SIGKILL);
   mc::McapReader strict;
@@ -209,12 +212,13 @@ std::unique_ptr<Sink> subscribe(kite::dds::Participant& p, const kite::dds::Topi
   auto s = std::make_unique<Sink>();
   Sink* raw = s.get();
   auto r = kite::replay::find_type_ops(spec.type_name)
-               ->make_reader(p, spec,
-                             [raw](const kite::replay::SampleView& v) {
-                               std::lock_guard<std::mutex> l(raw->m);
-                               raw->data.emplace_back(v.data, v.data + v.size);
-                             },
-                             name);
+               ->make_reader(
+                   p, spec,
+                   [raw](const kite::replay::SampleView& v) {
+                     std::lock_guard<std::mutex> l(raw->m);
+                     raw->data.emplace_back(v.data, v.data + v.size);
+                   },
+                   name);
   EXPECT_TRUE(static_cast<bool>(r)) << r.error();
   if (r) s->reader = std::move(*r);
   return s;
@@ -233,11 +237,11 @@ TEST(Replay, TimedRemappedStartEnd) {
   auto params = subscribe(**p, kite::dds::kModelParameters, "test/parameters");
 
   // Whole file at rate 2, remapped: every sample, byte-identical, in order.
-  Child rp = spawn(kBin + "kite-replay",
-                   {file, "--rate", "2", "--remap", "kite/measurement=test/measurement",
-                    "--remap", "model/parameters=test/parameters", "--topics",
-                    "kite/measurement,model/parameters"},
-                   "timed_replay");
+  Child rp =
+      spawn(kBin + "kite-replay",
+            {file, "--rate", "2", "--remap", "kite/measurement=test/measurement", "--remap",
+             "model/parameters=test/parameters", "--topics", "kite/measurement,model/parameters"},
+            "timed_replay");
   ASSERT_EQ(wait_exit(rp), 0) << text(rp);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   {
@@ -262,12 +266,12 @@ TEST(Replay, TimedRemappedStartEnd) {
   for (const auto& m : meas) {
     expected += (m.log_time >= first + 1'000'000'000ULL && m.log_time <= first + 2'000'000'000ULL);
   }
-  Child part = spawn(kBin + "kite-replay",
-                     {file, "--start", "1", "--end", "2", "--remap",
-                      "kite/measurement=test/measurement", "--remap",
-                      "model/parameters=test/parameters", "--topics",
-                      "kite/measurement,model/parameters"},
-                     "timed_part");
+  Child part =
+      spawn(kBin + "kite-replay",
+            {file, "--start", "1", "--end", "2", "--remap", "kite/measurement=test/measurement",
+             "--remap", "model/parameters=test/parameters", "--topics",
+             "kite/measurement,model/parameters"},
+            "timed_part");
   ASSERT_EQ(wait_exit(part), 0) << text(part);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::lock_guard<std::mutex> l(sink->m);
@@ -284,7 +288,8 @@ TEST(Replay, BadInputNamesTheCulprit) {
   Child b = spawn(kBin + "kite-replay", {"/dev/null", "--rate", "0"}, "bad_b");
   EXPECT_NE(wait_exit(b), 0);
   EXPECT_NE(text(b).find("--rate"), std::string::npos) << text(b);
-  Child c = spawn(kBin + "kite-recorder", {"--out", tmp("bad.mcap"), "--topics", "no/such"}, "bad_c");
+  Child c =
+      spawn(kBin + "kite-recorder", {"--out", tmp("bad.mcap"), "--topics", "no/such"}, "bad_c");
   EXPECT_EQ(wait_exit(c), 1);
   EXPECT_NE(text(c).find("no/such"), std::string::npos) << text(c);
 }
@@ -297,9 +302,13 @@ TEST(Replay, LockstepReproducesAndDetectsAChange) {
     GTEST_SKIP() << "the live echo lost inputs (" << rec["kite/state"].size()
                  << " outputs for 300 inputs): the recording is no reference";
   }
-  const std::vector<std::string> args{file, "--lockstep", "--topics",
-                                      "kite/measurement,model/parameters", "--lockstep-output",
-                                      "kite/state", "--compare"};
+  const std::vector<std::string> args{file,
+                                      "--lockstep",
+                                      "--topics",
+                                      "kite/measurement,model/parameters",
+                                      "--lockstep-output",
+                                      "kite/state",
+                                      "--compare"};
   std::vector<std::vector<uint8_t>> runs[2];
   for (int run = 0; run < 2; ++run) {
     Child echo = spawn(kTests + "replay_test_echo", {}, "ls_echo" + std::to_string(run));

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   // Its own measurement reader: deep history, no data-sharing, so that a late wake-up on
   // a loaded machine loses no input of the live run (the recording is the reference).
   namespace f = eprosima::fastdds::dds;
-  auto topic = (*p)->topic(kite::dds::kMeasurement, f::TypeSupport(new kite_msgs::MeasurementPubSubType()));
+  auto topic =
+      (*p)->topic(kite::dds::kMeasurement, f::TypeSupport(new kite_msgs::MeasurementPubSubType()));
   if (!topic) {
     std::fprintf(stderr, "%s\n", topic.error().c_str());
     return 1;

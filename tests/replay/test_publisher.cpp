@@ -26,11 +26,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
-    if (k == "--count") count = v;
-    else if (k == "--period-ms") period_ms = v;
-    else if (k == "--linger-ms") linger_ms = v;
-    else if (k == "--wait-ms") wait_ms = v;
-    else if (k == "--readers") readers = v;
+    if (k == "--count")
+      count = v;
+    else if (k == "--period-ms")
+      period_ms = v;
+    else if (k == "--linger-ms")
+      linger_ms = v;
+    else if (k == "--wait-ms")
+      wait_ms = v;
+    else if (k == "--readers")
+      readers = v;
   }
   kite::dds::DdsSettings s;
   auto p = kite::dds::Participant::create(s, "replay_test_publisher");

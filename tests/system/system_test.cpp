@@ -122,17 +122,18 @@ TEST(System, FullFlight) {
   const std::string fly = out + "_fly";
   // (kite-fly's exit code is not checked: it currently crashes at exit after writing its
   // summary; the summary is what counts here.)
-  run(kBin + "/kite-fly --quiet --scenario " + kSrc + "/config/scenarios/paper_reelout.yaml --duration 30 --out " +
-      fly + " > /dev/null 2>&1");
+  run(kBin + "/kite-fly --quiet --scenario " + kSrc +
+      "/config/scenarios/paper_reelout.yaml --duration 30 --out " + fly + " > /dev/null 2>&1");
   const auto f = read_json(fly + "/summary.json");
   const double fly_err = f.value("path_error_rms_rad", -1.0);
   const double dds_err = s.value("path_error_rms_rad", -1.0);
   ASSERT_GT(fly_err, 0.0);
   ASSERT_GT(dds_err, 0.0);
   EXPECT_LE(dds_err, 2.0 * fly_err) << "DDS " << dds_err << " rad vs kite-fly " << fly_err;
-  std::printf("path error rms: DDS %.4f rad, kite-fly %.4f rad; latency p50 %.0f p99 %.0f max %.0f us\n",
-              dds_err, fly_err, s["latency_us"].value("p50", 0.0), s["latency_us"].value("p99", 0.0),
-              s["latency_us"].value("max", 0.0));
+  std::printf(
+      "path error rms: DDS %.4f rad, kite-fly %.4f rad; latency p50 %.0f p99 %.0f max %.0f us\n",
+      dds_err, fly_err, s["latency_us"].value("p50", 0.0), s["latency_us"].value("p99", 0.0),
+      s["latency_us"].value("max", 0.0));
 }
 
 TEST(System, GuidanceKilled) {
@@ -149,7 +150,8 @@ TEST(System, GuidanceKilled) {
   ASSERT_NE(fb, nullptr) << "no FALLBACK after the kill";
   // Within one deadline period: the first cycle whose command is older than the deadline
   // (stamps: command age of two periods at most).
-  EXPECT_LE(fb->field("stamp") - fb->field("cmd_stamp"), static_cast<uint64_t>(2 * kTs * 1e9) + kMs);
+  EXPECT_LE(fb->field("stamp") - fb->field("cmd_stamp"),
+            static_cast<uint64_t>(2 * kTs * 1e9) + kMs);
   EXPECT_LT(fb->wall_ns, restart);
   // Guidance loss alone never means FAULT (the state is still there). After the restart a
   // single late state on a loaded machine may give one FAULT cycle: not checked there.
@@ -159,9 +161,10 @@ TEST(System, GuidanceKilled) {
   const Event* normal = first_mode_after(ev, "NORMAL", restart);
   ASSERT_NE(normal, nullptr) << "no NORMAL after the restart";
   EXPECT_LT(normal->wall_ns - restart, 1000 * kMs);
-  std::printf("FALLBACK %.1f ms after the last command (stamps); NORMAL %.0f ms after the restart\n",
-              static_cast<double>(fb->field("stamp") - fb->field("cmd_stamp")) * 1e-6,
-              static_cast<double>(normal->wall_ns - restart) * 1e-6);
+  std::printf(
+      "FALLBACK %.1f ms after the last command (stamps); NORMAL %.0f ms after the restart\n",
+      static_cast<double>(fb->field("stamp") - fb->field("cmd_stamp")) * 1e-6,
+      static_cast<double>(normal->wall_ns - restart) * 1e-6);
 }
 
 TEST(System, EstimatorKilled) {
@@ -188,11 +191,13 @@ TEST(System, EstimatorKilled) {
 
 TEST(System, CorruptFrames) {
   const std::string out = out_dir("frames");
-  ASSERT_EQ(kite_run(out, 12, "--inject-faults-at 4"), 0) << "services must keep running; see " << out;
+  ASSERT_EQ(kite_run(out, 12, "--inject-faults-at 4"), 0)
+      << "services must keep running; see " << out;
   const auto s = read_json(out + "/summary.json");
   EXPECT_EQ(s.value("frames_rejected", 0), 6);
   const std::string by = s.value("frames_rejected_by_reason", std::string());
-  for (const char* k : {"crc=1", "length=1", "not_finite=1", "range=1", "duplicate=1", "reordered=1"}) {
+  for (const char* k :
+       {"crc=1", "length=1", "not_finite=1", "range=1", "duplicate=1", "reordered=1"}) {
     EXPECT_NE(by.find(k), std::string::npos) << k << " in '" << by << "'";
   }
   EXPECT_TRUE(s.value("completed", false));
@@ -228,8 +233,8 @@ int wait_exit(pid_t pid) {
 TEST(System, ServicesStartReportStop) {
   const std::string out = out_dir("services");
   std::system(("mkdir -p " + out).c_str());
-  const std::vector<std::string> names = {"kite_sim", "sensor_acquisition", "estimator",
-                                          "path_planner", "mpc_guidance", "tracking_loop"};
+  const std::vector<std::string> names = {"kite_sim",     "sensor_acquisition", "estimator",
+                                          "path_planner", "mpc_guidance",       "tracking_loop"};
   // A bad configuration is refused with exit code 2, before any DDS entity.
   for (const auto& n : names) {
     EXPECT_EQ(run(kBin + "/kite-" + n + " --set mpc.horizon=500 > /dev/null 2>&1"), 2) << n;
@@ -237,8 +242,9 @@ TEST(System, ServicesStartReportStop) {
     EXPECT_EQ(run(kBin + "/kite-" + n + " --domain-id 999 > /dev/null 2>&1"), 2) << n;
   }
   const std::string domain = "--domain-id=" + std::to_string(201 + getpid() % 30);
-  Child mon = spawn({kBin + "/kite-monitor", domain, "--duration", "5", "--summary", out + "/monitor.json"},
-                    out + "/monitor.log");
+  Child mon =
+      spawn({kBin + "/kite-monitor", domain, "--duration", "5", "--summary", out + "/monitor.json"},
+            out + "/monitor.log");
   std::vector<Child> kids;
   const std::string port = std::to_string(30000 + getpid() % 20000);
   for (const auto& n : names) {

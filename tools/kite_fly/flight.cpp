@@ -7,46 +7,71 @@
 
 namespace kite::fly {
 
-const char* const kWallClockKeys[6] = {"wall_s",         "realtime_factor", "cpu_s",
-                                       "realtime_factor_cpu", "qp_time_us_p99", "qp_time_us_max"};
+const char* const kWallClockKeys[6] = {"wall_s",         "realtime_factor",
+                                       "cpu_s",          "realtime_factor_cpu",
+                                       "qp_time_us_p99", "qp_time_us_max"};
 
 const char* to_string(Ablation a) {
   switch (a) {
-    case Ablation::kFull: return "full";
-    case Ablation::kNoDelayCompensation: return "no_delay_compensation";
-    case Ablation::kNoRateBound: return "no_rate_bound";
-    case Ablation::kFrozenParameters: return "frozen_parameters";
-    case Ablation::kUnconstrained: return "unconstrained";
-    case Ablation::kC0MaximisingLr: return "c0_maximising_lr";
+    case Ablation::kFull:
+      return "full";
+    case Ablation::kNoDelayCompensation:
+      return "no_delay_compensation";
+    case Ablation::kNoRateBound:
+      return "no_rate_bound";
+    case Ablation::kFrozenParameters:
+      return "frozen_parameters";
+    case Ablation::kUnconstrained:
+      return "unconstrained";
+    case Ablation::kC0MaximisingLr:
+      return "c0_maximising_lr";
   }
   return "?";
 }
 
 const char* describe(Ablation a) {
   switch (a) {
-    case Ablation::kFull: return "(a) full method";
-    case Ablation::kNoDelayCompensation: return "(b) no delay compensation";
-    case Ablation::kNoRateBound: return "(c) no rate bound (l_r = inf)";
-    case Ablation::kFrozenParameters: return "(d) parameters frozen at the initial guess";
-    case Ablation::kUnconstrained: return "(e) unconstrained predecessor guidance";
-    case Ablation::kC0MaximisingLr: return "(f) C0 maximising l_r";
+    case Ablation::kFull:
+      return "(a) full method";
+    case Ablation::kNoDelayCompensation:
+      return "(b) no delay compensation";
+    case Ablation::kNoRateBound:
+      return "(c) no rate bound (l_r = inf)";
+    case Ablation::kFrozenParameters:
+      return "(d) parameters frozen at the initial guess";
+    case Ablation::kUnconstrained:
+      return "(e) unconstrained predecessor guidance";
+    case Ablation::kC0MaximisingLr:
+      return "(f) C0 maximising l_r";
   }
   return "?";
 }
 
 std::vector<Ablation> all_ablations() {
-  return {Ablation::kFull,          Ablation::kNoDelayCompensation, Ablation::kNoRateBound,
-          Ablation::kFrozenParameters, Ablation::kUnconstrained,     Ablation::kC0MaximisingLr};
+  return {Ablation::kFull,          Ablation::kNoDelayCompensation,
+          Ablation::kNoRateBound,   Ablation::kFrozenParameters,
+          Ablation::kUnconstrained, Ablation::kC0MaximisingLr};
 }
 
 void apply(Ablation a, config::SystemConfig* c, mpc::MpcSettings* m) {
   switch (a) {
-    case Ablation::kFull: break;
-    case Ablation::kNoDelayCompensation: m->delay_compensation = false; break;
-    case Ablation::kNoRateBound: c->cascade.rate_bound = false; break;
-    case Ablation::kFrozenParameters: c->cascade.adapt = false; break;
-    case Ablation::kUnconstrained: m->constrained = false; break;
-    case Ablation::kC0MaximisingLr: c->cascade.c0_policy = cascade::C0Policy::kMaximiseLr; break;
+    case Ablation::kFull:
+      break;
+    case Ablation::kNoDelayCompensation:
+      m->delay_compensation = false;
+      break;
+    case Ablation::kNoRateBound:
+      c->cascade.rate_bound = false;
+      break;
+    case Ablation::kFrozenParameters:
+      c->cascade.adapt = false;
+      break;
+    case Ablation::kUnconstrained:
+      m->constrained = false;
+      break;
+    case Ablation::kC0MaximisingLr:
+      c->cascade.c0_policy = cascade::C0Policy::kMaximiseLr;
+      break;
   }
 }
 
@@ -113,7 +138,8 @@ void Flight::apply_params(const cascade::ModelParametersMsg& p) {
     const auto& path = out.path.path;
     path_xi_ = path.xi;
     path_u_.resize(path.xi.size());
-    for (std::size_t i = 0; i < path.xi.size(); ++i) path_u_[i] = unit(path.xi[i](0), path.xi[i](1));
+    for (std::size_t i = 0; i < path.xi.size(); ++i)
+      path_u_[i] = unit(path.xi[i](0), path.xi[i](1));
     near_index_ = -1;
     PathRecord rec;
     rec.t = time_s();
@@ -298,7 +324,10 @@ bool Flight::step() {
   // Azimuth crossings of the centre (hysteresis 0.05 rad), each direction.
   const int side = tr.phi_rad > 0.05 ? 1 : (tr.phi_rad < -0.05 ? -1 : side_);
   if (side_ != 0 && side != side_) {
-    if (side > 0) ++summary_.azimuth_crossings_pos; else ++summary_.azimuth_crossings_neg;
+    if (side > 0)
+      ++summary_.azimuth_crossings_pos;
+    else
+      ++summary_.azimuth_crossings_neg;
   }
   side_ = side;
   k_eff_sum_ += tr.K_eff;

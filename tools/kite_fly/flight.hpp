@@ -32,12 +32,12 @@ namespace kite::fly {
 
 // The ablations of issue 4, item 6.
 enum class Ablation {
-  kFull,               // (a) the method of the paper
-  kNoDelayCompensation,// (b) the MPC starts from xi_k (no d-step prediction)
-  kNoRateBound,        // (c) l_r = infinity (1e3 rad/s) in the MPC and the planner
-  kFrozenParameters,   // (d) parameters frozen at cascade.initial
-  kUnconstrained,      // (e) the predecessor's unconstrained guidance (no input/rate/state bounds)
-  kC0MaximisingLr,     // (f) C0 maximising l_r instead of c0_margin x the robust maximum
+  kFull,                 // (a) the method of the paper
+  kNoDelayCompensation,  // (b) the MPC starts from xi_k (no d-step prediction)
+  kNoRateBound,          // (c) l_r = infinity (1e3 rad/s) in the MPC and the planner
+  kFrozenParameters,     // (d) parameters frozen at cascade.initial
+  kUnconstrained,   // (e) the predecessor's unconstrained guidance (no input/rate/state bounds)
+  kC0MaximisingLr,  // (f) C0 maximising l_r instead of c0_margin x the robust maximum
 };
 const char* to_string(Ablation a);
 const char* describe(Ablation a);
@@ -46,26 +46,26 @@ std::vector<Ablation> all_ablations();
 void apply(Ablation a, config::SystemConfig* c, mpc::MpcSettings* m);
 
 struct FlightOptions {
-  double duration_s = 0.0;    // [s] <= 0: sim.duration_s
-  double eval_start_s = 10.0; // [s] metrics from this time on
+  double duration_s = 0.0;     // [s] <= 0: sim.duration_s
+  double eval_start_s = 10.0;  // [s] metrics from this time on
   Ablation ablation = Ablation::kFull;
   bool record = true;                  // keep one CycleRecord per cycle
   std::vector<double> snapshot_times;  // [s] MPC snapshots (Fig. 5/6)
 };
 
 struct CycleRecord {
-  double t;                             // [s]
-  double meas_theta, meas_phi, meas_r;  // measured
-  double est_theta, est_phi, est_gamma; // estimated
+  double t;                              // [s]
+  double meas_theta, meas_phi, meas_r;   // measured
+  double est_theta, est_phi, est_gamma;  // estimated
   double true_theta, true_phi, true_r, true_gamma;
-  double gamma_cmd, gamma_hat, delta;   // command, Smith prediction, steering [m]
-  int mode;                             // steering mode (kSteering*)
-  double ref_theta, ref_phi;            // nearest reference point to the true position
+  double gamma_cmd, gamma_hat, delta;  // command, Smith prediction, steering [m]
+  int mode;                            // steering mode (kSteering*)
+  double ref_theta, ref_phi;           // nearest reference point to the true position
   double path_error_rad;
-  double l_r, c0, K, t_d, v, r;         // in force (identified)
-  double K_eff, t_d_eff;                // plant truth
+  double l_r, c0, K, t_d, v, r;  // in force (identified)
+  double K_eff, t_d_eff;         // plant truth
   int qp_iterations;
-  double qp_time_us;                    // wall clock of the guidance step
+  double qp_time_us;  // wall clock of the guidance step
   std::uint32_t path_id;
 };
 
@@ -92,8 +92,8 @@ struct PathRecord {
 struct IdentRecord {
   double t = 0.0;
   bool accepted = false;
-  double K = 0.0, t_d = 0.0, v = 0.0, r = 0.0;         // parameters in use after the attempt
-  double K_true = 0.0, t_d_true = 0.0;                 // plant truth averaged over the fit window
+  double K = 0.0, t_d = 0.0, v = 0.0, r = 0.0;  // parameters in use after the attempt
+  double K_true = 0.0, t_d_true = 0.0;          // plant truth averaged over the fit window
   double r2 = 0.0, sharpness = 0.0, fit_K = 0.0, fit_t_d = 0.0;  // statistics of the attempt
   std::string reason;
 };
@@ -101,9 +101,10 @@ struct IdentRecord {
 struct Summary {
   double duration_s = 0.0;
   double wall_s = 0.0;
-  double realtime_factor = 0.0;      // duration / wall time
-  double cpu_s = 0.0;                // process CPU time of the flight loop
-  double realtime_factor_cpu = 0.0;  // duration / CPU time (what the machine's load does not change)
+  double realtime_factor = 0.0;  // duration / wall time
+  double cpu_s = 0.0;            // process CPU time of the flight loop
+  double realtime_factor_cpu =
+      0.0;  // duration / CPU time (what the machine's load does not change)
   double path_error_rms_rad = 0.0, path_error_max_rad = 0.0, path_error_rms_m = 0.0;
   double min_elevation_rad = 0.0;
   double state_bound_violation_fraction = 0.0;

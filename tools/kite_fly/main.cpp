@@ -24,8 +24,9 @@
 #endif
 
 int main(int argc, char** argv) {
-  CLI::App app{"kite-fly: estimator, planner, MPC guidance and tracking loop against the kite "
-               "simulator in one process"};
+  CLI::App app{
+      "kite-fly: estimator, planner, MPC guidance and tracking loop against the kite "
+      "simulator in one process"};
   std::string config_path = std::string(KITE_SOURCE_DIR) + "/config/default.yaml";
   std::string scenario;
   std::vector<std::string> overrides;

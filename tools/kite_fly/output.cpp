@@ -88,8 +88,7 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
                    r.t, r.meas_theta, r.meas_phi, r.meas_r, r.est_theta, r.est_phi, r.est_gamma,
                    r.true_theta, r.true_phi, r.true_r, r.true_gamma, r.gamma_cmd, r.gamma_hat,
                    r.delta, r.mode, r.ref_theta, r.ref_phi, r.path_error_rad, r.l_r, r.c0, r.K,
-                   r.t_d, r.v, r.r, r.K_eff, r.t_d_eff, r.qp_iterations, r.qp_time_us,
-                   r.path_id);
+                   r.t_d, r.v, r.r, r.K_eff, r.t_d_eff, r.qp_iterations, r.qp_time_us, r.path_id);
     }
     std::fclose(fp);
   }
@@ -120,8 +119,8 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
     for (std::size_t i = 0; i <= r.xi.size(); i += step) {
       const auto& x = r.xi[i % r.xi.size()];  // closes the loop for plotting
       p << r.path_id << ',' << r.t << ',' << r.omega << ',' << r.l_r << ',' << r.c0 << ','
-        << r.params.K << ',' << r.params.t_d << ',' << r.params.v << ',' << r.params.r << ','
-        << i << ',' << x(0) << ',' << x(1) << '\n';
+        << r.params.K << ',' << r.params.t_d << ',' << r.params.v << ',' << r.params.r << ',' << i
+        << ',' << x(0) << ',' << x(1) << '\n';
     }
   }
   if (!(e = write_text(dir + "/paths.csv", p.str())).empty()) return e;

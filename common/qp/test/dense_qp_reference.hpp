@@ -138,9 +138,9 @@ DenseReferenceResult<NX, NU> dense_reference_solve(const LtvQp<NX, NU>& qp) {
     const VectorXd rd = Hm * y + g + G.transpose() * lam;
     const VectorXd rp = G * y + s - h;
     const double mu = m > 0 ? s.dot(lam) / m : 0.0;
-    const double scale = std::max({1.0, g.lpNorm<Eigen::Infinity>(),
-                                   (Hm * y).lpNorm<Eigen::Infinity>(),
-                                   (G.transpose() * lam).lpNorm<Eigen::Infinity>()});
+    const double scale =
+        std::max({1.0, g.lpNorm<Eigen::Infinity>(), (Hm * y).lpNorm<Eigen::Infinity>(),
+                  (G.transpose() * lam).lpNorm<Eigen::Infinity>()});
     res.iterations = it;
     res.rd = rd.lpNorm<Eigen::Infinity>() / scale;
     res.rp = rp.lpNorm<Eigen::Infinity>();
@@ -176,7 +176,8 @@ DenseReferenceResult<NX, NU> dense_reference_solve(const LtvQp<NX, NU>& qp) {
     const double aa = std::min(frac(s, dsa), frac(lam, dla));
     const double mua = (s + aa * dsa).dot(lam + aa * dla) / m;
     const double sg = std::pow(mua / mu, 3.0);
-    const VectorXd rc = s.cwiseProduct(lam) + dsa.cwiseProduct(dla) - VectorXd::Constant(m, sg * mu);
+    const VectorXd rc =
+        s.cwiseProduct(lam) + dsa.cwiseProduct(dla) - VectorXd::Constant(m, sg * mu);
     direction(rc, &dy, &ds, &dl);
     const double a = std::min(1.0, 0.99 * std::min(frac(s, ds), frac(lam, dl)));
     y += a * dy;

@@ -30,12 +30,18 @@ enum class InstanceKind {
 
 inline const char* to_string(InstanceKind k) {
   switch (k) {
-    case InstanceKind::kKite: return "kite";
-    case InstanceKind::kTightInputs: return "tight_inputs";
-    case InstanceKind::kTightRates: return "tight_rates";
-    case InstanceKind::kViolatedSoft: return "violated_soft";
-    case InstanceKind::kPartialBounds: return "partial_bounds";
-    case InstanceKind::kGeneric: return "generic";
+    case InstanceKind::kKite:
+      return "kite";
+    case InstanceKind::kTightInputs:
+      return "tight_inputs";
+    case InstanceKind::kTightRates:
+      return "tight_rates";
+    case InstanceKind::kViolatedSoft:
+      return "violated_soft";
+    case InstanceKind::kPartialBounds:
+      return "partial_bounds";
+    case InstanceKind::kGeneric:
+      return "generic";
   }
   return "?";
 }
@@ -56,11 +62,11 @@ LtvQp<2, 1> make_kite_instance(Rng& rng, InstanceKind kind, int H = 30) {
   const double r = uni(100.0, 220.0);  // [m]
   const double w = v / r;              // [rad/s]
   double lm = 2.5;
-  double lr = uni(0.6, 1.5);           // [1/s]
-  const double amp = uni(1.2, 2.4);    // [rad] heading amplitude of the reference
-  const double om = uni(0.3, 1.2);     // [rad/s] reference heading frequency
+  double lr = uni(0.6, 1.5);         // [1/s]
+  const double amp = uni(1.2, 2.4);  // [rad] heading amplitude of the reference
+  const double om = uni(0.3, 1.2);   // [rad/s] reference heading frequency
   const double p0 = uni(-M_PI, M_PI);
-  double sx = 0.05;                    // [rad] initial deviation scale
+  double sx = 0.05;  // [rad] initial deviation scale
   if (kind == InstanceKind::kTightInputs) {
     lm = amp + uni(0.0, 0.1);
     sx = 0.3;

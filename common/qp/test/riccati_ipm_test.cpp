@@ -129,19 +129,18 @@ double kkt_violation(const LtvQp<NX, NU>& qp, const LtvQpSolution<NX, NU>& s) {
         neg(e);
         neg(s.lam_e[i][j]);
         upd(e * s.lam_e[i][j], 1.0);
-        const double ste = 2.0 * qp.S[i][j] * e + qp.s[i][j] - s.lam_xmin[i][j] -
-                           s.lam_xmax[i][j] - s.lam_e[i][j];
-        upd(ste, 1.0 + std::max({2.0 * qp.S[i][j] * std::abs(e), s.lam_xmin[i][j],
-                                 s.lam_xmax[i][j], s.lam_e[i][j]}));
+        const double ste =
+            2.0 * qp.S[i][j] * e + qp.s[i][j] - s.lam_xmin[i][j] - s.lam_xmax[i][j] - s.lam_e[i][j];
+        upd(ste, 1.0 + std::max({2.0 * qp.S[i][j] * std::abs(e), s.lam_xmin[i][j], s.lam_xmax[i][j],
+                                 s.lam_e[i][j]}));
       }
-      double stx = 2.0 * qp.Q[i][j] * x + qp.q[i][j] - s.pi[i][j] - s.lam_xmin[i][j] +
-                   s.lam_xmax[i][j];
+      double stx =
+          2.0 * qp.Q[i][j] * x + qp.q[i][j] - s.pi[i][j] - s.lam_xmin[i][j] + s.lam_xmax[i][j];
       if (i < H) stx += qp.A[i].col(j).dot(s.pi[i + 1]);
       upd(stx, 1.0 + std::max({std::abs(s.pi[i][j]), s.lam_xmin[i][j], s.lam_xmax[i][j]}));
     }
   return worst;
 }
-
 
 struct Outcome {
   QpStats stats;
@@ -201,10 +200,11 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
   std::mt19937_64 rng(20261214);
   Solver solver(kH, tight_settings());
   Sol sol(kH);
-  const InstanceKind kinds[] = {InstanceKind::kKite,         InstanceKind::kTightInputs,
-                                InstanceKind::kTightRates,   InstanceKind::kViolatedSoft,
+  const InstanceKind kinds[] = {InstanceKind::kKite,          InstanceKind::kTightInputs,
+                                InstanceKind::kTightRates,    InstanceKind::kViolatedSoft,
                                 InstanceKind::kPartialBounds, InstanceKind::kGeneric};
-  int n = 0, n_near = 0, n_unpolished = 0, n_outliers = 0, n_pos_slack = 0, n_active_u = 0, n_active_du = 0, n_off = 0;
+  int n = 0, n_near = 0, n_unpolished = 0, n_outliers = 0, n_pos_slack = 0, n_active_u = 0,
+      n_active_du = 0, n_off = 0;
   double worst_diff = 0.0, worst_kkt = 0.0;
   for (int rep = 0; rep < 170; ++rep)
     for (InstanceKind kind : kinds) {
@@ -218,8 +218,8 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
       n_near += near;
       ASSERT_TRUE(st.status == QpStatus::kSolved || near)
           << testing::to_string(kind) << " rep " << rep << " " << st.message << " it "
-          << st.iterations << " rp " << st.primal_residual << " rd " << st.dual_residual
-          << " gap " << st.duality_gap;
+          << st.iterations << " rp " << st.primal_residual << " rd " << st.dual_residual << " gap "
+          << st.duality_gap;
       const auto ref = testing::dense_reference_solve(qp);
       ASSERT_TRUE(ref.converged) << testing::to_string(kind) << " rep " << rep;
       const double d = max_abs_diff(sol, ref, kH);
@@ -261,13 +261,15 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
   EXPECT_GT(n_off, 150);
   RecordProperty("worst_diff", std::to_string(worst_diff));
   RecordProperty("worst_kkt", std::to_string(worst_kkt));
-  std::printf("near-solved (safeguard stop) %d, reference not polished %d, strict cases "
-              "above 1e-6: %d\n", n_near, n_unpolished, n_outliers);
-  std::printf("instances %d: positive slacks %d, active input bounds %d, active rate bounds %d, "
-              "with bounds off %d; worst |diff| %.3g, worst KKT %.3g\n",
-              n, n_pos_slack, n_active_u, n_active_du, n_off, worst_diff, worst_kkt);
+  std::printf(
+      "near-solved (safeguard stop) %d, reference not polished %d, strict cases "
+      "above 1e-6: %d\n",
+      n_near, n_unpolished, n_outliers);
+  std::printf(
+      "instances %d: positive slacks %d, active input bounds %d, active rate bounds %d, "
+      "with bounds off %d; worst |diff| %.3g, worst KKT %.3g\n",
+      n, n_pos_slack, n_active_u, n_active_du, n_off, worst_diff, worst_kkt);
 }
-
 
 TEST(RiccatiIpm, InvalidInputIsReportedNotCrashed) {
   std::mt19937_64 rng(3);
