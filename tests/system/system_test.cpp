@@ -138,7 +138,10 @@ TEST(System, FullFlight) {
 
 TEST(System, GuidanceKilled) {
   const std::string out = out_dir("guidance");
-  ASSERT_EQ(kite_run(out, 24, "--fault mpc_guidance:12:15"), 0) << "see " << out;
+  // With the real-time levers, as the deployment runs: without them a loaded 2-core machine
+  // delivers the odd state more than one deadline late, which rightly gives a FAULT cycle
+  // that is not caused by the guidance outage under test.
+  ASSERT_EQ(kite_run(out, 24, "--rt --fault mpc_guidance:12:15"), 0) << "see " << out;
   const auto s = read_json(out + "/summary.json");
   expect_airborne(s);
   const uint64_t kill = fault_time(out, "kill");
@@ -169,7 +172,7 @@ TEST(System, GuidanceKilled) {
 
 TEST(System, EstimatorKilled) {
   const std::string out = out_dir("estimator");
-  ASSERT_EQ(kite_run(out, 22, "--fault estimator:12:14"), 0) << "see " << out;
+  ASSERT_EQ(kite_run(out, 22, "--rt --fault estimator:12:14"), 0) << "see " << out;
   const uint64_t kill = fault_time(out, "kill");
   const uint64_t restart = fault_time(out, "restart");
   ASSERT_GT(kill, 0U);
