@@ -174,7 +174,7 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& q,
   const auto proto = b.discovery_config.discoveryProtocol;
   if (proto == rtps::DiscoveryProtocol_t::SIMPLE && b.initialPeersList.empty()) {
     return "builtin.initialPeersList is empty with simple discovery: Fast DDS would add the "
-           "multicast initial peer 239.255.0.1";
+           "default multicast initial peer (the RTPS well-known group)";
   }
   for (const auto& server : b.discovery_config.m_DiscoveryServers) {
     if (!server.metatrafficMulticastLocatorList.empty()) {
