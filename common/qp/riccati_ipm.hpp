@@ -98,8 +98,9 @@ class RiccatiIpm {
     void resize(std::size_t n) {
       on.assign(n, std::array<bool, N>{});
       for (auto* v :
-           {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best, &lam_best})
+           {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best, &lam_best}) {
         v->assign(n, Vec::Zero());
+      }
     }
   };
 

@@ -31,10 +31,12 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
   }
   const auto n = static_cast<std::size_t>(horizon_ + 1);
   for (auto* v : {&x_, &e_, &pi_, &x_best_, &e_best_, &pi_best_, &rdx_, &rde_, &rdyn_, &qxx_, &hxe_,
-                  &hee_, &rte_, &rtx_, &dx_, &de_, &dpi_})
+                  &hee_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
     v->assign(n, VecX::Zero());
-  for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_})
+  }
+  for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_}) {
     v->assign(n, VecU::Zero());
+  }
   e_on_.assign(n, std::array<bool, NX>{});
   umin_.resize(n);
   umax_.resize(n);
@@ -59,13 +61,15 @@ const char* RiccatiIpm<NX, NU>::validate_qp(const Qp& qp, const Solution* sol, i
   if (qp.A.size() < n || qp.B.size() < n || qp.c.size() < n || qp.Q.size() < n || qp.q.size() < n ||
       qp.R.size() < n || qp.r.size() < n || qp.S.size() < n || qp.s.size() < n ||
       qp.xmin.size() < n || qp.xmax.size() < n || qp.umin.size() < n || qp.umax.size() < n ||
-      qp.dumin.size() < n || qp.dumax.size() < n)
+      qp.dumin.size() < n || qp.dumax.size() < n) {
     return "qp arrays are shorter than H+1 (use LtvQp::resize)";
+  }
   if (sol->x.size() < n || sol->u.size() < n || sol->e.size() < n || sol->pi.size() < n ||
       sol->lam_umin.size() < n || sol->lam_umax.size() < n || sol->lam_dumin.size() < n ||
       sol->lam_dumax.size() < n || sol->lam_xmin.size() < n || sol->lam_xmax.size() < n ||
-      sol->lam_e.size() < n)
+      sol->lam_e.size() < n) {
     return "solution arrays are shorter than H+1 (use LtvQpSolution::resize)";
+  }
   if (!qp.x0.allFinite()) return "x0 is not finite";
   if (!qp.u_prev.allFinite()) return "u_prev is not finite";
   const int H = horizon_;
@@ -202,13 +206,14 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
       gs = std::max(gs, (2.0 * qp.Q[k].cwiseProduct(x_[k]) + qp.q[k]).cwiseAbs().maxCoeff());
       gs = std::max(gs, (2.0 * qp.S[k].cwiseProduct(e_[k]) + qp.s[k]).cwiseAbs().maxCoeff());
     }
-    if (i < H)
+    if (i < H) {
       gs = std::max(gs, (2.0 * qp.R[k].cwiseProduct(u_[k]) + qp.r[k]).cwiseAbs().maxCoeff());
+    }
   }
   const double l0 = settings_.init_dual * gs;
   const double mu0 = settings_.init_slack * l0;
   auto init = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         const int jj = static_cast<int>(j);
         if (b.on[k][j]) {
@@ -221,6 +226,7 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
           b.lam[k][jj] = 0.0;
         }
       }
+    }
   };
   init(umin_);
   init(umax_);
@@ -251,8 +257,9 @@ template <int NX, int NU>
 void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   const int H = horizon_;
   auto shift = [&](auto& v, int first, int last) {
-    for (int i = first; i < last; ++i)
+    for (int i = first; i < last; ++i) {
       v[static_cast<std::size_t>(i)] = v[static_cast<std::size_t>(i + 1)];
+    }
   };
   shift(u_, 0, H - 1);
   shift(x_, 1, H);
@@ -263,7 +270,7 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   auto prep = [&](auto& b, int first, int last) {
     shift(b.t, first, last);
     shift(b.lam, first, last);
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         const int jj = static_cast<int>(j);
         if (b.on[k][j]) {
@@ -274,6 +281,7 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
           b.lam[k][jj] = 0.0;
         }
       }
+    }
   };
   prep(umin_, 0, H - 1);
   prep(umax_, 0, H - 1);
@@ -282,10 +290,13 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   prep(xmin_, 1, H);
   prep(xmax_, 1, H);
   prep(esl_, 1, H);
-  for (int i = 1; i <= H; ++i)
-    for (int j = 0; j < NX; ++j)
-      if (!e_on_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)])
+  for (int i = 1; i <= H; ++i) {
+    for (int j = 0; j < NX; ++j) {
+      if (!e_on_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]) {
         e_[static_cast<std::size_t>(i)][j] = 0.0;
+      }
+    }
+  }
 }
 
 template <int NX, int NU>
@@ -368,13 +379,15 @@ void RiccatiIpm<NX, NU>::residuals(const Qp& qp) {
     rd = amax(rd, inf_norm(r));
   }
   auto acc = [&](const auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k)
-      for (std::size_t j = 0; j < b.on[k].size(); ++j)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
+      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         if (b.on[k][j]) {
           const int jj = static_cast<int>(j);
           rp = amax(rp, std::abs(b.rp[k][jj]));
           comp += b.t[k][jj] * b.lam[k][jj];
         }
+      }
+    }
   };
   acc(umin_);
   acc(umax_);
@@ -393,11 +406,12 @@ template <int NX, int NU>
 bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
   const int H = horizon_;
   auto sig = [](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         const int jj = static_cast<int>(j);
         b.sig[k][jj] = b.on[k][j] ? b.lam[k][jj] / b.t[k][jj] : 0.0;
       }
+    }
   };
   sig(umin_);
   sig(umax_);
@@ -497,7 +511,7 @@ template <int NX, int NU>
 void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_mu) {
   const int H = horizon_;
   auto beta = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         const int jj = static_cast<int>(j);
         if (!b.on[k][j]) {
@@ -508,6 +522,7 @@ void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_m
         if (corrector) rc += b.dt_aff[k][jj] * b.dlam_aff[k][jj] - sigma_mu;
         b.beta[k][jj] = (rc + b.lam[k][jj] * b.rp[k][jj]) / b.t[k][jj];
       }
+    }
   };
   beta(umin_);
   beta(umax_);
@@ -521,8 +536,9 @@ void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_m
     const auto k = static_cast<std::size_t>(i);
     rte_[k] = rde_[k] + xmin_.beta[k] + xmax_.beta[k] + esl_.beta[k];
     rtx_[k] = rdx_[k] + xmin_.beta[k] - xmax_.beta[k];
-    for (int j = 0; j < NX; ++j)
+    for (int j = 0; j < NX; ++j) {
       if (e_on_[k][static_cast<std::size_t>(j)]) rtx_[k][j] -= hxe_[k][j] / hee_[k][j] * rte_[k][j];
+    }
   }
   for (int i = 0; i < H; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -559,10 +575,11 @@ void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_m
   du_[static_cast<std::size_t>(H)].setZero();
   for (int i = 1; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NX; ++j)
+    for (int j = 0; j < NX; ++j) {
       de_[k][j] = e_on_[k][static_cast<std::size_t>(j)]
                       ? -(rte_[k][j] + hxe_[k][j] * dx_[k][j]) / hee_[k][j]
                       : 0.0;
+    }
   }
   // Bound slack and multiplier directions: dt = D dv + rp, dlam = -(rc + lam dt) / t.
   auto rec = [&](auto& b, std::size_t k, int j, double ddv) {
@@ -611,13 +628,14 @@ double RiccatiIpm<NX, NU>::max_step(bool affine) const {
   auto scan = [&](const auto& b) {
     const auto& dt = affine ? b.dt_aff : b.dt;
     const auto& dl = affine ? b.dlam_aff : b.dlam;
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         if (!b.on[k][j]) continue;
         const int jj = static_cast<int>(j);
         if (dt[k][jj] < 0.0) a = std::min(a, -b.t[k][jj] / dt[k][jj]);
         if (dl[k][jj] < 0.0) a = std::min(a, -b.lam[k][jj] / dl[k][jj]);
       }
+    }
   };
   scan(umin_);
   scan(umax_);
@@ -642,13 +660,14 @@ void RiccatiIpm<NX, NU>::take_step(double alpha) {
     }
   }
   auto upd = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k)
+    for (std::size_t k = 0; k < b.on.size(); ++k) {
       for (std::size_t j = 0; j < b.on[k].size(); ++j) {
         if (!b.on[k][j]) continue;
         const int jj = static_cast<int>(j);
         b.t[k][jj] += alpha * b.dt[k][jj];
         b.lam[k][jj] += alpha * b.dlam[k][jj];
       }
+    }
   };
   upd(umin_);
   upd(umax_);
@@ -700,10 +719,13 @@ double RiccatiIpm<NX, NU>::objective(const Qp& qp) const {
     const auto k = static_cast<std::size_t>(i);
     f += x_[k].dot(qp.Q[k].cwiseProduct(x_[k])) + qp.q[k].dot(x_[k]);
     if (i < H) f += u_[k].dot(qp.R[k].cwiseProduct(u_[k])) + qp.r[k].dot(u_[k]);
-    if (i >= 1)
-      for (int j = 0; j < NX; ++j)
-        if (e_on_[k][static_cast<std::size_t>(j)])
+    if (i >= 1) {
+      for (int j = 0; j < NX; ++j) {
+        if (e_on_[k][static_cast<std::size_t>(j)]) {
           f += qp.S[k][j] * e_[k][j] * e_[k][j] + qp.s[k][j] * e_[k][j];
+        }
+      }
+    }
   }
   return f;
 }
@@ -751,10 +773,11 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
   }
   setup_masks(qp);
   const bool warm = settings_.warm_start && have_warm_;
-  if (warm)
+  if (warm) {
     warm_start(qp);
-  else
+  } else {
     cold_start(qp);
+  }
   iterate(qp, &st);
   if (warm && st.status != QpStatus::kSolved) {
     // An interior-point warm start can fail when the problem changed a lot since the
@@ -826,13 +849,15 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     const double a_aff = max_step(true);
     double comp_aff = 0.0;
     auto acc = [&](const auto& b) {
-      for (std::size_t k = 0; k < b.on.size(); ++k)
-        for (std::size_t j = 0; j < b.on[k].size(); ++j)
+      for (std::size_t k = 0; k < b.on.size(); ++k) {
+        for (std::size_t j = 0; j < b.on[k].size(); ++j) {
           if (b.on[k][j]) {
             const int jj = static_cast<int>(j);
             comp_aff +=
                 (b.t[k][jj] + a_aff * b.dt_aff[k][jj]) * (b.lam[k][jj] + a_aff * b.dlam_aff[k][jj]);
           }
+        }
+      }
     };
     acc(umin_);
     acc(umax_);
