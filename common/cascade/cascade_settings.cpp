@@ -27,38 +27,54 @@ const char* to_string(C0Policy p) {
 std::string CascadeSettings::validate() const {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "in (0, 1] s");
-  if (!finite(initial.K) || initial.K == 0.0 || std::fabs(initial.K) > 50.0)
+  if (!finite(initial.K) || initial.K == 0.0 || std::fabs(initial.K) > 50.0) {
     return range_error("initial.K", initial.K, "non-zero, |K| <= 50 rad/(s m)");
-  if (!finite(initial.t_d) || initial.t_d < 0.0 || initial.t_d > 2.0)
+  }
+  if (!finite(initial.t_d) || initial.t_d < 0.0 || initial.t_d > 2.0) {
     return range_error("initial.t_d", initial.t_d, "in [0, 2] s");
-  if (!finite(initial.v) || initial.v <= 0.0 || initial.v > 200.0)
+  }
+  if (!finite(initial.v) || initial.v <= 0.0 || initial.v > 200.0) {
     return range_error("initial.v", initial.v, "in (0, 200] m/s");
-  if (!finite(initial.r) || initial.r <= 0.0 || initial.r > 5000.0)
+  }
+  if (!finite(initial.r) || initial.r <= 0.0 || initial.r > 5000.0) {
     return range_error("initial.r", initial.r, "in (0, 5000] m");
-  if (!finite(c0_margin) || c0_margin <= 0.0 || c0_margin > 1.0)
+  }
+  if (!finite(c0_margin) || c0_margin <= 0.0 || c0_margin > 1.0) {
     return range_error("c0_margin", c0_margin, "in (0, 1]");
-  if (!finite(l_r_max) || l_r_max <= 0.0 || l_r_max > 100.0)
+  }
+  if (!finite(l_r_max) || l_r_max <= 0.0 || l_r_max > 100.0) {
     return range_error("l_r_max", l_r_max, "in (0, 100] rad/s");
-  if (!finite(l_r_min) || l_r_min <= 0.0 || l_r_min >= l_r_max)
+  }
+  if (!finite(l_r_min) || l_r_min <= 0.0 || l_r_min >= l_r_max) {
     return range_error("l_r_min", l_r_min, "in (0, l_r_max) rad/s");
-  if (!finite(path_rate_fraction) || path_rate_fraction <= 0.0 || path_rate_fraction > 1.0)
+  }
+  if (!finite(path_rate_fraction) || path_rate_fraction <= 0.0 || path_rate_fraction > 1.0) {
     return range_error("path_rate_fraction", path_rate_fraction, "in (0, 1]");
-  if (!finite(path_width_rad) || path_width_rad < 0.0 || path_width_rad > 3.0)
+  }
+  if (!finite(path_width_rad) || path_width_rad < 0.0 || path_width_rad > 3.0) {
     return range_error("path_width_rad", path_width_rad, "in [0, 3] rad (0: planner.omega)");
-  if (!finite(min_quality) || min_quality < 0.0 || min_quality > 1.0)
+  }
+  if (!finite(min_quality) || min_quality < 0.0 || min_quality > 1.0) {
     return range_error("min_quality", min_quality, "in [0, 1]");
-  if (!finite(guidance_timeout_s) || guidance_timeout_s <= ts || guidance_timeout_s > 10.0)
+  }
+  if (!finite(guidance_timeout_s) || guidance_timeout_s <= ts || guidance_timeout_s > 10.0) {
     return range_error("guidance_timeout_s", guidance_timeout_s, "in (ts, 10] s");
-  if (!finite(state_timeout_s) || state_timeout_s <= ts || state_timeout_s > 10.0)
+  }
+  if (!finite(state_timeout_s) || state_timeout_s <= ts || state_timeout_s > 10.0) {
     return range_error("state_timeout_s", state_timeout_s, "in (ts, 10] s");
-  if (!finite(safe_heading_rad) || std::fabs(safe_heading_rad) > 1.5)
+  }
+  if (!finite(safe_heading_rad) || std::fabs(safe_heading_rad) > 1.5) {
     return range_error("safe_heading_rad", safe_heading_rad, "in [-1.5, 1.5] rad (upwards)");
-  if (!finite(safe_heading_rate) || safe_heading_rate <= 0.0 || safe_heading_rate > 10.0)
+  }
+  if (!finite(safe_heading_rate) || safe_heading_rate <= 0.0 || safe_heading_rate > 10.0) {
     return range_error("safe_heading_rate", safe_heading_rate, "in (0, 10] rad/s");
-  if (!finite(excitation_m) || excitation_m < 0.0 || excitation_m > 0.2)
+  }
+  if (!finite(excitation_m) || excitation_m < 0.0 || excitation_m > 0.2) {
     return range_error("excitation_m", excitation_m, "in [0, 0.2] m");
-  if (!finite(excitation_bit_s) || excitation_bit_s < ts || excitation_bit_s > 10.0)
+  }
+  if (!finite(excitation_bit_s) || excitation_bit_s < ts || excitation_bit_s > 10.0) {
     return range_error("excitation_bit_s", excitation_bit_s, "in [ts, 10] s");
+  }
   return {};
 }
 
