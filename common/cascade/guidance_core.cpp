@@ -13,7 +13,7 @@ std::string GuidanceCore::configure(const mpc::MpcSettings& mpc, const CascadeSe
 }
 
 std::string GuidanceCore::set_path(const ReferencePathMsg& path) {
-  const std::string e = mpc_.set_reference(path.path, path.path_id);
+  std::string e = mpc_.set_reference(path.path, path.path_id);
   if (e.empty()) {
     have_path_ = true;
     path_version_ = path.version;
@@ -23,7 +23,7 @@ std::string GuidanceCore::set_path(const ReferencePathMsg& path) {
 
 std::string GuidanceCore::set_limits(const TrackingLimitsMsg& limits) {
   if (!limits.valid) return "limits not valid";
-  const std::string e = mpc_.set_limits(limits.l_r, limits.l_m);
+  std::string e = mpc_.set_limits(limits.l_r, limits.l_m);
   if (e.empty()) {
     l_r_ = limits.l_r;
     l_m_ = limits.l_m;

@@ -16,7 +16,7 @@ std::string TrackingCore::set_limits(const TrackingLimitsMsg& limits) {
   p.C0 = limits.c0;
   // A C0 of the other sign than the current K would be refused; take K along if the
   // parameters message has not arrived yet (both derive from the same identification).
-  const std::string e = p.validate(smith_settings_);
+  std::string e = p.validate(smith_settings_);
   if (!e.empty()) return e;
   if (!smith_.set_parameters(p)) return "Smith predictor refused C0";
   params_ = p;
@@ -28,7 +28,7 @@ std::string TrackingCore::set_params(const ModelParametersMsg& params) {
   p.K = params.params.K;
   p.t_d = params.params.t_d;
   if (p.C0 * p.K <= 0.0) p.C0 = -p.C0;  // keep C0 K > 0 until the limits follow
-  const std::string e = p.validate(smith_settings_);
+  std::string e = p.validate(smith_settings_);
   if (!e.empty()) return e;
   if (!smith_.set_parameters(p)) return "Smith predictor refused K, t_d";
   params_ = p;
