@@ -2,14 +2,15 @@
 // DataWaiter), measures one-way latency from the header stamps and watches deadlines.
 //
 //   dds_test_reader --domain D [--timeout-ms 20000] [--linger-ms 300] [--rt-priority P]
-//                   [--watch-seq K]
+//                   [--watch-seq K] [--allowed A,B,...] [--discovery-server [ADDR:]PORT]
 //
 // Runs until `linger-ms` after the last sample (once one arrived) or `timeout-ms`.
-// Prints key=value lines:
-//   received, seq_gaps (missing sequence numbers), missed_deadlines_while_streaming
-//   (deadline misses between the first and the last sample), missed_deadlines_total,
-//   jitter_events (upper bound of the misses that late samples explain: per sample, the
-//   number of effective deadlines in [previous publish stamp, this arrival]; 0 means
+// Prints key=value lines: ready (entities exist), writer_matched (printed once, when this
+// reader has matched a writer: the test's go for the writer), then at the end
+//   received, first_seq / last_seq, seq_gaps (missing sequence numbers),
+//   missed_deadlines_while_streaming (deadline misses between the first and the last sample),
+//   missed_deadlines_total, jitter_events (upper bound of the misses that late samples explain: per
+//   sample, the number of effective deadlines in [previous publish stamp, this arrival]; 0 means
 //   every sample came within the deadline of its predecessor's publication),
 //   notice_after_last_ms (from the last sample to the first deadline miss after it, -1
 //   if none), latency_p50_us / p99 / max (now_ns() at take - header.publish_stamp_ns),
@@ -20,6 +21,7 @@
 #include "dds/messages.hpp"
 #include "dds/realtime.hpp"
 #include "dds/socket_check.hpp"
+#include "net_args.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -49,11 +51,7 @@ double percentile_us(std::vector<int64_t> v, double q) {
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
-  // --discovery-server PORT: client of a discovery server on 127.0.0.1:PORT, id 0.
-  if (const long ds = arg_long(argc, argv, "--discovery-server", 0); ds > 0) {
-    s.discovery_server.enabled = true;
-    s.discovery_server.port = static_cast<uint16_t>(ds);
-  }
+  kite::testprog::apply_network_args(argc, argv, s);
   const auto timeout_ns =
       static_cast<uint64_t>(arg_long(argc, argv, "--timeout-ms", 20000)) * 1000000ull;
   const auto linger_ns =
@@ -96,8 +94,15 @@ int main(int argc, char** argv) {
   // Deadline misses between the last sample before and the first sample after seq
   // watch_seq (the one the writer skips): -1 until both were seen.
   long long missed_before_watch = -1, missed_across_watch = -1;
+  uint64_t first_seq = 0;
+  bool writer_matched = false;
   while (true) {
     const uint64_t now = kite::dds::now_ns();
+    if (!writer_matched && (*r)->matched_writers() > 0) {
+      writer_matched = true;
+      std::printf("writer_matched=1\n");
+      std::fflush(stdout);
+    }
     if (now - start > timeout_ns) break;
     if (received > 0 && now - last_sample_ns > linger_ns) break;
     if (waiter.wait(std::chrono::milliseconds(1)) == kite::dds::WaitResult::kData) {
@@ -114,6 +119,7 @@ int main(int argc, char** argv) {
         }
         last_publish_ns = pub;
         if (received == 0) {
+          first_seq = m.header().seq();
           missed_at_first = (*r)->missed_deadlines();
         } else if (m.header().seq() > last_seq + 1) {
           gaps += m.header().seq() - last_seq - 1;
@@ -150,6 +156,10 @@ int main(int argc, char** argv) {
   }
   std::printf("received=%llu\nseq_gaps=%llu\n", static_cast<unsigned long long>(received),
               static_cast<unsigned long long>(gaps));
+  if (received > 0) {
+    std::printf("first_seq=%llu\nlast_seq=%llu\n", static_cast<unsigned long long>(first_seq),
+                static_cast<unsigned long long>(last_seq));
+  }
   std::printf("missed_deadlines_while_streaming=%llu\nmissed_deadlines_total=%llu\n",
               static_cast<unsigned long long>(missed_at_last - missed_at_first),
               static_cast<unsigned long long>((*r)->missed_deadlines()));

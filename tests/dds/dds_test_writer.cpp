@@ -1,17 +1,23 @@
 // Test program: publishes kite/measurement at a fixed rate over the project profile.
 //
 //   dds_test_writer --domain D --count N [--period-ms 10] [--skip K] [--wait-match-ms 5000]
-//                   [--rt-priority P]
+//                   [--rt-priority P] [--start-file PATH] [--allowed A,B,...]
+//                   [--discovery-server [ADDR:]PORT]
 //
-// Waits for a matched reader, then writes samples seq = 0..N-1 every period on an
-// absolute CLOCK_MONOTONIC schedule; sample K (if given) is deliberately not written.
+// Waits for a matched reader (and, with --start-file, until PATH exists: matching is not
+// symmetric in time, so the test creates PATH once the READER reports writer_matched and
+// no sample is sent before the reader can receive it), then writes samples seq = 0..N-1 every
+// period on an absolute CLOCK_MONOTONIC schedule; sample K (if given) is deliberately not written.
 // stamp_ns = publish_stamp_ns = now_ns() at write. Prints key=value lines, among them
 // late_writes: writes that came more than the deadline after the previous one because
 // this process was descheduled (the reader's deadline then fires rightly).
 #include "dds/messages.hpp"
 #include "dds/realtime.hpp"
+#include "dds/socket_check.hpp"
+#include "net_args.hpp"
 
 #include <time.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -40,11 +46,7 @@ void add_ns(timespec& t, long ns) {
 int main(int argc, char** argv) {
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(arg_long(argc, argv, "--domain", 0));
-  // --discovery-server PORT: client of a discovery server on 127.0.0.1:PORT, id 0.
-  if (const long ds = arg_long(argc, argv, "--discovery-server", 0); ds > 0) {
-    s.discovery_server.enabled = true;
-    s.discovery_server.port = static_cast<uint16_t>(ds);
-  }
+  kite::testprog::apply_network_args(argc, argv, s);
   const long count = arg_long(argc, argv, "--count", 1000);
   const long period_ms = arg_long(argc, argv, "--period-ms", 10);
   const long skip = arg_long(argc, argv, "--skip", -1);
@@ -72,11 +74,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "writer: no reader matched within %ld ms\n", wait_match_ms);
     return 3;
   }
-  // Matching is not symmetric in time: give the reader side a moment too.
-  timespec settle{0, 200000000L};
-  nanosleep(&settle, nullptr);
   std::printf("matched=1\n");
   std::fflush(stdout);
+  // Matching is not symmetric in time: wait for the go of the test (the reader matched
+  // too), or without --start-file give the reader side a moment.
+  if (const char* go = kite::testprog::arg_str(argc, argv, "--start-file")) {
+    long waited = 0;
+    for (; waited < wait_match_ms && access(go, F_OK) != 0; ++waited) {
+      timespec d{0, 1000000L};
+      nanosleep(&d, nullptr);
+    }
+    if (access(go, F_OK) != 0) {
+      std::fprintf(stderr, "writer: no start file %s within %ld ms\n", go, wait_match_ms);
+      return 3;
+    }
+  } else {
+    timespec settle{0, 200000000L};
+    nanosleep(&settle, nullptr);
+  }
 
   kite_msgs::Measurement m;
   m.theta_valid(true);
@@ -113,6 +128,8 @@ int main(int argc, char** argv) {
   }
   std::printf("written=%ld\nlate_writes=%ld\nwriter_missed_deadlines=%llu\n", written, late_writes,
               static_cast<unsigned long long>((*w)->missed_deadlines()));
+  const std::string sc = kite::dds::check_udp_sockets(s.allowed_addresses);
+  std::printf("socket_check=%s\n", sc.empty() ? "ok" : sc.c_str());
   std::fflush(stdout);
   return 0;
 }

@@ -84,6 +84,19 @@ bool wait_for_key(const Child& c, const char* key, int timeout_ms) {
   return false;
 }
 
+// Starts the writer with a start file and creates it once the reader has matched the
+// writer: discovery is not symmetric in time, and a best-effort sample written before the
+// reader knows the writer is rightly dropped (it is not what these tests measure).
+Child spawn_writer(const Child& reader, std::vector<std::string> args, const std::string& tag) {
+  const std::string go = "/tmp/kite_dds_" + tag + "_" + std::to_string(getpid()) + ".go";
+  std::remove(go.c_str());
+  args.insert(args.end(), {"--start-file", go});
+  Child w = spawn("dds_test_writer", args, tag);
+  EXPECT_TRUE(wait_for_key(reader, "writer_matched", 8000)) << "the reader never matched";
+  std::ofstream(go).put('\n');
+  return w;
+}
+
 TEST(TwoProcess, RunsInsideAnIsolatedNetworkNamespace) {
   // Only lo: no route to anywhere. Guards against running this binary outside the wrapper.
   std::ifstream f("/proc/net/dev");
@@ -99,7 +112,7 @@ TEST(TwoProcess, TenSecondsOfNormalPublishingMissNoDeadline) {
                        {"--domain", "11", "--linger-ms", "300", "--rt-priority", kRt}, "r1");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
   Child writer =
-      spawn("dds_test_writer", {"--domain", "11", "--count", "1000", "--rt-priority", kRt}, "w1");
+      spawn_writer(reader, {"--domain", "11", "--count", "1000", "--rt-priority", kRt}, "w1");
   EXPECT_EQ(wait_exit(writer), 0);
   EXPECT_EQ(wait_exit(reader), 0);
   const auto r = output(reader), w = output(writer);
@@ -115,6 +128,8 @@ TEST(TwoProcess, TenSecondsOfNormalPublishingMissNoDeadline) {
   EXPECT_LE(num(r, "missed_deadlines_while_streaming"), jitter);
   if (jitter == 0) {
     EXPECT_EQ(num(r, "received"), 1000);
+    EXPECT_EQ(num(r, "first_seq"), 0);
+    EXPECT_EQ(num(r, "last_seq"), 999);
     EXPECT_EQ(num(r, "seq_gaps"), 0);
     EXPECT_EQ(num(r, "missed_deadlines_while_streaming"), 0);
   } else {
@@ -132,9 +147,8 @@ TEST(TwoProcess, OneSkippedSampleIsDetected) {
       "dds_test_reader",
       {"--domain", "12", "--linger-ms", "300", "--rt-priority", kRt, "--watch-seq", "150"}, "r2");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
-  Child writer =
-      spawn("dds_test_writer",
-            {"--domain", "12", "--count", "300", "--skip", "150", "--rt-priority", kRt}, "w2");
+  Child writer = spawn_writer(
+      reader, {"--domain", "12", "--count", "300", "--skip", "150", "--rt-priority", kRt}, "w2");
   EXPECT_EQ(wait_exit(writer), 0);
   EXPECT_EQ(wait_exit(reader), 0);
   const auto r = output(reader), w = output(writer);
@@ -153,7 +167,7 @@ TEST(TwoProcess, KilledWriterIsNoticedByTheDeadline) {
                        {"--domain", "13", "--linger-ms", "300", "--rt-priority", kRt}, "r3");
   ASSERT_TRUE(wait_for_key(reader, "ready", 5000));
   Child writer =
-      spawn("dds_test_writer", {"--domain", "13", "--count", "100000", "--rt-priority", kRt}, "w3");
+      spawn_writer(reader, {"--domain", "13", "--count", "100000", "--rt-priority", kRt}, "w3");
   ASSERT_TRUE(wait_for_key(writer, "matched", 8000));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(writer.pid, SIGKILL);

@@ -1,11 +1,8 @@
 # Multi-host tests: two "hosts" = two network namespaces joined by a veth pair, both
 # inside one outer `unshare -n` namespace the test creates (tests/multihost/two_hosts.sh),
-# so no packet can reach the real network. Writer/reader: the tests/dds pair with the
-# network options (--allowed, --discovery-server).
-foreach(_p mh_writer mh_reader)
-  add_executable(${_p} ${_p}.cpp)
-  target_link_libraries(${_p} PRIVATE kite_dds kite_warnings)
-endforeach()
+# so no packet can reach the real network. Writer/reader: the tests/dds programs
+# (dds_test_writer, dds_test_reader) with their network options (--allowed,
+# --discovery-server ADDR:PORT; tests/dds/net_args.hpp).
 
 find_program(KITE_IP_TOOL ip PATHS /usr/sbin /sbin)
 find_program(KITE_UNSHARE unshare)

@@ -71,12 +71,12 @@ case "$CASE" in
       NET_A+=(--discovery-server $ADDR_A:11811)
       NET_B+=(--discovery-server $ADDR_A:11811)
     fi
-    inB "$BIN/mh_reader" --domain $DOMAIN "${NET_B[@]}" --rt-priority 20 --linger-ms 400 \
+    inB "$BIN/dds_test_reader" --domain $DOMAIN "${NET_B[@]}" --rt-priority 20 --linger-ms 400 \
       --timeout-ms 30000 > "$OUT/r.out" 2> "$OUT/r.err" &
     R=$!
     PIDS="$PIDS $R"
     sleep 0.3
-    inA "$BIN/mh_writer" --domain $DOMAIN "${NET_A[@]}" --rt-priority 20 --count $COUNT \
+    inA "$BIN/dds_test_writer" --domain $DOMAIN "${NET_A[@]}" --rt-priority 20 --count $COUNT \
       --wait-match-ms 10000 > "$OUT/w.out" 2> "$OUT/w.err" &
     W=$!
     PIDS="$PIDS $W"
@@ -102,18 +102,18 @@ case "$CASE" in
     ;;
   excluded_whitelist)
     # Refused before any entity: 0.0.0.0 in the list.
-    inA "$BIN/mh_writer" --domain $DOMAIN --allowed 0.0.0.0 --count 1 > "$OUT/z.out" 2>&1
+    inA "$BIN/dds_test_writer" --domain $DOMAIN --allowed 0.0.0.0 --count 1 > "$OUT/z.out" 2>&1
     zrc=$?
     echo "0.0.0.0: exit $zrc: $(head -2 "$OUT/z.out" | tr '\n' ' ')"
     [ $zrc -ne 0 ] || die "allowed 0.0.0.0 accepted"
     grep -q "0.0.0.0" "$OUT/z.out" || die "refusal does not name 0.0.0.0"
     # B's whitelist lacks its own veth address: it may only bind loopback.
-    inB "$BIN/mh_reader" --domain $DOMAIN --allowed "127.0.0.1,$ADDR_A" --linger-ms 300 \
+    inB "$BIN/dds_test_reader" --domain $DOMAIN --allowed "127.0.0.1,$ADDR_A" --linger-ms 300 \
       --timeout-ms 5000 > "$OUT/r.out" 2> "$OUT/r.err" &
     R=$!
     PIDS="$PIDS $R"
     sleep 0.3
-    inA "$BIN/mh_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 100 \
+    inA "$BIN/dds_test_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 100 \
       --wait-match-ms 4000 > "$OUT/w.out" 2> "$OUT/w.err" &
     W=$!
     PIDS="$PIDS $W"
@@ -133,12 +133,12 @@ case "$CASE" in
     # the reader's deadline fires, the participants drop each other, and when the link
     # comes back the initial-peer announcements rediscover them and the stream resumes.
     OUTAGE=4
-    inB "$BIN/mh_reader" --domain $DOMAIN --allowed "$ALLOWED" --linger-ms 6000 \
+    inB "$BIN/dds_test_reader" --domain $DOMAIN --allowed "$ALLOWED" --linger-ms 6000 \
       --timeout-ms 30000 > "$OUT/r.out" 2> "$OUT/r.err" &
     R=$!
     PIDS="$PIDS $R"
     sleep 0.3
-    inA "$BIN/mh_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 1000 \
+    inA "$BIN/dds_test_writer" --domain $DOMAIN --allowed "$ALLOWED" --count 1000 \
       --wait-match-ms 10000 > "$OUT/w.out" 2> "$OUT/w.err" &
     W=$!
     PIDS="$PIDS $W"

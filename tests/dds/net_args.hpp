@@ -1,6 +1,8 @@
-// Network options of the multi-host test programs (mh_writer, mh_reader):
-//   --allowed A,B,...            DdsSettings::allowed_addresses
-//   --discovery-server ADDR:PORT  DdsSettings::discovery_server (client of server id 0)
+// Network options of the DDS test programs (dds_test_writer, dds_test_reader), used by the
+// two-process test (tests/dds) and the multi-host tests (tests/multihost):
+//   --allowed A,B,...                   DdsSettings::allowed_addresses
+//   --discovery-server [ADDR:]PORT      DdsSettings::discovery_server (client of server id 0;
+//                                       ADDR defaults to the settings' address, 127.0.0.1)
 #pragma once
 
 #include "dds/settings.hpp"
@@ -12,7 +14,15 @@
 #include <string>
 #include <vector>
 
-namespace kite::multihost {
+namespace kite::testprog {
+
+// Value of option `name`, nullptr when absent.
+inline const char* arg_str(int argc, char** argv, const char* name) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], name) == 0) return argv[i + 1];
+  }
+  return nullptr;
+}
 
 // Comma-separated list option (e.g. --allowed 10.231.0.1,10.231.0.2); empty when absent.
 inline std::vector<std::string> arg_list(int argc, char** argv, const char* name) {
@@ -38,11 +48,10 @@ inline void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s)
     const std::string v = argv[i + 1];
     const std::size_t c = v.find(':');
     s.discovery_server.enabled = true;
-    s.discovery_server.address = v.substr(0, c);
-    if (c != std::string::npos) {
-      s.discovery_server.port = static_cast<uint16_t>(std::strtol(v.c_str() + c + 1, nullptr, 10));
-    }
+    if (c != std::string::npos) s.discovery_server.address = v.substr(0, c);
+    const char* port = v.c_str() + (c == std::string::npos ? 0 : c + 1);
+    s.discovery_server.port = static_cast<uint16_t>(std::strtol(port, nullptr, 10));
   }
 }
 
-}  // namespace kite::multihost
+}  // namespace kite::testprog
