@@ -196,3 +196,26 @@ sim:  # common/sim/sim_settings.hpp, docs/kite-model.md; a scenario file overrid
     speed_mps: 25
     reel_speed_mps: 0
     delta_m: 0
+
+dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds.md)
+  # DDS never leaves the machine unless a host map says so (deploy/hosts, docs/deployment.md).
+  domain_id: 0                    # 0..232; --domain-id overrides (kite-run: one per run)
+  # IPv4 addresses DDS may bind to and talk to: the UDP whitelist, the metatraffic unicast
+  # locators and (by default) the initial peers. A multi-host deployment lists loopback plus
+  # every host's address, the same list on every host (Fast DDS binds the local ones).
+  allowed_addresses: [127.0.0.1]
+  initial_peers: []               # unicast discovery peers, a subset of allowed_addresses; [] = all
+  shared_memory: true             # also the SHM transport (same host only)
+  max_initial_peers_range: 32     # participants per address reachable by unicast discovery, 1..120
+  lease_duration_s: 3.0           # a silent participant is dropped after this, 0.5..60 s
+  announcement_period_s: 1.0      # participant announcements, < lease_duration_s
+  # DEADLINE of the 100 Hz topics (period timing.ts_s), applied in whole ms: 16 ms requested
+  # fires after (15, 16] ms of silence: one missing sample is detected, jitter up to 5 ms is
+  # not. Must satisfy ts_s < deadline_s - 1 ms and deadline_s < 2 ts_s. --deadline-ms overrides.
+  deadline_s: 0.016
+  discovery_server:               # instead of initial peers: clients of a discovery server
+    enabled: false
+    address: 127.0.0.1            # must be one of allowed_addresses
+    port: 11811                   # 1024..65535
+    server_id: 0                  # `fastdds discovery -i`, 0..255
+    super_client: false           # true: sees every topic (recorder)

@@ -193,6 +193,61 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.add_validation(prefix, c->validate());
 }
 
+namespace {
+
+// Each element a bindable unicast IPv4 address (dds::is_bindable_ipv4), no duplicates.
+void check_addresses(ConfigReader& r, const std::string& key, const std::vector<std::string>& v) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (!dds::is_bindable_ipv4(v[i])) {
+      r.add_error(k, v[i],
+                  "not a unicast IPv4 address (0.0.0.0, multicast, broadcast and host names are "
+                  "refused)");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (v[j] == v[i]) r.add_error(k, v[i], "listed twice");
+    }
+  }
+}
+
+}  // namespace
+
+void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  std::int64_t domain = c->domain_id;
+  if (r.get(k("domain_id"), &domain, Range<std::int64_t>{0, 232})) {
+    c->domain_id = static_cast<std::uint32_t>(domain);
+  }
+  if (r.get(k("allowed_addresses"), &c->allowed_addresses, SizeRange{1, 64})) {
+    check_addresses(r, k("allowed_addresses"), c->allowed_addresses);
+  }
+  if (r.get(k("initial_peers"), &c->initial_peers, SizeRange{0, 64})) {
+    check_addresses(r, k("initial_peers"), c->initial_peers);
+  }
+  r.get(k("shared_memory"), &c->shared_memory);
+  std::int64_t peers = c->max_initial_peers_range;
+  if (r.get(k("max_initial_peers_range"), &peers, Range<std::int64_t>{1, 120}, "participants")) {
+    c->max_initial_peers_range = static_cast<std::uint32_t>(peers);
+  }
+  r.get(k("lease_duration_s"), &c->lease_duration_s, Range<double>::closed(0.5, 60.0), "s");
+  r.get(k("announcement_period_s"), &c->announcement_period_s, Range<double>::closed(0.05, 60.0),
+        "s");
+  r.get(k("deadline_s"), &c->deadline_s, Range<double>::open(0.0, 2.0), "s");
+  auto& ds = c->discovery_server;
+  const std::string dsk = k("discovery_server");
+  r.get(join_key(dsk, "enabled"), &ds.enabled);
+  r.get(join_key(dsk, "address"), &ds.address);
+  std::int64_t port = ds.port;
+  if (r.get(join_key(dsk, "port"), &port, Range<std::int64_t>{1024, 65535})) {
+    ds.port = static_cast<std::uint16_t>(port);
+  }
+  std::int64_t id = ds.server_id;
+  if (r.get(join_key(dsk, "server_id"), &id, Range<std::int64_t>{0, 255})) {
+    ds.server_id = static_cast<std::uint32_t>(id);
+  }
+  r.get(join_key(dsk, "super_client"), &ds.super_client);
+}
+
 mpc::MpcSettings SystemConfig::mpc_settings() const {
   mpc::MpcSettings s;
   s.ts = timing.ts_s;
@@ -253,6 +308,12 @@ cascade::CascadeSettings SystemConfig::cascade_settings() const {
   return s;
 }
 
+dds::DdsSettings SystemConfig::dds_settings() const {
+  dds::DdsSettings s = dds;
+  s.period_s = timing.ts_s;
+  return s;
+}
+
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "timing"), &c->timing);
   config::bind(r, join_key(prefix, "mpc"), &c->mpc);
@@ -263,6 +324,11 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "planner"), &c->planner);
   config::bind(r, join_key(prefix, "smith"), &c->smith);
   config::bind(r, join_key(prefix, "cascade"), &c->cascade);
+  const std::size_t errors_before_dds = r.errors().size();
+  config::bind(r, join_key(prefix, "dds"), &c->dds);
+  // The rules between dds keys and timing.ts_s (messages name the dds.* keys), once every
+  // dds key is well-formed on its own.
+  if (r.errors().size() == errors_before_dds) r.add_validation("", c->dds_settings().validate());
   // Cross-section rules: the planner's path must lie inside the MPC's soft bounds' range and
   // the Smith predictor must hold the longest identified delay.
   if (c->identifier.delay_max > c->smith.t_d_max) {

@@ -14,6 +14,7 @@
 
 #include "cascade/cascade_settings.hpp"
 #include "config/config_reader.hpp"
+#include "dds/settings.hpp"
 #include "estimation/identifier.hpp"
 #include "estimation/state_estimator.hpp"
 #include "mpc/mpc_settings.hpp"
@@ -29,7 +30,7 @@
 namespace kite::config {
 
 // Sampling of the control cascade. The DEADLINE of the 100 Hz topics is a DDS setting
-// (kite::dds::DdsSettings::deadline_s), not repeated here.
+// (dds.deadline_s), not repeated here; the DDS period is this ts_s.
 struct TimingConfig {
   double ts_s = 0.01;  // [s] control period T_s (paper section 4)
 };
@@ -75,7 +76,9 @@ struct RobustConfig {
 // parameter): sim (kite::sim::SimSettings, the scenario files), estimator, identifier,
 // planner, smith, cascade. Shared quantities have one key only: the control period is
 // timing.ts_s (copied into every core's ts), l_m is mpc.lm_rad (planner, robust), the
-// identifier's initial parameters are cascade.initial. MpcConfig above stays the one copy of
+// identifier's initial parameters are cascade.initial, the DDS period of the 100 Hz topics
+// is timing.ts_s (kite::dds::DdsSettings, section `dds`: the network confinement, discovery
+// and deadline of every participant, docs/dds.md). MpcConfig above stays the one copy of
 // the MPC parameters; mpc_settings() expands it into kite::mpc::MpcSettings.
 struct SystemConfig {
   TimingConfig timing;
@@ -87,6 +90,7 @@ struct SystemConfig {
   planner::PlannerSettings planner;
   tracking::SmithSettings smith;
   cascade::CascadeSettings cascade;
+  dds::DdsSettings dds;
 
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
   mpc::MpcSettings mpc_settings() const;
@@ -95,6 +99,8 @@ struct SystemConfig {
   tracking::SmithSettings smith_settings() const;
   estimation::IdentifierSettings identifier_settings() const;
   cascade::CascadeSettings cascade_settings() const;
+  // The participant settings of every service (period_s = timing.ts_s).
+  dds::DdsSettings dds_settings() const;
 };
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c);
@@ -106,6 +112,10 @@ void bind(ConfigReader& r, const std::string& prefix, estimation::IdentifierSett
 void bind(ConfigReader& r, const std::string& prefix, planner::PlannerSettings* c);
 void bind(ConfigReader& r, const std::string& prefix, tracking::SmithSettings* c);
 void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* c);
+// dds.*: every field of DdsSettings except period_s (= timing.ts_s); the cross-field rules
+// (deadline vs. period, lease, discovery server address) are checked by the caller that
+// knows the period (bind(..., SystemConfig*)).
+void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c);
 // Binds every section of SystemConfig under prefix ("" for the top level).
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
 

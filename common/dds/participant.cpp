@@ -93,11 +93,14 @@ fdds::DomainParticipantQos build_participant_qos(const DdsSettings& s, const std
   b.initialPeersList.clear();
   w.default_unicast_locator_list.clear();
   w.default_multicast_locator_list.clear();
+  // Port 0: Fast DDS assigns the standard metatraffic unicast port of this participant
+  // (7400 + 250 domain + 10 + 2 participant_id) and expands initial peers over
+  // participant ids 0..maxInitialPeersRange-1. Addresses that are not local interfaces are
+  // dropped from the metatraffic list by the whitelist (they are remote hosts' addresses).
   for (const auto& a : s.allowed_addresses) {
-    // Port 0: Fast DDS assigns the standard metatraffic unicast port of this
-    // participant (7400 + 250 domain + 10 + 2 participant_id) and expands initial
-    // peers over participant ids 0..maxInitialPeersRange-1.
     b.metatrafficUnicastLocatorList.push_back(udp_locator(a, 0));
+  }
+  for (const auto& a : s.peers()) {
     b.initialPeersList.push_back(udp_locator(a, 0));
   }
   b.discovery_config.leaseDuration = seconds(s.lease_duration_s);

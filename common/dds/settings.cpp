@@ -36,6 +36,13 @@ std::string DdsSettings::validate() const {
       return e.str();
     }
   }
+  for (const auto& a : initial_peers) {
+    if (std::find(allowed_addresses.begin(), allowed_addresses.end(), a) ==
+        allowed_addresses.end()) {
+      e << "dds.initial_peers: '" << a << "' is not one of dds.allowed_addresses";
+      return e.str();
+    }
+  }
   if (max_initial_peers_range < 1 || max_initial_peers_range > 120) {
     e << "dds.max_initial_peers_range = " << max_initial_peers_range << ": allowed range 1..120";
     return e.str();
@@ -58,7 +65,8 @@ std::string DdsSettings::validate() const {
     e << "dds.deadline_s = " << deadline_s << " (applied as " << deadline_ms() << " ms, effective "
       << (deadline_ms() > 0 ? deadline_ms() - 1 : 0) << ".." << deadline_ms()
       << " ms): must satisfy period_s < deadline_s - 1 ms and deadline_s < 2 period_s, i.e. ("
-      << (period_s + 1e-3) << ", " << 2.0 * period_s << ") s for period_s = " << period_s;
+      << (period_s + 1e-3) << ", " << 2.0 * period_s << ") s for the period " << period_s
+      << " s (timing.ts_s)";
     return e.str();
   }
   if (discovery_server.enabled) {

@@ -23,6 +23,9 @@ struct DdsSettings {
   // unicast locators and the initial peers. 127.0.0.1 on a single host; add the
   // addresses of the network namespaces / hosts of a multi-host deployment.
   std::vector<std::string> allowed_addresses{"127.0.0.1"};
+  // Unicast discovery peers (simple discovery): a subset of allowed_addresses; empty means
+  // all of them. E.g. a host that should only announce itself to the hosts it talks to.
+  std::vector<std::string> initial_peers;
   bool shared_memory = true;  // also add the SHM transport (same host only)
   uint32_t max_initial_peers_range =
       32;  // [-] participants per host reachable by unicast discovery, 1..120
@@ -41,6 +44,10 @@ struct DdsSettings {
 
   // Empty when fine; otherwise names the field, its value and the allowed range.
   std::string validate() const;
+  // The initial peers actually used: initial_peers, or allowed_addresses when empty.
+  const std::vector<std::string>& peers() const {
+    return initial_peers.empty() ? allowed_addresses : initial_peers;
+  }
   // deadline_s rounded to whole milliseconds (what the QoS carries).
   uint32_t deadline_ms() const;
 };

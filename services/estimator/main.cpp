@@ -30,7 +30,7 @@ class EstimatorNode : public kite::service::Node {
     const kite::svc::CoreSettings cs = kite::svc::core_settings(config);
     core_.emplace(cs.estimator, cs.identifier, cs.cascade);
     kite::svc::apply_realtime(g_rt, *log_);
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_rt), "estimator");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_rt), "estimator");
     if (!p) return p.error();
     participant_ = std::move(*p);
     auto m = kite::dds::MeasurementReader::create(*participant_, kite::dds::kMeasurement,

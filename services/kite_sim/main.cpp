@@ -17,8 +17,10 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <thread>
@@ -48,7 +50,7 @@ class SimNode : public kite::service::Node {
     plant_ = kite::sim::KitePlant::create(config.sim, &err);
     if (!plant_) return "sim settings: " + err;
     kite::svc::apply_realtime(g_opt.rt, *log_);
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "kite_sim");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "kite_sim");
     if (!p) return p.error();
     participant_ = std::move(*p);
     auto cmd = kite::dds::SteeringCommandReader::create(*participant_, kite::dds::kSteeringCommand);
@@ -64,6 +66,16 @@ class SimNode : public kite::service::Node {
     health_.watch_writer(kite::dds::kSimTruth.name, [tw] { return tw->missed_deadlines(); });
     fd_ = socket(AF_INET, SOCK_DGRAM, 0);
     if (fd_ < 0) return "socket() failed";
+    // Bound to loopback (ephemeral port) before the first sendto, which would otherwise
+    // bind it to 0.0.0.0: every UDP socket of the project stays on an allowed address.
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    local.sin_port = 0;
+    local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof(local)) != 0) {
+      return std::string("bind(127.0.0.1) of the hardware-link socket failed: ") +
+             std::strerror(errno);
+    }
     dest_.sin_family = AF_INET;
     dest_.sin_port = htons(static_cast<uint16_t>(g_opt.udp_port));
     dest_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);

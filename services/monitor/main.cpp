@@ -78,8 +78,8 @@ class MonitorNode : public kite::service::Node {
  public:
   explicit MonitorNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
 
-  std::string configure(const kite::config::SystemConfig& /*config*/) override {
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "monitor");
+  std::string configure(const kite::config::SystemConfig& config) override {
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "monitor");
     if (!p) return p.error();
     participant_ = std::move(*p);
     namespace d = kite::dds;

@@ -30,7 +30,7 @@ class GuidanceNode : public kite::service::Node {
     ts_ = cs.cascade.ts;
     if (auto e = core_.configure(cs.mpc, cs.cascade); !e.empty()) return "guidance core: " + e;
     kite::svc::apply_realtime(g_rt, *log_);
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_rt), "mpc_guidance");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_rt), "mpc_guidance");
     if (!p) return p.error();
     participant_ = std::move(*p);
     namespace d = kite::dds;

@@ -30,7 +30,7 @@ class PlannerNode : public kite::service::Node {
     const kite::svc::CoreSettings cs = kite::svc::core_settings(config);
     core_.emplace(cs.planner, cs.robust, cs.grid, cs.cascade);
     kite::svc::apply_realtime(g_rt, *log_);
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(g_rt), "path_planner");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_rt), "path_planner");
     if (!p) return p.error();
     participant_ = std::move(*p);
     auto r = kite::dds::ModelParametersReader::create(*participant_, kite::dds::kModelParameters);

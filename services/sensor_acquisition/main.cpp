@@ -34,7 +34,7 @@ class AcquisitionNode : public kite::service::Node {
  public:
   explicit AcquisitionNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
 
-  std::string configure(const kite::config::SystemConfig& /*config*/) override {
+  std::string configure(const kite::config::SystemConfig& config) override {
     kite::svc::apply_realtime(g_opt.rt, *log_);
     fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
     if (fd_ < 0) return std::string("socket(): ") + std::strerror(errno);
@@ -46,8 +46,8 @@ class AcquisitionNode : public kite::service::Node {
       return "cannot bind 127.0.0.1:" + std::to_string(g_opt.udp_port) + ": " +
              std::strerror(errno);
     }
-    auto p =
-        kite::dds::Participant::create(kite::svc::dds_settings(g_opt.rt), "sensor_acquisition");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt),
+                                            "sensor_acquisition");
     if (!p) return p.error();
     participant_ = std::move(*p);
     auto w = kite::dds::MeasurementWriter::create(*participant_, kite::dds::kMeasurement);

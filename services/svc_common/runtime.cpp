@@ -13,13 +13,24 @@
 namespace kite::svc {
 
 void add_runtime_options(CLI::App& app, RuntimeOptions* o) {
-  app.add_option("--domain-id", o->domain_id, "DDS domain id (one per run)")
-      ->check(CLI::Range(0, 232))
-      ->capture_default_str();
-  app.add_option("--deadline-ms", o->deadline_ms,
-                 "DEADLINE of the 100 Hz topics [ms] (16 = 15 ms effective)")
-      ->check(CLI::Range(11.5, 20.0))
-      ->capture_default_str();
+  // Function options: they record that the flag was given, so that only an explicit flag
+  // overrides the config's dds section.
+  app.add_option_function<std::uint32_t>(
+         "--domain-id",
+         [o](const std::uint32_t& v) {
+           o->domain_id = v;
+           o->domain_id_given = true;
+         },
+         "DDS domain id (one per run); default dds.domain_id of the config")
+      ->check(CLI::Range(0, 232));
+  app.add_option_function<double>(
+         "--deadline-ms",
+         [o](const double& v) {
+           o->deadline_ms = v;
+           o->deadline_given = true;
+         },
+         "DEADLINE of the 100 Hz topics [ms] (16 = 15 ms effective); default dds.deadline_s")
+      ->check(CLI::Range(11.5, 20.0));
   app.add_option("--rt-priority", o->rt_priority, "SCHED_FIFO priority, 0 = off")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
@@ -57,10 +68,10 @@ void apply_realtime(const RuntimeOptions& o, spdlog::logger& log) {
   }
 }
 
-dds::DdsSettings dds_settings(const RuntimeOptions& o) {
-  dds::DdsSettings s;
-  s.domain_id = o.domain_id;
-  s.deadline_s = o.deadline_ms * 1e-3;
+dds::DdsSettings dds_settings(const config::SystemConfig& c, const RuntimeOptions& o) {
+  dds::DdsSettings s = c.dds_settings();
+  if (o.domain_id_given) s.domain_id = o.domain_id;
+  if (o.deadline_given) s.deadline_s = o.deadline_ms * 1e-3;
   return s;
 }
 

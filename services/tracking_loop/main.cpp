@@ -41,7 +41,7 @@ class TrackingNode : public kite::service::Node {
     ts_ns_ = static_cast<uint64_t>(ts_ * 1e9);
     core_.emplace(cs.smith, cs.cascade);
     kite::svc::apply_realtime(g_rt, *log_);
-    const auto dds = kite::svc::dds_settings(g_rt);
+    const auto dds = kite::svc::dds_settings(config, g_rt);
     deadline_ns_ = static_cast<uint64_t>(dds.deadline_ms()) * 1000000ULL;
     auto p = kite::dds::Participant::create(dds, "tracking_loop");
     if (!p) return p.error();

@@ -64,6 +64,81 @@ TEST(SystemConfig, CrossFieldChecks) {
   ASSERT_EQ(c.errors.size(), 1u);
 }
 
+TEST(SystemConfig, DdsSectionDefaultsAreTheLoopbackProfile) {
+  const auto l = load_system_config(kDefault, {});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  const dds::DdsSettings s = l.config.dds_settings();
+  const dds::DdsSettings d;
+  EXPECT_EQ(s.allowed_addresses, d.allowed_addresses);
+  EXPECT_TRUE(s.initial_peers.empty());
+  EXPECT_EQ(s.domain_id, d.domain_id);
+  EXPECT_EQ(s.deadline_ms(), 16u);
+  EXPECT_EQ(s.period_s, l.config.timing.ts_s);  // one key for the period
+  EXPECT_FALSE(s.discovery_server.enabled);
+  EXPECT_EQ(s.validate(), "");
+}
+
+TEST(SystemConfig, DdsSectionMultiHost) {
+  const auto l = load_system_config(
+      kDefault,
+      {"dds.allowed_addresses=[127.0.0.1, 10.231.0.1, 10.231.0.2]",
+       "dds.initial_peers=[10.231.0.2]", "dds.domain_id=17", "dds.discovery_server.enabled=true",
+       "dds.discovery_server.address=10.231.0.1", "dds.discovery_server.super_client=true"});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  const auto& s = l.config.dds;
+  ASSERT_EQ(s.allowed_addresses.size(), 3u);
+  EXPECT_EQ(s.allowed_addresses[2], "10.231.0.2");
+  EXPECT_EQ(s.peers(), std::vector<std::string>{"10.231.0.2"});
+  EXPECT_EQ(s.domain_id, 17u);
+  EXPECT_TRUE(s.discovery_server.enabled);
+  EXPECT_TRUE(s.discovery_server.super_client);
+}
+
+TEST(SystemConfig, DdsSectionRejectsWhatWouldLeaveTheAllowedNetwork) {
+  struct Case {
+    const char* set;
+    const char* key;
+    const char* text;
+  };
+  const Case cases[] = {
+      {"dds.allowed_addresses=[0.0.0.0]", "dds.allowed_addresses[0]", "not a unicast IPv4"},
+      {"dds.allowed_addresses=[127.0.0.1, 239.255.0.1]", "dds.allowed_addresses[1]",
+       "not a unicast IPv4"},
+      {"dds.allowed_addresses=[localhost]", "dds.allowed_addresses[0]", "host names"},
+      {"dds.allowed_addresses=[127.0.0.1, 127.0.0.1]", "dds.allowed_addresses[1]", "twice"},
+      {"dds.allowed_addresses=[]", "dds.allowed_addresses", "list of 1 to 64"},
+      {"dds.initial_peers=[10.0.0.9]", "", "dds.initial_peers: '10.0.0.9' is not one of"},
+      {"dds.discovery_server.address=10.0.0.9", "", ""},  // fine while disabled
+      {"dds.domain_id=233", "dds.domain_id", "[0, 232]"},
+      {"dds.discovery_server.port=80", "dds.discovery_server.port", "[1024, 65535]"},
+      {"dds.max_initial_peers_range=0", "dds.max_initial_peers_range", "[1, 120]"},
+      {"dds.lease_duration_s=0.1", "dds.lease_duration_s", "[0.5, 60] s"},
+      {"dds.announcement_period_s=5", "", "dds.announcement_period_s = 5"},
+      {"dds.deadline_s=0.020", "", "dds.deadline_s = 0.02"},   // two periods: a gap unseen
+      {"dds.deadline_s=0.011", "", "dds.deadline_s = 0.011"},  // jitter would fire
+      {"dds.shared_memroy=false", "dds.shared_memroy", "did you mean 'dds.shared_memory'"},
+  };
+  for (const Case& c : cases) {
+    const auto l = load_system_config(kDefault, {c.set});
+    if (std::string(c.text).empty()) {
+      EXPECT_TRUE(l.ok()) << c.set << ": " << format_errors(l.errors);
+      continue;
+    }
+    ASSERT_EQ(l.errors.size(), 1u) << c.set << ": " << format_errors(l.errors);
+    EXPECT_EQ(l.errors[0].key, c.key) << c.set;
+    EXPECT_NE(l.errors[0].to_string().find(c.text), std::string::npos)
+        << c.set << ": " << l.errors[0].to_string();
+  }
+  // The discovery server must be reachable on an allowed address once enabled.
+  const auto ds = load_system_config(
+      kDefault, {"dds.discovery_server.enabled=true", "dds.discovery_server.address=10.0.0.9"});
+  ASSERT_EQ(ds.errors.size(), 1u) << format_errors(ds.errors);
+  EXPECT_NE(ds.errors[0].message.find("dds.discovery_server.address"), std::string::npos);
+  // The deadline follows the control period: 25 ms is fine for ts_s = 0.02 only.
+  EXPECT_FALSE(load_system_config(kDefault, {"dds.deadline_s=0.025"}).ok());
+  EXPECT_TRUE(load_system_config(kDefault, {"dds.deadline_s=0.025", "timing.ts_s=0.02"}).ok());
+}
+
 TEST(SystemConfig, MissingFile) {
   const auto l = load_system_config("/nonexistent.yaml", {"mpc.horizon=3"});
   ASSERT_EQ(l.errors.size(), 1u);

@@ -142,6 +142,25 @@ TEST(QosCheck, ProfileIsLeanOnTimersAndPeers) {
   EXPECT_EQ(q.transport().user_transports.size(), 2u);  // SHM + UDPv4
 }
 
+TEST(QosCheck, InitialPeersSubsetOfTheAllowedAddresses) {
+  DdsSettings s;
+  s.allowed_addresses = {"127.0.0.1", "10.231.0.1", "10.231.0.2"};
+  s.initial_peers = {"10.231.0.2"};
+  ASSERT_EQ(s.validate(), "");
+  const auto q = build_participant_qos(s, "name");
+  const auto& b = q.wire_protocol().builtin;
+  EXPECT_EQ(b.metatrafficUnicastLocatorList.size(), 3u);  // bind every allowed local one
+  ASSERT_EQ(b.initialPeersList.size(), 1u);               // announce to the listed peer only
+  EXPECT_EQ(rtps::IPLocator::ip_to_string(*b.initialPeersList.begin()), "10.231.0.2");
+  EXPECT_EQ(check_participant_qos(q, s.allowed_addresses), "");
+  // Empty: all allowed addresses are peers.
+  s.initial_peers.clear();
+  EXPECT_EQ(build_participant_qos(s, "name").wire_protocol().builtin.initialPeersList.size(), 3u);
+  // A peer outside the allowed list is refused by the settings...
+  s.initial_peers = {"10.9.9.9"};
+  EXPECT_NE(s.validate().find("dds.initial_peers"), std::string::npos);
+}
+
 // The shipped XML profile for external tools is the same profile: load it with the
 // library (the 2.9.1 XSD is unreliable) and check the resulting QoS in code.
 TEST(QosCheck, ShippedXmlProfilePassesTheCheck) {
