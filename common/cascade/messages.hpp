@@ -136,7 +136,12 @@ struct HeadingCommandMsg {
 };
 
 // Values of SteeringCommandMsg::mode (idl/steering_command.idl STEERING_*).
-enum : std::uint8_t { kSteeringNormal = 0, kSteeringFallback = 1, kSteeringFault = 2 };
+enum : std::uint8_t {
+  kSteeringNormal = 0,
+  kSteeringFallback = 1,
+  kSteeringFault = 2,
+  kSteeringStarting = 3  // state fresh but still initializing: neutral steering, not a fault
+};
 
 // steering/command (idl/steering_command.idl).
 struct SteeringCommandMsg {

@@ -43,15 +43,17 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
                            : -static_cast<double>(stamp - now_ns) * 1e-9;
   };
   out_.header.stamp_ns = now_ns;
-  // State: FAULT when missing, stale or unusable.
-  const bool state_ok = state != nullptr && state->usable() &&
-                        age_s(state->header.stamp_ns) <= cascade_.state_timeout_s &&
-                        std::isfinite(state->gamma);
+  // State: STARTING when fresh but not converged yet, FAULT when missing, stale or unusable.
+  const bool state_fresh =
+      state != nullptr && age_s(state->header.stamp_ns) <= cascade_.state_timeout_s;
+  const bool state_ok = state_fresh && state->usable() && std::isfinite(state->gamma);
   if (!state_ok) {
     if (!in_fault_) smith_.reset();
     in_fault_ = true;
     fallback_turning_ = false;
-    out_.mode = kSteeringFault;
+    const bool converging = state_fresh && state->status == kEstimateInitializing;
+    if (converging) out_.header = state->header;
+    out_.mode = converging ? kSteeringStarting : kSteeringFault;
     out_.delta = 0.0;
     out_.gamma_predicted = state != nullptr ? state->gamma : 0.0;
     out_.gamma_cmd = out_.gamma_predicted;

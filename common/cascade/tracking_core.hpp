@@ -4,8 +4,11 @@
 // step(now, state, command): `now_ns` is the stamp of the current measurement (the clock);
 // `state` the latest kite/state (nullptr: none yet), `command` the latest heading command
 // (nullptr: none yet). Staleness is measured from the stamps, never the wall clock:
-//  - state missing, older than state_timeout_s or not usable -> FAULT: delta = 0 (neutral),
-//    the predictor's input history is cleared.
+//  - state fresh (age <= state_timeout_s) but ESTIMATE_INITIALIZING (the estimator is alive,
+//    its filter not converged yet: start-up, restart) -> STARTING: delta = 0 (neutral), the
+//    predictor's input history is cleared; the header is the state's. Not a fault.
+//  - state missing, older than state_timeout_s or otherwise not usable -> FAULT: delta = 0
+//    (neutral), the predictor's input history is cleared.
 //  - command missing or older than guidance_timeout_s -> FALLBACK: follow the last MPC plan
 //    sample by sample (plan[j], j = age/Ts), after its end turn towards the safe heading
 //    (the zenith) at safe_heading_rate and hold it.

@@ -67,6 +67,7 @@ double sphere_distance(double th1, double ph1, double th2, double ph2) {
 const char* mode_name(uint8_t m) {
   return m == kite_msgs::STEERING_NORMAL     ? "NORMAL"
          : m == kite_msgs::STEERING_FALLBACK ? "FALLBACK"
+         : m == kite_msgs::STEERING_STARTING ? "STARTING"
                                              : "FAULT";
 }
 const char* state_name(int s) {
@@ -182,6 +183,12 @@ class MonitorNode : public kite::service::Node {
       if (h.cycle_time_p50_us() > 0) s.cycle_p50_us = h.cycle_time_p50_us();
       for (const auto& d : h.deadlines()) {
         auto& v = s.deadlines[d.topic().to_string()];
+        if (d.missed_deadlines() > v) {
+          // When in the run the misses happened (to 0.5 s, the health period).
+          event("deadline", svc + " " + d.topic().to_string() + " " +
+                                std::to_string(d.missed_deadlines()) + " sim_time " +
+                                std::to_string(last_sim_time_));
+        }
         v = std::max<uint64_t>(v, d.missed_deadlines());
       }
       if (svc == "sensor_acquisition") frames_text_ = s.text;
@@ -207,7 +214,7 @@ class MonitorNode : public kite::service::Node {
                           std::to_string(ms ? ms->header().stamp_ns() : 0));
         last_mode_ = c.mode();
       }
-      mode_counts_[c.mode()]++;
+      mode_counts_[c.mode() < kModes ? c.mode() : kite_msgs::STEERING_FAULT]++;
       last_steer_ = c;
       have_steer_ = true;
       if (c.mode() != kite_msgs::STEERING_FAULT && c.header().stamp_ns() > 0 &&
@@ -322,8 +329,10 @@ class MonitorNode : public kite::service::Node {
     j["sim_time_s"] = last_sim_time_;
     j["truth_samples"] = truth_samples_;
     j["azimuth_crossings"] = {{"to_negative", crossings_neg_}, {"to_positive", crossings_pos_}};
-    j["steering_modes"] = {
-        {"normal", mode_counts_[0]}, {"fallback", mode_counts_[1]}, {"fault", mode_counts_[2]}};
+    j["steering_modes"] = {{"normal", mode_counts_[kite_msgs::STEERING_NORMAL]},
+                           {"fallback", mode_counts_[kite_msgs::STEERING_FALLBACK]},
+                           {"fault", mode_counts_[kite_msgs::STEERING_FAULT]},
+                           {"starting", mode_counts_[kite_msgs::STEERING_STARTING]}};
     j["services"] = svcs;
     std::ofstream f(g_opt.summary);
     f << j.dump(2) << "\n";
@@ -361,7 +370,8 @@ class MonitorNode : public kite::service::Node {
   kite_msgs::SteeringCommand last_steer_;
   bool have_steer_ = false;
   uint8_t last_mode_ = 255;
-  uint64_t mode_counts_[3] = {0, 0, 0};
+  static constexpr std::size_t kModes = 4;  // STEERING_* values; an unknown one counts as fault
+  uint64_t mode_counts_[kModes] = {0, 0, 0, 0};
   double first_path_s_ = -1.0;
   double err_sq_ = 0.0, err_max_ = 0.0;
   uint64_t err_n_ = 0;

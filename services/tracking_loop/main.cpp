@@ -6,6 +6,10 @@
 // Fallbacks (decided in the core from the stamps):
 //  - guidance silent (command older than the deadline) -> the last plan sample by sample,
 //    then a safe heading towards the zenith; mode FALLBACK, health DEGRADED;
+//  - state alive but not converged (ESTIMATE_INITIALIZING: start-up, estimator restart) ->
+//    neutral steering, mode STARTING, health STARTING (not a fault);
+//  - nothing at all yet (no measurement, no state: the plant is not reporting) -> no
+//    steering/command is published, health STARTING;
 //  - state silent -> neutral steering, mode FAULT, health FAULT. Silence of kite/state is
 //    detected from the reader's DEADLINE event (or, before the first sample, from the
 //    wall clock); the step then runs on the latest kite/measurement stamp, at least one
@@ -108,7 +112,9 @@ class TrackingNode : public kite::service::Node {
             new_meas || now_wall - last_fault_step_ >= std::chrono::nanoseconds(ts_ns_);
         if (meas != nullptr && new_meas) now = std::max(now, meas->header().stamp_ns());
         if (have_state_) now = std::max(now, state_.header.stamp_ns + deadline_ns_);
-        if (tick) {
+        // Before the first measurement or state nothing flies yet: publish nothing (the
+        // actuator holds neutral); from the first measurement on a silent state is a FAULT.
+        if (tick && (meas != nullptr || have_state_)) {
           last_fault_step_ = now_wall;
           run(now);
         }
@@ -118,6 +124,7 @@ class TrackingNode : public kite::service::Node {
     if (steps_ > 0) {
       st = out_mode_ == kite::cascade::kSteeringNormal     ? kite_msgs::SERVICE_RUNNING
            : out_mode_ == kite::cascade::kSteeringFallback ? kite_msgs::SERVICE_DEGRADED
+           : out_mode_ == kite::cascade::kSteeringStarting ? kite_msgs::SERVICE_STARTING
                                                            : kite_msgs::SERVICE_FAULT;
     }
     health_.poll(st, steer_.header(), 0, 0, problem_);
@@ -143,6 +150,7 @@ class TrackingNode : public kite::service::Node {
     if (out.mode != out_mode_ || steps_ == 0) {
       log_->info("mode {}", out.mode == kite::cascade::kSteeringNormal     ? "NORMAL"
                             : out.mode == kite::cascade::kSteeringFallback ? "FALLBACK"
+                            : out.mode == kite::cascade::kSteeringStarting ? "STARTING"
                                                                            : "FAULT");
     }
     out_mode_ = out.mode;

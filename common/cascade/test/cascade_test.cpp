@@ -52,6 +52,26 @@ TEST(TrackingCore, StaleStateIsFault) {
   EXPECT_EQ(t.output().delta, 0.0);
 }
 
+TEST(TrackingCore, ConvergingStateIsStartingNotFault) {
+  TrackingCore t(tracking::SmithSettings{}, CascadeSettings{});
+  KiteStateMsg s = state_at(100 * kMs, 0.0);
+  s.status = kEstimateInitializing;
+  const HeadingCommandMsg c = command_at(100 * kMs, 0.3, 0.0);
+  const auto& out = t.step(100 * kMs, &s, &c);
+  EXPECT_EQ(out.mode, kSteeringStarting);
+  EXPECT_EQ(out.delta, 0.0);  // neutral until the estimate is usable
+  EXPECT_EQ(out.header.stamp_ns, s.header.stamp_ns);
+  // A converging state that falls silent is a fault like any other.
+  EXPECT_EQ(t.step(120 * kMs, &s, &c).mode, kSteeringFault);
+  // Invalid is a fault, not a start-up.
+  s.status = kEstimateInvalid;
+  EXPECT_EQ(t.step(100 * kMs, &s, &c).mode, kSteeringFault);
+  // Converged: normal steering.
+  s.status = kEstimateOk;
+  EXPECT_EQ(t.step(100 * kMs, &s, &c).mode, kSteeringNormal);
+  EXPECT_NE(t.output().delta, 0.0);
+}
+
 TEST(TrackingCore, FollowsPlanThenTurnsToZenith) {
   CascadeSettings cs;
   TrackingCore t(tracking::SmithSettings{}, cs);
