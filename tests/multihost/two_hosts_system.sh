@@ -3,14 +3,23 @@
 #
 # The real ground station over two "hosts" (tests/multihost/netns_pair.sh: namespaces
 # A 10.231.0.1 and B 10.231.0.2 joined by a veth, inside an outer unshare -n): host map
-# tests/multihost/system_map.yaml rendered by deploy/hosts/render.py (A: kite_sim,
-# sensor_acquisition, estimator, tracking_loop; B: path_planner, mpc_guidance,
-# kite-monitor), constant-line scenario, SECONDS (default 20) of flight. Passes when every
-# process ran to the end and stopped on SIGTERM, the monitor saw the kite fly (not
-# crashed, path error finite, figure-of-eight azimuth crossings, steering commands from
-# the MPC path) and every UDP socket of each namespace is on its host's address.
+# tests/multihost/system_map.yaml rendered by deploy/hosts/render.py into one `dds`
+# config overlay per service (A: kite_sim, sensor_acquisition, estimator, tracking_loop;
+# B: path_planner, mpc_guidance, kite-monitor), constant-line scenario, SECONDS (default
+# 20) of flight, with the real-time levers of deploy/kite-run --rt (SCHED_FIFO, CPU
+# affinity, mlockall; refused levers only warn). Passes when
+#  - every process ran to the end and stopped on SIGTERM (exit 0);
+#  - the kite flew: not crashed, above the ground, path error finite, >= 2 azimuth
+#    crossings, most steering commands NORMAL (from the MPC plan, which lives on B);
+#  - the deadlines of the cross-host 100 Hz topics held: kite/state and steering/command
+#    read by mpc_guidance (A -> B), guidance/heading_command read by tracking_loop
+#    (B -> A); a reader's miss counts as explained only when its writer (or the clock,
+#    kite/measurement) missed too within the same health period: the network adds none;
+#  - the samples crossed the veth (B's UDP InDatagrams; /dev/shm is shared by the
+#    namespaces, so SHM alone would not prove the network path);
+#  - every UDP socket of each namespace is on its host's address or its own loopback.
 # Exit 77 (skipped) when the binaries are missing or the services do not bind the `dds`
-# config section yet (probed with --check-config).
+# config section (probed with --check-config).
 set -u
 BIN=$1
 SRC=$2
@@ -39,18 +48,39 @@ for h in A B; do
   python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" || { echo "FAIL: render $h"; exit 1; }
 done
 declare -A PID_OF
+# Real-time levers as deploy/kite-run --rt (RT_PLAN there): the 100 Hz critical path on
+# CPU 1, the MPC on CPU 0 (clamped to the CPUs present).
+NCPU=$(nproc)
+rt_args() {
+  local prio=0 cpu=-1
+  case "$1" in
+    kite_sim) prio=45 cpu=1 ;;
+    sensor_acquisition) prio=44 cpu=1 ;;
+    estimator) prio=43 cpu=1 ;;
+    tracking_loop) prio=42 cpu=1 ;;
+    mpc_guidance) prio=40 cpu=0 ;;
+  esac
+  [ "$cpu" -ge "$NCPU" ] && cpu=-1
+  echo "--mlock"
+  [ "$prio" -gt 0 ] && echo "--rt-priority $prio"
+  [ "$cpu" -ge 0 ] && echo "--cpu $cpu"
+}
 start() {  # start HOST SERVICE EXTRA...
   local h=$1 s=$2
   shift 2
-  local run=inA
-  [ "$h" = B ] && run=inB
-  $run "$BIN/kite-$s" --config "$SRC/config/default.yaml" --overlay "$SCEN" \
-    --overlay "$OUT/$h/$s.yaml" --set "dds.domain_id=$DOMAIN" --log-level warn "$@" \
-    > "$OUT/$s.log" 2>&1 &
+  local ns=$NS_A
+  [ "$h" = B ] && ns=$NS_B
+  # shellcheck disable=SC2046
+  # nsenter execs the service (no fork without -p): $! is the service itself, so the
+  # SIGTERM below and `wait` see the service, not a subshell.
+  nsenter -t "$ns" -n "$BIN/kite-$s" --config "$SRC/config/default.yaml" --overlay "$SCEN" \
+    --overlay "$OUT/$h/$s.yaml" --set "dds.domain_id=$DOMAIN" --log-level warn \
+    $(rt_args "$s") "$@" > "$OUT/$s.log" 2>&1 &
   PID_OF[$s]=$!
   PIDS="$PIDS $!"
 }
-start B monitor --duration $((SECS + 2)) --settle 8 --summary "$OUT/monitor.json"
+start B monitor --duration $((SECS + 2)) --settle 8 --summary "$OUT/monitor.json" \
+  --events "$OUT/events.log"
 start B path_planner
 start B mpc_guidance
 start A estimator
@@ -59,8 +89,11 @@ start A sensor_acquisition --udp-port $PORT
 sleep 2  # discovery across the veth and the transient-local slow topics
 start A kite_sim --udp-port $PORT
 sleep 3
-check_ns "host A" "$NS_A" "$ADDR_A,127.0.0.1"   # + the sensor link on loopback
-check_ns "host B" "$NS_B" "$ADDR_B"
+# The rendered lists hold 127.0.0.1 on every host (render.py: the sensor link and local
+# tools); each namespace has its own loopback, unreachable from the other.
+check_ns "host A" "$NS_A" "$ADDR_A,127.0.0.1"
+check_ns "host B" "$NS_B" "$ADDR_B,127.0.0.1"
+udp_in_b0=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
 # Fly until the monitor ends; any other process ending early fails the run.
 end=$(( $(date +%s) + SECS + 10 ))
 while kill -0 "${PID_OF[monitor]}" 2>/dev/null && [ "$(date +%s)" -lt $end ]; do sleep 0.5; done
@@ -72,19 +105,74 @@ for s in $SERVICES_A $SERVICES_B; do
   wait "${PID_OF[$s]}"; rc=$?
   [ $rc -eq 0 ] || die "$s exit $rc: $(tail -3 "$OUT/$s.log")"
 done
+udp_in_b=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
 [ -s "$OUT/monitor.json" ] || { die "no monitor summary"; exit 1; }
-python3 - "$OUT/monitor.json" <<'PY' || fail=1
+grep -h "warn" "$OUT"/*.log | grep -i "refused" | sort -u | head -3
+python3 - "$OUT/monitor.json" "$SECS" "$((udp_in_b - udp_in_b0))" "$OUT/events.log" <<'PY' || fail=1
 import json, math, sys
 m = json.load(open(sys.argv[1]))
+secs, udp_in = float(sys.argv[2]), int(sys.argv[3])
 print("monitor:", json.dumps({k: m.get(k) for k in ("crashed", "path_error_rms_rad", "min_elevation_rad",
       "azimuth_crossings", "latency_us", "deadline_missed", "steering_modes")}))
 bad = []
 if m.get("crashed", True): bad.append("kite crashed")
+if not m.get("min_elevation_rad", -1) > 0: bad.append(f"min elevation {m.get('min_elevation_rad')}")
 pe = m.get("path_error_rms_rad")
-if pe is None or not math.isfinite(pe): bad.append(f"path error {pe}")
-if (m.get("azimuth_crossings") or 0) < 2: bad.append(f"azimuth crossings {m.get('azimuth_crossings')}: not flying figures")
+if pe is None or not math.isfinite(pe) or pe < 0: bad.append(f"path error {pe}")
+xing = m.get("azimuth_crossings") or {}
+if sum(xing.values()) < 2: bad.append(f"azimuth crossings {xing}: not flying figures")
+modes = m.get("steering_modes") or {}
+total = sum(modes.values())
+# Steering from the MPC plan (computed on B): all but the start-up and at most a few
+# cycles of the whole flight.
+if total < 50 * secs or modes.get("normal", 0) < 0.9 * total:
+    bad.append(f"steering modes {modes}: the tracking loop on A did not follow guidance from B")
+# Cross-host 100 Hz topics: the network path must add no missed deadline. Every miss of
+# a reader on the other host must be explained, within one health period (0.5 s, the
+# resolution of the counters) + slack, by a miss of the writer itself (it was late: its
+# own schedule, e.g. a whole-machine stall of the VM, see docs/latency.md) or of the clock
+# (sensor_acquisition's kite/measurement). An unexplained miss fails the test.
+svc = m.get("services") or {}
+cross = [("mpc_guidance", "kite/state", "estimator"),
+         ("mpc_guidance", "steering/command", "tracking_loop"),
+         ("tracking_loop", "guidance/heading_command", "mpc_guidance")]
+ev = []
+for line in open(sys.argv[4]):
+    w = line.split()
+    if len(w) >= 5 and w[1] == "deadline":
+        ev.append((int(w[0]), w[2], w[3], int(w[4])))
+def grew(service, topic):
+    out, last = [], 0
+    for t, s, tp, n in ev:
+        if s == service and tp == topic:
+            out += [t] * (n - last)
+            last = n
+    return out
+seen = {}
+for reader, topic, writer in cross:
+    d = (svc.get(reader) or {}).get("deadlines")
+    if d is None or d.get(topic) is None:
+        bad.append(f"{reader} never reported its deadline counter for {topic} on system/health")
+        continue
+    own = grew(writer, topic) + grew("sensor_acquisition", "kite/measurement")
+    unexplained = [t for t in grew(reader, topic) if not any(abs(t - o) <= 1.2e9 for o in own)]
+    seen[f"{reader}<-{writer}:{topic}"] = {"reader": d[topic], "writer_or_clock": len(own),
+                                           "unexplained": len(unexplained)}
+    if unexplained:
+        bad.append(f"{reader}: {len(unexplained)} missed deadline(s) on cross-host topic {topic} "
+                   "without a late writer or clock: the network path lost or delayed samples")
+print("cross-host deadline misses:", json.dumps(seen))
+# kite/state, steering/command to B and heading commands from B: >= 2 samples per cycle
+# crossed into B's namespace by UDP.
+print(f"host B UDP datagrams received during the flight: {udp_in}")
+if udp_in < 2 * 100 * secs * 0.8: bad.append(f"B received only {udp_in} UDP datagrams: samples did not cross the veth")
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)
 PY
+if [ $fail -ne 0 ]; then
+  for s in $SERVICES_A $SERVICES_B; do echo "--- $s.log (tail)"; tail -5 "$OUT/$s.log"; done
+  echo "--- events"; grep -v " mode NORMAL" "$OUT/events.log" | head -20
+  [ -n "${KITE_MH_KEEP:-}" ] && mkdir -p "$KITE_MH_KEEP" && cp "$OUT"/*.log "$OUT"/*.json "$KITE_MH_KEEP"/ 2>/dev/null
+fi
 [ $fail -eq 0 ] && echo "PASS (two-host system, $SECS s)"
 exit $fail
