@@ -24,7 +24,8 @@ endif()
 find_package(Python3 COMPONENTS Interpreter)
 if(KITE_BUILD_TESTS AND Python3_Interpreter_FOUND)
   add_test(NAME deploy_hosts_render
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${CMAKE_SOURCE_DIR})
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/render_test.py ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(deploy_hosts_render PROPERTIES LABELS unit TIMEOUT 30)
   add_test(NAME deploy_systemd_verify
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh ${CMAKE_SOURCE_DIR})

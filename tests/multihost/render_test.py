@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""render_test.py SOURCE_DIR: every shipped host map renders for every host, and bad maps
-are refused with exit 2 and a message naming the key (deploy/hosts/render.py)."""
+"""render_test.py SOURCE_DIR [BIN_DIR]: every shipped host map renders for every host, and bad
+maps are refused with exit 2 and a message naming the key (deploy/hosts/render.py). With
+BIN_DIR holding kite-version, every rendered overlay is also loaded by the services' config
+loader (--overlay ... --check-config): the `dds` section it writes is the one they bind."""
 import contextlib
 import glob
 import importlib.util
@@ -11,6 +13,11 @@ import sys
 import tempfile
 
 SRC = sys.argv[1]
+KITE_VERSION = os.path.join(sys.argv[2], "kite-version") if len(sys.argv) > 2 else ""
+if KITE_VERSION and not os.access(KITE_VERSION, os.X_OK):
+    print(f"note: {KITE_VERSION} not built: overlays not checked by the config loader")
+    KITE_VERSION = ""
+checked = 0
 RENDER = os.path.join(SRC, "deploy", "hosts", "render.py")
 fails = []
 _spec = importlib.util.spec_from_file_location("render", RENDER)
@@ -73,6 +80,14 @@ for m in maps:
                     expect(ds["address"] in all_addr, f"{m}: server address not allowed")
                 else:
                     expect(ds is None, f"{m} {host} {s}: unexpected discovery_server")
+                if KITE_VERSION:
+                    p = subprocess.run([KITE_VERSION, "--config", os.path.join(SRC, "config", "default.yaml"),
+                                        "--overlay", os.path.join(d, s + ".yaml"), "--check-config"],
+                                       capture_output=True, text=True, timeout=30)
+                    want = f"dds.allowed_addresses: [{', '.join(all_addr)}]"
+                    expect(p.returncode == 0 and want in p.stdout,
+                           f"{m} {host} {s}: config loader: exit {p.returncode} {p.stderr.strip()[-300:]}")
+                    checked += 1
             expect(open(os.path.join(d, "addresses")).read().split() == h["addresses"], f"{m} {host}: addresses")
             env = open(os.path.join(d, "discovery-server.env")).read()
             on_host = doc["dds"].get("discovery_server", {}).get("host") == host
@@ -115,5 +130,5 @@ with tempfile.TemporaryDirectory() as d:
 # Once as a real process (shebang, exit code).
 p = subprocess.run([RENDER, maps[0], "--check"], capture_output=True, text=True, timeout=20)
 expect(p.returncode == 0, f"render.py as a process: exit {p.returncode} {p.stderr}")
-print("FAIL" if fails else "PASS", f"({len(maps)} maps)")
+print("FAIL" if fails else "PASS", f"({len(maps)} maps, {checked} overlays loaded by the config loader)")
 sys.exit(1 if fails else 0)
