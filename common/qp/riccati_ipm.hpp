@@ -89,31 +89,34 @@ class RiccatiIpm {
   void reset_warm_start() { have_warm_ = false; }
 
  private:
-  // One family of scalar bounds (e.g. all "u - umin >= 0"), N components per stage.
-  template <int N>
-  struct Bounds {
-    using Vec = Eigen::Matrix<double, N, 1>;
-    std::vector<std::array<bool, N>> on;
-    std::vector<Vec> t, lam, dt, dlam, dt_aff, dlam_aff, rp, sig, beta, t_best, lam_best;
-    void resize(std::size_t n) {
-      on.assign(n, std::array<bool, N>{});
-      for (auto* v :
-           {&t, &lam, &dt, &dlam, &dt_aff, &dlam_aff, &rp, &sig, &beta, &t_best, &lam_best}) {
-        v->assign(n, Vec::Zero());
-      }
-    }
-  };
+  // Inequality rows of one stage, in this order (only rows whose bound is finite are "on";
+  // the others are kept inert at t = 1, lam = 0 with zero residual and direction, so the
+  // row loops run over all rows without a branch):
+  //   u - umin, umax - u, du - dumin, dumax - du  (NU each, stages 0..H-1)
+  //   x - xmin + e, xmax - x + e, e                (NX each, stages 1..H)
+  // Row arrays are flat, stage i's rows at [i * NB, (i + 1) * NB).
+  static constexpr int kUmin = 0, kUmax = NU, kDumin = 2 * NU, kDumax = 3 * NU;
+  static constexpr int kXmin = 4 * NU, kXmax = 4 * NU + NX, kEsl = 4 * NU + 2 * NX;
+  static constexpr int NB = 4 * NU + 3 * NX;
 
   const char* validate_qp(const Qp& qp, const Solution* sol, int* stage) const;
   const char* check_hard_feasibility(const Qp& qp, int* stage) const;
   void setup_masks(const Qp& qp);
+  void row_values(const Qp& qp);  // g_ = g(v) for every row (0 where a row cannot exist)
   void cold_start(const Qp& qp);
   void warm_start(const Qp& qp);
-  void constraint_values(const Qp& qp);  // rp = g(v) - t
-  void residuals(const Qp& qp);          // dual and dynamics residuals, norms, mu
-  bool factor(const Qp& qp);             // Hessian and Riccati matrices
-  void solve_step(const Qp& qp, bool corrector, double sigma_mu);
-  double max_step(bool affine) const;
+  void evaluate(const Qp& qp);  // rp = g(v) - t, dual and dynamics residuals, norms, mu
+  // Backward pass: barrier weights, slack elimination, Riccati factors and the affine
+  // (predictor) right-hand side. False if an input block is not positive definite.
+  bool factor_and_predict(const Qp& qp);
+  void correct(const Qp& qp, double sigma_mu);  // backward pass, corrector right-hand side
+  // Forward pass: primal, costate and slack directions, then the row directions and the
+  // largest step in (0, 1] keeping t, lam >= 0. The affine pass also stores its direction
+  // and returns sum(t dlam + lam dt) and sum(dt dlam) (for mu_aff).
+  template <bool kAffine>
+  double forward(const Qp& qp, double* s1, double* s2);
+  void stage_rhs(int i, const double* beta);  // reduced gradients of stage i from beta
+  void vector_stage(const Qp& qp, int i);     // affine part p_i, k_i of the value function
   void take_step(double alpha);
   double objective(const Qp& qp) const;
   void iterate(const Qp& qp, QpStats* st);  // the Mehrotra loop from the current point
@@ -132,27 +135,27 @@ class RiccatiIpm {
   std::vector<VecU> u_;
   std::vector<VecX> x_best_, e_best_, pi_best_;  // best iterate so far (safeguard)
   std::vector<VecU> u_best_;
-  std::vector<std::array<bool, NX>> e_on_;
-  Bounds<NU> umin_, umax_, dumin_, dumax_;
-  Bounds<NX> xmin_, xmax_, esl_;
+  // Per row: 1/0 (row exists), bound value (0 when off), g(v), slack, multiplier,
+  // residual g - t, 1/t, sig = lam/t, predictor beta = sig g, corrector term
+  // w = (dt_aff dlam_aff - sigma mu)/t, corrector beta + w, D dv, directions.
+  std::vector<double> on_, bnd_, g_, t_, lam_, rp_, inv_t_, sig_, beta_, w_, beta_c_, dd_;
+  std::vector<double> dt_, dlam_, dt_aff_, dlam_aff_, t_best_, lam_best_;
 
   // Residuals.
   std::vector<VecX> rdx_, rde_, rdyn_;
   std::vector<VecU> rdu_;
-  double res_primal_ = 0, res_dual_ = 0, dual_scale_ = 1, mu_ = 0;
+  double res_primal_ = 0, res_dual_ = 0, dual_scale_ = 1, mu_ = 0, comp_ = 0;
 
   // Newton system: stage matrices, Riccati factors, reduced gradients, direction.
-  std::vector<VecX> qxx_;              // diagonal state Hessian after slack elimination
-  std::vector<VecU> ww_;               // diagonal rate weight sig_dumin + sig_dumax (w-w, -w-u)
-  std::vector<VecU> ruu_;              // diagonal input Hessian
-  std::vector<VecX> hxe_, hee_, rte_;  // slack elimination coefficients, e-gradient
+  std::vector<VecX> qxx_;      // diagonal state Hessian after slack elimination
+  std::vector<VecX> hxe_;      // slack elimination: x-e coupling sig_xmin - sig_xmax
+  std::vector<VecX> hee_inv_;  // 1 / (2 S + sig_xmin + sig_xmax + sig_e)
+  std::vector<VecX> rte_, rtx_;
+  std::vector<VecU> rtu_, rtw_;  // reduced input and previous-input gradients
   std::vector<MatZ> P_;
   std::vector<VecZ> p_;
   std::vector<MatUZ> K_;
-  std::vector<Eigen::LLT<MatU>> llt_;
   std::vector<MatU> Rinv_;
-  std::vector<VecX> rtx_;  // reduced x gradient
-  std::vector<VecU> rtu_, rtw_;
   std::vector<VecX> dx_, de_, dpi_;
   std::vector<VecU> du_, k_;
 };

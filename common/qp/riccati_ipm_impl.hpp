@@ -2,6 +2,14 @@
 // an inequality row k reads g_k(v) = D_k v - d_k >= 0 with slack t_k > 0 and multiplier
 // lam_k > 0; rp_k = g_k(v) - t_k; sig_k = lam_k / t_k. Internally the cost is written as
 // 1/2 v' H v + g' v with H = 2 diag(Q, R, S) (the contract's cost has no 1/2).
+//
+// Layout for speed (docs/qp-solver.md, "implementation"): all rows of a stage sit in one
+// fixed-size array, rows whose bound is off are kept inert (t = 1, lam = 0, rp = dt =
+// dlam = 0, multiplied by on = 0 where a direction enters), and each Mehrotra iteration is
+// five passes over the stages: evaluate (forward: residuals), factor_and_predict
+// (backward: weights, Riccati factors, predictor right-hand side), forward (predictor
+// direction and step), correct (backward: corrector right-hand side), forward (corrector
+// direction and step), then take_step. 1/t is formed once per row and iteration.
 #pragma once
 
 #include "qp/riccati_ipm.hpp"
@@ -31,24 +39,21 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
   }
   const auto n = static_cast<std::size_t>(horizon_ + 1);
   for (auto* v : {&x_, &e_, &pi_, &x_best_, &e_best_, &pi_best_, &rdx_, &rde_, &rdyn_, &qxx_, &hxe_,
-                  &hee_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
+                  &hee_inv_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
     v->assign(n, VecX::Zero());
   }
-  for (auto* v : {&u_, &u_best_, &rdu_, &ww_, &ruu_, &rtu_, &rtw_, &du_, &k_}) {
+  for (auto* v : {&u_, &u_best_, &rdu_, &rtu_, &rtw_, &du_, &k_}) {
     v->assign(n, VecU::Zero());
   }
-  e_on_.assign(n, std::array<bool, NX>{});
-  umin_.resize(n);
-  umax_.resize(n);
-  dumin_.resize(n);
-  dumax_.resize(n);
-  xmin_.resize(n);
-  xmax_.resize(n);
-  esl_.resize(n);
+  const auto nr = n * static_cast<std::size_t>(NB);
+  for (auto* v : {&on_, &bnd_, &g_, &lam_, &rp_, &sig_, &beta_, &w_, &beta_c_, &dd_, &dt_, &dlam_,
+                  &dt_aff_, &dlam_aff_, &lam_best_}) {
+    v->assign(nr, 0.0);
+  }
+  for (auto* v : {&t_, &inv_t_, &t_best_}) v->assign(nr, 1.0);
   P_.assign(n, MatZ::Zero());
   p_.assign(n, VecZ::Zero());
   K_.assign(n, MatUZ::Zero());
-  llt_.assign(n, Eigen::LLT<MatU>(MatU::Identity()));
   Rinv_.assign(n, MatU::Identity());
 }
 
@@ -133,23 +138,72 @@ void RiccatiIpm<NX, NU>::setup_masks(const Qp& qp) {
   m_ = 0;
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NU; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      const bool st = i < H;
-      umin_.on[k][jj] = st && Qp::is_bound(qp.umin[k][j]);
-      umax_.on[k][jj] = st && Qp::is_bound(qp.umax[k][j]);
-      dumin_.on[k][jj] = st && Qp::is_bound(qp.dumin[k][j]);
-      dumax_.on[k][jj] = st && Qp::is_bound(qp.dumax[k][j]);
-      m_ += umin_.on[k][jj] + umax_.on[k][jj] + dumin_.on[k][jj] + dumax_.on[k][jj];
+    double* on = on_.data() + k * NB;
+    double* b = bnd_.data() + k * NB;
+    for (int r = 0; r < NB; ++r) {
+      on[r] = 0.0;
+      b[r] = 0.0;
     }
+    auto set = [&](int r, double v) {
+      if (Qp::is_bound(v)) {
+        on[r] = 1.0;
+        b[r] = v;
+        ++m_;
+      }
+    };
+    if (i < H) {
+      for (int j = 0; j < NU; ++j) {
+        set(kUmin + j, qp.umin[k][j]);
+        set(kUmax + j, qp.umax[k][j]);
+        set(kDumin + j, qp.dumin[k][j]);
+        set(kDumax + j, qp.dumax[k][j]);
+      }
+    }
+    if (i >= 1) {
+      for (int j = 0; j < NX; ++j) {
+        set(kXmin + j, qp.xmin[k][j]);
+        set(kXmax + j, qp.xmax[k][j]);
+        if (on[kXmin + j] != 0.0 || on[kXmax + j] != 0.0) {
+          on[kEsl + j] = 1.0;
+          ++m_;
+        }
+      }
+    }
+  }
+}
+
+// g(v) of every row; rows that cannot exist at a stage (inputs at H, states at 0) stay 0,
+// and off rows have bound value 0, so every value is finite and `on` cancels it.
+template <int NX, int NU>
+void RiccatiIpm<NX, NU>::row_values(const Qp& qp) {
+  const int H = horizon_;
+  double* g = g_.data();
+  const double* b = bnd_.data();
+  for (int i = 0; i < H; ++i, g += NB, b += NB) {
+    const auto k = static_cast<std::size_t>(i);
+    const VecU& w = i == 0 ? qp.u_prev : u_[k - 1];
+    const VecU& uk = u_[k];
+    for (int j = 0; j < NU; ++j) {
+      const double u = uk[j];
+      const double du = u - w[j];
+      g[kUmin + j] = u - b[kUmin + j];
+      g[kUmax + j] = b[kUmax + j] - u;
+      g[kDumin + j] = du - b[kDumin + j];
+      g[kDumax + j] = b[kDumax + j] - du;
+    }
+  }
+  g = g_.data() + NB;
+  b = bnd_.data() + NB;
+  for (int i = 1; i <= H; ++i, g += NB, b += NB) {
+    const auto k = static_cast<std::size_t>(i);
+    const VecX& xk = x_[k];
+    const VecX& ek = e_[k];
     for (int j = 0; j < NX; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      const bool st = i >= 1;
-      xmin_.on[k][jj] = st && Qp::is_bound(qp.xmin[k][j]);
-      xmax_.on[k][jj] = st && Qp::is_bound(qp.xmax[k][j]);
-      e_on_[k][jj] = xmin_.on[k][jj] || xmax_.on[k][jj];
-      esl_.on[k][jj] = e_on_[k][jj];
-      m_ += xmin_.on[k][jj] + xmax_.on[k][jj] + esl_.on[k][jj];
+      const double x = xk[j];
+      const double e = ek[j];
+      g[kXmin + j] = x - b[kXmin + j] + e;
+      g[kXmax + j] = b[kXmax + j] - x + e;
+      g[kEsl + j] = e;
     }
   }
 }
@@ -164,14 +218,15 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
   VecU prev = qp.u_prev;
   for (int i = 0; i < H; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* on = on_.data() + k * NB;
+    const double* b = bnd_.data() + k * NB;
     for (int j = 0; j < NU; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
       double lo = -1e300, hi = 1e300;
-      if (umin_.on[k][jj]) lo = qp.umin[k][j];
-      if (umax_.on[k][jj]) hi = qp.umax[k][j];
+      if (on[kUmin + j] != 0.0) lo = b[kUmin + j];
+      if (on[kUmax + j] != 0.0) hi = b[kUmax + j];
       double lo2 = lo, hi2 = hi;
-      if (dumin_.on[k][jj]) lo2 = std::max(lo2, prev[j] + qp.dumin[k][j]);
-      if (dumax_.on[k][jj]) hi2 = std::min(hi2, prev[j] + qp.dumax[k][j]);
+      if (on[kDumin + j] != 0.0) lo2 = std::max(lo2, prev[j] + b[kDumin + j]);
+      if (on[kDumax + j] != 0.0) hi2 = std::min(hi2, prev[j] + b[kDumax + j]);
       if (lo2 <= hi2) {
         lo = lo2;
         hi = hi2;
@@ -181,18 +236,21 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
     prev = u_[k];
     x_[k + 1] = qp.A[k] * x_[k] + qp.B[k] * u_[k] + qp.c[k];
   }
+  u_[static_cast<std::size_t>(H)].setZero();
+  pi_[0].setZero();
+  e_[0].setZero();
   for (int i = 1; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* on = on_.data() + k * NB;
+    const double* b = bnd_.data() + k * NB;
     pi_[k].setZero();
     for (int j = 0; j < NX; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
       double v = 0.0;
-      if (xmin_.on[k][jj]) v = std::max(v, qp.xmin[k][j] - x_[k][j]);
-      if (xmax_.on[k][jj]) v = std::max(v, x_[k][j] - qp.xmax[k][j]);
-      e_[k][j] = e_on_[k][jj] ? v : 0.0;
+      if (on[kXmin + j] != 0.0) v = std::max(v, b[kXmin + j] - x_[k][j]);
+      if (on[kXmax + j] != 0.0) v = std::max(v, x_[k][j] - b[kXmax + j]);
+      e_[k][j] = on[kEsl + j] != 0.0 ? v : 0.0;
     }
   }
-  constraint_values(qp);
   // Slacks and multipliers on one complementarity level mu0 = init_slack * lam0. The
   // multipliers start at the scale of the cost gradient at v0, lam0 = init_dual *
   // max(1, |grad J(v0)|_inf): with S = 1e5 Q a violated soft bound gives gradients of
@@ -212,42 +270,33 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
   }
   const double l0 = settings_.init_dual * gs;
   const double mu0 = settings_.init_slack * l0;
-  auto init = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        const int jj = static_cast<int>(j);
-        if (b.on[k][j]) {
-          // rp currently holds g(v) - t with the old t: recover g(v).
-          const double g = b.rp[k][jj] + b.t[k][jj];
-          b.lam[k][jj] = l0;
-          b.t[k][jj] = std::max(g, mu0 / l0);
-        } else {
-          b.t[k][jj] = 0.0;
-          b.lam[k][jj] = 0.0;
-        }
-      }
+  row_values(qp);
+  const std::size_t nr = on_.size();
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (on_[r] != 0.0) {
+      lam_[r] = l0;
+      t_[r] = std::max(g_[r], mu0 / l0);
+    } else {
+      t_[r] = 1.0;
+      lam_[r] = 0.0;
     }
-  };
-  init(umin_);
-  init(umax_);
-  init(dumin_);
-  init(dumax_);
-  init(xmin_);
-  init(xmax_);
-  init(esl_);
+  }
   for (int i = 1; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* on = on_.data() + k * NB;
+    const double* b = bnd_.data() + k * NB;
+    double* t = t_.data() + k * NB;
+    double* lam = lam_.data() + k * NB;
     for (int j = 0; j < NX; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      if (!e_on_[k][jj] || e_[k][j] <= 0.0) continue;
+      if (on[kEsl + j] == 0.0 || e_[k][j] <= 0.0) continue;
       const double l = std::max(l0, 2.0 * qp.S[k][j] * e_[k][j] + qp.s[k][j]);
-      if (xmin_.on[k][jj] && x_[k][j] < qp.xmin[k][j]) {
-        xmin_.lam[k][j] = l;
-        xmin_.t[k][j] = mu0 / l;
+      if (on[kXmin + j] != 0.0 && x_[k][j] < b[kXmin + j]) {
+        lam[kXmin + j] = l;
+        t[kXmin + j] = mu0 / l;
       }
-      if (xmax_.on[k][jj] && x_[k][j] > qp.xmax[k][j]) {
-        xmax_.lam[k][j] = l;
-        xmax_.t[k][j] = mu0 / l;
+      if (on[kXmax + j] != 0.0 && x_[k][j] > b[kXmax + j]) {
+        lam[kXmax + j] = l;
+        t[kXmax + j] = mu0 / l;
       }
     }
   }
@@ -266,198 +315,208 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   shift(e_, 1, H);
   shift(pi_, 1, H);
   x_[0] = qp.x0;
-  const double fl = settings_.warm_floor;
-  auto prep = [&](auto& b, int first, int last) {
-    shift(b.t, first, last);
-    shift(b.lam, first, last);
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        const int jj = static_cast<int>(j);
-        if (b.on[k][j]) {
-          b.t[k][jj] = std::max(b.t[k][jj], fl);
-          b.lam[k][jj] = std::max(b.lam[k][jj], fl);
-        } else {
-          b.t[k][jj] = 0.0;
-          b.lam[k][jj] = 0.0;
-        }
-      }
-    }
-  };
-  prep(umin_, 0, H - 1);
-  prep(umax_, 0, H - 1);
-  prep(dumin_, 0, H - 1);
-  prep(dumax_, 0, H - 1);
-  prep(xmin_, 1, H);
-  prep(xmax_, 1, H);
-  prep(esl_, 1, H);
-  for (int i = 1; i <= H; ++i) {
-    for (int j = 0; j < NX; ++j) {
-      if (!e_on_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]) {
-        e_[static_cast<std::size_t>(i)][j] = 0.0;
-      }
-    }
-  }
-}
-
-template <int NX, int NU>
-void RiccatiIpm<NX, NU>::constraint_values(const Qp& qp) {
-  const int H = horizon_;
+  // Input rows of stages 0..H-2 and state rows of stages 1..H-1 take the next stage's.
   for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const VecU& w = i == 0 ? qp.u_prev : u_[k - 1];
-    for (int j = 0; j < NU; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      const double u = u_[k][j];
-      const double du = u - w[j];
-      if (umin_.on[k][jj]) umin_.rp[k][j] = u - qp.umin[k][j] - umin_.t[k][j];
-      if (umax_.on[k][jj]) umax_.rp[k][j] = qp.umax[k][j] - u - umax_.t[k][j];
-      if (dumin_.on[k][jj]) dumin_.rp[k][j] = du - qp.dumin[k][j] - dumin_.t[k][j];
-      if (dumax_.on[k][jj]) dumax_.rp[k][j] = qp.dumax[k][j] - du - dumax_.t[k][j];
+    const auto k = static_cast<std::size_t>(i) * NB;
+    const int r0 = i + 1 < H ? 0 : kXmin;
+    const int r1 = i >= 1 ? NB : kXmin;
+    for (int r = r0; r < r1; ++r) {
+      t_[k + r] = t_[k + NB + r];
+      lam_[k + r] = lam_[k + NB + r];
     }
   }
+  const double fl = settings_.warm_floor;
+  const std::size_t nr = on_.size();
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (on_[r] != 0.0) {
+      t_[r] = std::max(t_[r], fl);
+      lam_[r] = std::max(lam_[r], fl);
+    } else {
+      t_[r] = 1.0;
+      lam_[r] = 0.0;
+    }
+  }
+  e_[0].setZero();
   for (int i = 1; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
     for (int j = 0; j < NX; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      if (!e_on_[k][jj]) continue;
-      const double x = x_[k][j];
-      const double e = e_[k][j];
-      if (xmin_.on[k][jj]) xmin_.rp[k][j] = x - qp.xmin[k][j] + e - xmin_.t[k][j];
-      if (xmax_.on[k][jj]) xmax_.rp[k][j] = qp.xmax[k][j] - x + e - xmax_.t[k][j];
-      esl_.rp[k][j] = e - esl_.t[k][j];
+      if (on_[k * NB + kEsl + j] == 0.0) e_[k][j] = 0.0;
     }
   }
 }
 
+// Row residuals rp = g - t, dynamics residuals, the Lagrangian gradient in x, u, e, their
+// norms (with the scale of the dual test) and the complementarity.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::residuals(const Qp& qp) {
+void RiccatiIpm<NX, NU>::evaluate(const Qp& qp) {
   using detail::amax;
   using detail::inf_norm;
   const int H = horizon_;
   double rp = 0.0, rd = 0.0, scale = 1.0, comp = 0.0;
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    rdyn_[k] = qp.A[k] * x_[k] + qp.B[k] * u_[k] + qp.c[k] - x_[k + 1];
-    rp = amax(rp, inf_norm(rdyn_[k]));
-  }
-  for (int i = 1; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const VecX hx = 2.0 * qp.Q[k].cwiseProduct(x_[k]);
-    VecX r = hx + qp.q[k] - pi_[k] - xmin_.lam[k] + xmax_.lam[k];
-    scale = amax(scale, amax(inf_norm(hx), inf_norm(qp.q[k])));
-    scale =
-        amax(scale, amax(inf_norm(pi_[k]), amax(inf_norm(xmin_.lam[k]), inf_norm(xmax_.lam[k]))));
-    if (i < H) {
-      const VecX ap = qp.A[k].transpose() * pi_[k + 1];
-      r += ap;
-      scale = amax(scale, inf_norm(ap));
-    }
-    rdx_[k] = r;
-    rd = amax(rd, inf_norm(r));
-    for (int j = 0; j < NX; ++j) {
-      if (!e_on_[k][static_cast<std::size_t>(j)]) {
-        rde_[k][j] = 0.0;
-        continue;
-      }
-      const double he = 2.0 * qp.S[k][j] * e_[k][j];
-      rde_[k][j] = he + qp.s[k][j] - xmin_.lam[k][j] - xmax_.lam[k][j] - esl_.lam[k][j];
-      scale = amax(scale, amax(std::abs(he), std::abs(qp.s[k][j])));
-      scale = amax(scale, esl_.lam[k][j]);
-      rd = amax(rd, std::abs(rde_[k][j]));
-    }
-  }
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const VecU hu = 2.0 * qp.R[k].cwiseProduct(u_[k]);
-    const VecU bp = qp.B[k].transpose() * pi_[k + 1];
-    VecU r = hu + qp.r[k] + bp - umin_.lam[k] + umax_.lam[k] - dumin_.lam[k] + dumax_.lam[k];
-    scale = amax(scale, amax(amax(inf_norm(hu), inf_norm(qp.r[k])), inf_norm(bp)));
-    scale = amax(scale, amax(inf_norm(umin_.lam[k]), inf_norm(umax_.lam[k])));
-    scale = amax(scale, amax(inf_norm(dumin_.lam[k]), inf_norm(dumax_.lam[k])));
-    if (i + 1 < H) r += dumin_.lam[k + 1] - dumax_.lam[k + 1];
-    rdu_[k] = r;
-    rd = amax(rd, inf_norm(r));
-  }
-  auto acc = [&](const auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        if (b.on[k][j]) {
-          const int jj = static_cast<int>(j);
-          rp = amax(rp, std::abs(b.rp[k][jj]));
-          comp += b.t[k][jj] * b.lam[k][jj];
-        }
-      }
-    }
-  };
-  acc(umin_);
-  acc(umax_);
-  acc(dumin_);
-  acc(dumax_);
-  acc(xmin_);
-  acc(xmax_);
-  acc(esl_);
-  res_primal_ = rp;
-  res_dual_ = rd;
-  dual_scale_ = scale;
-  mu_ = m_ > 0 ? comp / m_ : 0.0;
-}
-
-template <int NX, int NU>
-bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
-  const int H = horizon_;
-  auto sig = [](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        const int jj = static_cast<int>(j);
-        b.sig[k][jj] = b.on[k][j] ? b.lam[k][jj] / b.t[k][jj] : 0.0;
-      }
-    }
-  };
-  sig(umin_);
-  sig(umax_);
-  sig(dumin_);
-  sig(dumax_);
-  sig(xmin_);
-  sig(xmax_);
-  sig(esl_);
-  // Slack elimination per stage and component (docs/qp-solver.md, "soft bounds"):
-  //   [s1+s2, s2-s1; s2-s1, h+s1+s2+s3] with s1 = sig_xmax, s2 = sig_xmin, s3 = sig_e,
-  // h = 2 S. Its Schur complement on x is written without the cancelling difference.
-  for (int i = 1; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NX; ++j) {
-      double q = 2.0 * qp.Q[k][j];
-      if (e_on_[k][static_cast<std::size_t>(j)]) {
-        const double s1 = xmax_.sig[k][j], s2 = xmin_.sig[k][j], s3 = esl_.sig[k][j];
-        const double h = 2.0 * qp.S[k][j];
-        const double d = h + s1 + s2 + s3;
-        hee_[k][j] = d;
-        hxe_[k][j] = s2 - s1;
-        q += ((s1 + s2) * (h + s3) + 4.0 * s1 * s2) / d;
-      } else {
-        hee_[k][j] = 1.0;
-        hxe_[k][j] = 0.0;
-      }
-      qxx_[k][j] = q;
+  row_values(qp);
+  {
+    const std::size_t nr = on_.size();
+    const double* on = on_.data();
+    const double* g = g_.data();
+    const double* t = t_.data();
+    const double* lam = lam_.data();
+    double* rpv = rp_.data();
+    for (std::size_t r = 0; r < nr; ++r) {
+      const double v = on[r] * (g[r] - t[r]);
+      rpv[r] = v;
+      rp = amax(rp, std::abs(v));
+      comp += t[r] * lam[r];
     }
   }
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* on = on_.data() + k * NB;
+    const double* lam = lam_.data() + k * NB;
     if (i < H) {
-      ww_[k] = dumin_.sig[k] + dumax_.sig[k];
-      ruu_[k] = 2.0 * qp.R[k] + umin_.sig[k] + umax_.sig[k] + ww_[k];
-    } else {
-      ww_[k].setZero();
-      ruu_[k].setZero();
+      rdyn_[k] = qp.A[k] * x_[k] + qp.B[k] * u_[k] + qp.c[k] - x_[k + 1];
+      rp = amax(rp, inf_norm(rdyn_[k]));
+      // Stationarity in u_i: the rate rows of stage i+1 contain -u_i (stage H has none).
+      const double* lam1 = lam + NB;
+      const VecU hu = 2.0 * qp.R[k].cwiseProduct(u_[k]);
+      const VecU bp = qp.B[k].transpose() * pi_[k + 1];
+      for (int j = 0; j < NU; ++j) {
+        const double r = hu[j] + qp.r[k][j] + bp[j] - lam[kUmin + j] + lam[kUmax + j] -
+                         lam[kDumin + j] + lam[kDumax + j] + lam1[kDumin + j] - lam1[kDumax + j];
+        rdu_[k][j] = r;
+        rd = amax(rd, std::abs(r));
+        scale = amax(scale, amax(amax(std::abs(hu[j]), std::abs(qp.r[k][j])), std::abs(bp[j])));
+        scale = amax(scale, amax(amax(lam[kUmin + j], lam[kUmax + j]),
+                                 amax(lam[kDumin + j], lam[kDumax + j])));
+      }
+    }
+    if (i >= 1) {
+      const VecX hx = 2.0 * qp.Q[k].cwiseProduct(x_[k]);
+      VecX ap = VecX::Zero();
+      if (i < H) ap = qp.A[k].transpose() * pi_[k + 1];
+      scale = amax(scale, amax(inf_norm(hx), inf_norm(qp.q[k])));
+      scale = amax(scale, amax(inf_norm(pi_[k]), inf_norm(ap)));
+      for (int j = 0; j < NX; ++j) {
+        const double lmin = lam[kXmin + j], lmax = lam[kXmax + j], le = lam[kEsl + j];
+        const double r = hx[j] + qp.q[k][j] - pi_[k][j] - lmin + lmax + ap[j];
+        rdx_[k][j] = r;
+        rd = amax(rd, std::abs(r));
+        scale = amax(scale, amax(lmin, lmax));
+        const double on_e = on[kEsl + j];
+        const double he = 2.0 * qp.S[k][j] * e_[k][j];
+        const double re = on_e * (he + qp.s[k][j] - lmin - lmax - le);
+        rde_[k][j] = re;
+        rd = amax(rd, std::abs(re));
+        scale = amax(scale, amax(amax(std::abs(he), on_e * std::abs(qp.s[k][j])), le));
+      }
     }
   }
-  // Backward Riccati recursion on z = [x; w], Abar = [A 0; 0 0], Bbar = [B; I],
-  // stage Hessian [diag(qxx, ww), M; M', diag(ruu)] with M = [0; -diag(ww)].
-  P_[static_cast<std::size_t>(H)].setZero();
-  P_[static_cast<std::size_t>(H)].template topLeftCorner<NX, NX>() =
-      qxx_[static_cast<std::size_t>(H)].asDiagonal();
-  for (int i = H - 1; i >= 0; --i) {
+  res_primal_ = rp;
+  res_dual_ = rd;
+  dual_scale_ = scale;
+  comp_ = comp;
+  mu_ = m_ > 0 ? comp / m_ : 0.0;
+}
+
+// Reduced right-hand side of stage i, r~ = r_d + D' beta, then the slack elimination on x.
+template <int NX, int NU>
+void RiccatiIpm<NX, NU>::stage_rhs(int i, const double* beta_all) {
+  const auto k = static_cast<std::size_t>(i);
+  const double* beta = beta_all + k * NB;
+  if (i >= 1) {
+    for (int j = 0; j < NX; ++j) {
+      const double bmin = beta[kXmin + j], bmax = beta[kXmax + j];
+      const double rte = rde_[k][j] + bmin + bmax + beta[kEsl + j];
+      rte_[k][j] = rte;
+      rtx_[k][j] = rdx_[k][j] + bmin - bmax - hxe_[k][j] * hee_inv_[k][j] * rte;
+    }
+  }
+  if (i < horizon_) {
+    for (int j = 0; j < NU; ++j) {
+      const double bdmin = beta[kDumin + j], bdmax = beta[kDumax + j];
+      rtu_[k][j] = rdu_[k][j] + beta[kUmin + j] - beta[kUmax + j] + bdmin - bdmax;
+      rtw_[k][j] = bdmax - bdmin;
+    }
+  }
+}
+
+// Affine part of the value function at stage i (needs the factors of stage i and p_{i+1}).
+template <int NX, int NU>
+void RiccatiIpm<NX, NU>::vector_stage(const Qp& qp, int i) {
+  const auto k = static_cast<std::size_t>(i);
+  if (i == horizon_) {
+    p_[k].setZero();
+    p_[k].template head<NX>() = rtx_[k];
+    return;
+  }
+  const VecZ pe = P_[k + 1].template leftCols<NX>() * rdyn_[k] + p_[k + 1];
+  const VecU rue = rtu_[k] + qp.B[k].transpose() * pe.template head<NX>() + pe.template tail<NU>();
+  k_[k] = -Rinv_[k] * rue;
+  if (i > 0) {
+    p_[k].template head<NX>() = rtx_[k] + qp.A[k].transpose() * pe.template head<NX>() +
+                                K_[k].template leftCols<NX>().transpose() * rue;
+    p_[k].template tail<NU>() = rtw_[k] + K_[k].template rightCols<NU>().transpose() * rue;
+  }
+}
+
+template <int NX, int NU>
+bool RiccatiIpm<NX, NU>::factor_and_predict(const Qp& qp) {
+  const int H = horizon_;
+  // Per row: 1/t once per iteration, sig = lam/t, and the predictor's
+  // beta = (t lam + lam rp)/t = sig (t + rp).
+  {
+    const std::size_t nr = on_.size();
+    const double* t = t_.data();
+    const double* lam = lam_.data();
+    const double* rp = rp_.data();
+    double* it = inv_t_.data();
+    double* sig = sig_.data();
+    double* beta = beta_.data();
+    for (std::size_t r = 0; r < nr; ++r) {
+      const double inv = 1.0 / t[r];
+      const double s = lam[r] * inv;
+      it[r] = inv;
+      sig[r] = s;
+      beta[r] = s * (t[r] + rp[r]);
+    }
+  }
+  for (int i = H; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* sig = sig_.data() + k * NB;
+    const double* on = on_.data() + k * NB;
+    // Slack elimination per component (docs/qp-solver.md, "soft bounds"):
+    //   [s1+s2, s2-s1; s2-s1, h+s1+s2+s3] with s1 = sig_xmax, s2 = sig_xmin, s3 = sig_e,
+    // h = 2 S. Its Schur complement on x is written without the cancelling difference.
+    if (i >= 1) {
+      for (int j = 0; j < NX; ++j) {
+        double q = 2.0 * qp.Q[k][j];
+        if (on[kEsl + j] != 0.0) {
+          const double s1 = sig[kXmax + j], s2 = sig[kXmin + j], s3 = sig[kEsl + j];
+          const double h = 2.0 * qp.S[k][j];
+          const double dinv = 1.0 / (h + s1 + s2 + s3);
+          hee_inv_[k][j] = dinv;
+          hxe_[k][j] = s2 - s1;
+          q += ((s1 + s2) * (h + s3) + 4.0 * s1 * s2) * dinv;
+        } else {
+          hee_inv_[k][j] = 1.0;
+          hxe_[k][j] = 0.0;
+        }
+        qxx_[k][j] = q;
+      }
+    }
+    stage_rhs(i, beta_.data());
+    if (i == H) {
+      P_[k].setZero();
+      P_[k].template topLeftCorner<NX, NX>() = qxx_[k].asDiagonal();
+      vector_stage(qp, i);
+      continue;
+    }
+    // Riccati step on z = [x; w], Abar = [A 0; 0 0], Bbar = [B; I], stage Hessian
+    // [diag(qxx, ww), M; M', diag(ruu)] with M = [0; -diag(ww)].
+    VecU ww, ru;
+    for (int j = 0; j < NU; ++j) {
+      ww[j] = sig[kDumin + j] + sig[kDumax + j];
+      ru[j] = 2.0 * qp.R[k][j] + sig[kUmin + j] + sig[kUmax + j];
+    }
     const MatZ& P = P_[k + 1];
     const auto& A = qp.A[k];
     const auto& B = qp.B[k];
@@ -468,24 +527,33 @@ bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
     // w-w block of the new P is formed as W Re^-1 R0 instead of W - W Re^-1 W, which
     // cancels catastrophically when a rate bound is active (W ~ 1e10 near the end).
     MatU R0 = B.transpose() * PB.template topRows<NX>() + PB.template bottomRows<NU>();
-    R0 = 0.5 * (R0 + R0.transpose()).eval();
-    R0.diagonal() += 2.0 * qp.R[k] + umin_.sig[k] + umax_.sig[k];
+    if constexpr (NU > 1) R0 = 0.5 * (R0 + R0.transpose()).eval();
+    R0.diagonal() += ru;
     MatU Re = R0;
-    Re.diagonal() += ww_[k];
+    Re.diagonal() += ww;
     MatUZ Se;
     Se.template leftCols<NX>() =
         B.transpose() * PA.template topRows<NX>() + PA.template bottomRows<NU>();
-    Se.template rightCols<NU>() = -MatU(ww_[k].asDiagonal());
-    llt_[k].compute(Re);
-    if (llt_[k].info() != Eigen::Success) {
-      // Rounding made R0 indefinite: retry once with a tiny shift of the diagonal.
-      Re.diagonal().array() += 1e-12 * (1.0 + Re.diagonal().cwiseAbs().maxCoeff());
-      llt_[k].compute(Re);
-      if (llt_[k].info() != Eigen::Success) return false;
+    Se.template rightCols<NU>() = -MatU(ww.asDiagonal());
+    if constexpr (NU == 1) {
+      // Re is 1x1 for the kite: positivity check and reciprocal instead of a Cholesky.
+      double re = Re(0, 0);
+      if (!(re > 0.0)) {
+        // Rounding made R0 indefinite: retry once with a tiny shift of the diagonal.
+        re += 1e-12 * (1.0 + std::abs(re));
+        if (!(re > 0.0)) return false;
+      }
+      Rinv_[k](0, 0) = 1.0 / re;
+    } else {
+      Eigen::LLT<MatU> llt(Re);
+      if (llt.info() != Eigen::Success) {
+        Re.diagonal().array() += 1e-12 * (1.0 + Re.diagonal().cwiseAbs().maxCoeff());
+        llt.compute(Re);
+        if (llt.info() != Eigen::Success) return false;
+      }
+      // Closed-form inverse (Eigen, sizes <= 4): cheaper than triangular solves here.
+      Rinv_[k] = Re.inverse();
     }
-    // Re is NU x NU (1x1 for the kite): its closed-form inverse (Eigen, sizes <= 4) is much
-    // cheaper than the generic triangular solves; the Cholesky above checks positivity.
-    Rinv_[k] = Re.inverse();
     K_[k] = -Rinv_[k] * Se;
     if (i > 0) {
       const auto Sx = Se.template leftCols<NX>();
@@ -495,155 +563,116 @@ bool RiccatiIpm<NX, NU>::factor(const Qp& qp) {
           A.transpose() * PA.template topRows<NX>() + Sx.transpose() * Kx;
       pxx.diagonal() += qxx_[k];
       Pn.template topLeftCorner<NX, NX>() = 0.5 * (pxx + pxx.transpose());
-      // x-w block: -Sx' Re^-1 (-W) = -Kx' W ... written via K: Sx' K_w with K_w = Re^-1 W.
+      // x-w block: Sx' K_w with K_w = Re^-1 W.
       const Eigen::Matrix<double, NX, NU> pxw = Sx.transpose() * K_[k].template rightCols<NU>();
       Pn.template topRightCorner<NX, NU>() = pxw;
       Pn.template bottomLeftCorner<NU, NX>() = pxw.transpose();
-      // w-w block: W Re^-1 R0 = W (-K_w)' ... formed as W * solve(R0).
-      const MatU pww = ww_[k].asDiagonal() * (Rinv_[k] * R0);
-      Pn.template bottomRightCorner<NU, NU>() = 0.5 * (pww + pww.transpose());
+      // w-w block: W Re^-1 R0.
+      const MatU pww = ww.asDiagonal() * (Rinv_[k] * R0);
+      if constexpr (NU == 1) {
+        Pn.template bottomRightCorner<NU, NU>() = pww;
+      } else {
+        Pn.template bottomRightCorner<NU, NU>() = 0.5 * (pww + pww.transpose());
+      }
     }
+    vector_stage(qp, i);
   }
   return true;
 }
 
+// Corrector: rc = t lam + dt_aff dlam_aff - sigma mu, so beta and dlam differ from the
+// predictor's by w = (dt_aff dlam_aff - sigma mu)/t; only the vector recursion is redone.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::solve_step(const Qp& qp, bool corrector, double sigma_mu) {
-  const int H = horizon_;
-  auto beta = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        const int jj = static_cast<int>(j);
-        if (!b.on[k][j]) {
-          b.beta[k][jj] = 0.0;
-          continue;
-        }
-        double rc = b.t[k][jj] * b.lam[k][jj];
-        if (corrector) rc += b.dt_aff[k][jj] * b.dlam_aff[k][jj] - sigma_mu;
-        b.beta[k][jj] = (rc + b.lam[k][jj] * b.rp[k][jj]) / b.t[k][jj];
-      }
-    }
-  };
-  beta(umin_);
-  beta(umax_);
-  beta(dumin_);
-  beta(dumax_);
-  beta(xmin_);
-  beta(xmax_);
-  beta(esl_);
-  // Reduced gradients r~ = r_d + D' beta, then slack elimination on x.
-  for (int i = 1; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    rte_[k] = rde_[k] + xmin_.beta[k] + xmax_.beta[k] + esl_.beta[k];
-    rtx_[k] = rdx_[k] + xmin_.beta[k] - xmax_.beta[k];
-    for (int j = 0; j < NX; ++j) {
-      if (e_on_[k][static_cast<std::size_t>(j)]) rtx_[k][j] -= hxe_[k][j] / hee_[k][j] * rte_[k][j];
+void RiccatiIpm<NX, NU>::correct(const Qp& qp, double sigma_mu) {
+  {
+    const std::size_t nr = on_.size();
+    const double* on = on_.data();
+    const double* it = inv_t_.data();
+    const double* dta = dt_aff_.data();
+    const double* dla = dlam_aff_.data();
+    const double* beta = beta_.data();
+    double* w = w_.data();
+    double* bc = beta_c_.data();
+    for (std::size_t r = 0; r < nr; ++r) {
+      const double v = (dta[r] * dla[r] - on[r] * sigma_mu) * it[r];
+      w[r] = v;
+      bc[r] = beta[r] + v;
     }
   }
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    rtu_[k] = rdu_[k] + umin_.beta[k] - umax_.beta[k] + dumin_.beta[k] - dumax_.beta[k];
-    rtw_[k] = dumax_.beta[k] - dumin_.beta[k];
-  }
-  // Backward pass for the affine part of the value function.
-  p_[static_cast<std::size_t>(H)].setZero();
-  p_[static_cast<std::size_t>(H)].template head<NX>() = rtx_[static_cast<std::size_t>(H)];
-  for (int i = H - 1; i >= 0; --i) {
-    const auto k = static_cast<std::size_t>(i);
-    const VecZ pe = P_[k + 1].template leftCols<NX>() * rdyn_[k] + p_[k + 1];
-    const VecU rue =
-        rtu_[k] + qp.B[k].transpose() * pe.template head<NX>() + pe.template tail<NU>();
-    k_[k] = -Rinv_[k] * rue;
-    if (i > 0) {
-      VecZ qe;
-      qe.template head<NX>() = rtx_[k] + qp.A[k].transpose() * pe.template head<NX>();
-      qe.template tail<NU>() = rtw_[k];
-      p_[k] = qe + K_[k].transpose() * rue;
-    }
-  }
-  // Forward pass: dz_0 = 0 because x_0 and u_{-1} are data.
-  VecZ dz = VecZ::Zero();
-  dx_[0].setZero();
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    du_[k] = K_[k] * dz + k_[k];
-    dx_[k + 1] = qp.A[k] * dx_[k] + qp.B[k] * du_[k] + rdyn_[k];
-    dz.template head<NX>() = dx_[k + 1];
-    dz.template tail<NU>() = du_[k];
-    dpi_[k + 1] = (P_[k + 1] * dz + p_[k + 1]).template head<NX>();
-  }
-  du_[static_cast<std::size_t>(H)].setZero();
-  for (int i = 1; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NX; ++j) {
-      de_[k][j] = e_on_[k][static_cast<std::size_t>(j)]
-                      ? -(rte_[k][j] + hxe_[k][j] * dx_[k][j]) / hee_[k][j]
-                      : 0.0;
-    }
-  }
-  // Bound slack and multiplier directions: dt = D dv + rp, dlam = -(rc + lam dt) / t.
-  auto rec = [&](auto& b, std::size_t k, int j, double ddv) {
-    const auto jj = static_cast<std::size_t>(j);
-    if (!b.on[k][jj]) {
-      b.dt[k][j] = 0.0;
-      b.dlam[k][j] = 0.0;
-      return;
-    }
-    double rc = b.t[k][j] * b.lam[k][j];
-    if (corrector) rc += b.dt_aff[k][j] * b.dlam_aff[k][j] - sigma_mu;
-    const double dt = ddv + b.rp[k][j];
-    b.dt[k][j] = dt;
-    b.dlam[k][j] = -(rc + b.lam[k][j] * dt) / b.t[k][j];
-    if (!corrector) {
-      b.dt_aff[k][j] = dt;
-      b.dlam_aff[k][j] = b.dlam[k][j];
-    }
-  };
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NU; ++j) {
-      const double du = du_[k][j];
-      const double ddu = du - (i == 0 ? 0.0 : du_[k - 1][j]);
-      rec(umin_, k, j, du);
-      rec(umax_, k, j, -du);
-      rec(dumin_, k, j, ddu);
-      rec(dumax_, k, j, -ddu);
-    }
-  }
-  for (int i = 1; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < NX; ++j) {
-      const double dx = dx_[k][j];
-      const double de = de_[k][j];
-      rec(xmin_, k, j, dx + de);
-      rec(xmax_, k, j, -dx + de);
-      rec(esl_, k, j, de);
-    }
+  for (int i = horizon_; i >= 0; --i) {
+    stage_rhs(i, beta_c_.data());
+    vector_stage(qp, i);
   }
 }
 
 template <int NX, int NU>
-double RiccatiIpm<NX, NU>::max_step(bool affine) const {
-  double a = 1.0;
-  auto scan = [&](const auto& b) {
-    const auto& dt = affine ? b.dt_aff : b.dt;
-    const auto& dl = affine ? b.dlam_aff : b.dlam;
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        if (!b.on[k][j]) continue;
-        const int jj = static_cast<int>(j);
-        if (dt[k][jj] < 0.0) a = std::min(a, -b.t[k][jj] / dt[k][jj]);
-        if (dl[k][jj] < 0.0) a = std::min(a, -b.lam[k][jj] / dl[k][jj]);
-      }
+template <bool kAffine>
+double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
+  const int H = horizon_;
+  // Stage recursion: dz_0 = 0 because x_0 and u_{-1} are data. dd_ gets D dv per row.
+  VecZ dz = VecZ::Zero();
+  dx_[0].setZero();
+  for (int i = 0; i < H; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const VecU du = K_[k] * dz + k_[k];
+    du_[k] = du;
+    double* ddu = dd_.data() + k * NB;
+    for (int j = 0; j < NU; ++j) {
+      const double d = du[j];
+      const double dd = d - (i == 0 ? 0.0 : du_[k - 1][j]);
+      ddu[kUmin + j] = d;
+      ddu[kUmax + j] = -d;
+      ddu[kDumin + j] = dd;
+      ddu[kDumax + j] = -dd;
     }
-  };
-  scan(umin_);
-  scan(umax_);
-  scan(dumin_);
-  scan(dumax_);
-  scan(xmin_);
-  scan(xmax_);
-  scan(esl_);
+    const VecX dx = qp.A[k] * dx_[k] + qp.B[k] * du + rdyn_[k];
+    dx_[k + 1] = dx;
+    dz.template head<NX>() = dx;
+    dz.template tail<NU>() = du;
+    dpi_[k + 1] = (P_[k + 1] * dz + p_[k + 1]).template head<NX>();
+    double* ddx = dd_.data() + (k + 1) * NB;
+    for (int j = 0; j < NX; ++j) {
+      const double de = -(rte_[k + 1][j] + hxe_[k + 1][j] * dx[j]) * hee_inv_[k + 1][j];
+      de_[k + 1][j] = de;
+      ddx[kXmin + j] = dx[j] + de;
+      ddx[kXmax + j] = -dx[j] + de;
+      ddx[kEsl + j] = de;
+    }
+  }
+  du_[static_cast<std::size_t>(H)].setZero();
+  // Rows: dt = D dv + rp, dlam = -(rc + lam dt)/t = -lam - sig dt (- w in the corrector),
+  // and the ratio test without a division unless the row limits the step:
+  // t + a dt < 0  <=>  -t/dt < a.
+  const std::size_t nr = on_.size();
+  const double* on = on_.data();
+  const double* ddv = dd_.data();
+  const double* rp = rp_.data();
+  const double* t = t_.data();
+  const double* lam = lam_.data();
+  const double* sig = sig_.data();
+  const double* w = w_.data();
+  double* dtv = dt_.data();
+  double* dlv = dlam_.data();
+  double* dta = dt_aff_.data();
+  double* dla = dlam_aff_.data();
+  double a = 1.0, sum1 = 0.0, sum2 = 0.0;
+  for (std::size_t r = 0; r < nr; ++r) {
+    const double dt = on[r] * ddv[r] + rp[r];
+    double dl = -lam[r] - sig[r] * dt;
+    if constexpr (!kAffine) dl -= w[r];
+    dtv[r] = dt;
+    dlv[r] = dl;
+    if constexpr (kAffine) {
+      dta[r] = dt;
+      dla[r] = dl;
+      sum1 += t[r] * dl + lam[r] * dt;
+      sum2 += dt * dl;
+    }
+    if (t[r] + a * dt < 0.0) a = -t[r] / dt;
+    if (lam[r] + a * dl < 0.0) a = -lam[r] / dl;
+  }
+  *s1 = sum1;
+  *s2 = sum2;
   return a;
 }
 
@@ -659,23 +688,15 @@ void RiccatiIpm<NX, NU>::take_step(double alpha) {
       pi_[k] += alpha * dpi_[k];
     }
   }
-  auto upd = [&](auto& b) {
-    for (std::size_t k = 0; k < b.on.size(); ++k) {
-      for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-        if (!b.on[k][j]) continue;
-        const int jj = static_cast<int>(j);
-        b.t[k][jj] += alpha * b.dt[k][jj];
-        b.lam[k][jj] += alpha * b.dlam[k][jj];
-      }
-    }
-  };
-  upd(umin_);
-  upd(umax_);
-  upd(dumin_);
-  upd(dumax_);
-  upd(xmin_);
-  upd(xmax_);
-  upd(esl_);
+  const std::size_t nr = on_.size();
+  double* t = t_.data();
+  double* lam = lam_.data();
+  const double* dt = dt_.data();
+  const double* dl = dlam_.data();
+  for (std::size_t r = 0; r < nr; ++r) {
+    t[r] += alpha * dt[r];
+    lam[r] += alpha * dl[r];
+  }
 }
 
 // Copies between vectors of equal size reuse their storage: no allocation.
@@ -685,14 +706,8 @@ void RiccatiIpm<NX, NU>::save_best() {
   u_best_ = u_;
   e_best_ = e_;
   pi_best_ = pi_;
-  for (auto* b : {&umin_, &umax_, &dumin_, &dumax_}) {
-    b->t_best = b->t;
-    b->lam_best = b->lam;
-  }
-  for (auto* b : {&xmin_, &xmax_, &esl_}) {
-    b->t_best = b->t;
-    b->lam_best = b->lam;
-  }
+  t_best_ = t_;
+  lam_best_ = lam_;
 }
 
 template <int NX, int NU>
@@ -701,14 +716,8 @@ void RiccatiIpm<NX, NU>::restore_best() {
   u_ = u_best_;
   e_ = e_best_;
   pi_ = pi_best_;
-  for (auto* b : {&umin_, &umax_, &dumin_, &dumax_}) {
-    b->t = b->t_best;
-    b->lam = b->lam_best;
-  }
-  for (auto* b : {&xmin_, &xmax_, &esl_}) {
-    b->t = b->t_best;
-    b->lam = b->lam_best;
-  }
+  t_ = t_best_;
+  lam_ = lam_best_;
 }
 
 template <int NX, int NU>
@@ -721,7 +730,7 @@ double RiccatiIpm<NX, NU>::objective(const Qp& qp) const {
     if (i < H) f += u_[k].dot(qp.R[k].cwiseProduct(u_[k])) + qp.r[k].dot(u_[k]);
     if (i >= 1) {
       for (int j = 0; j < NX; ++j) {
-        if (e_on_[k][static_cast<std::size_t>(j)]) {
+        if (on_[k * NB + kEsl + j] != 0.0) {
           f += qp.S[k][j] * e_[k][j] * e_[k][j] + qp.s[k][j] * e_[k][j];
         }
       }
@@ -735,20 +744,24 @@ void RiccatiIpm<NX, NU>::write_solution(Solution* sol) const {
   const int H = horizon_;
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double* lam = lam_.data() + k * NB;
     sol->x[k] = x_[k];
     sol->u[k] = i < H ? u_[k] : VecU::Zero();
     sol->e[k] = i >= 1 ? e_[k] : VecX::Zero();
     sol->pi[k] = i >= 1 ? pi_[k] : VecX::Zero();
-    sol->lam_umin[k] = umin_.lam[k];
-    sol->lam_umax[k] = umax_.lam[k];
-    sol->lam_dumin[k] = dumin_.lam[k];
-    sol->lam_dumax[k] = dumax_.lam[k];
-    sol->lam_xmin[k] = xmin_.lam[k];
-    sol->lam_xmax[k] = xmax_.lam[k];
-    sol->lam_e[k] = esl_.lam[k];
+    for (int j = 0; j < NU; ++j) {
+      sol->lam_umin[k][j] = lam[kUmin + j];
+      sol->lam_umax[k][j] = lam[kUmax + j];
+      sol->lam_dumin[k][j] = lam[kDumin + j];
+      sol->lam_dumax[k][j] = lam[kDumax + j];
+    }
+    for (int j = 0; j < NX; ++j) {
+      sol->lam_xmin[k][j] = lam[kXmin + j];
+      sol->lam_xmax[k][j] = lam[kXmax + j];
+      sol->lam_e[k][j] = lam[kEsl + j];
+    }
   }
 }
-
 template <int NX, int NU>
 QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
   QpStats st;
@@ -808,9 +821,9 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     return std::max({res_primal_ / settings_.tol_primal,
                      res_dual_ / (settings_.tol_dual * dual_scale_), mu_ / settings_.tol_gap});
   };
+  double s1 = 0.0, s2 = 0.0;
   for (;; ++it) {
-    constraint_values(qp);
-    residuals(qp);
+    evaluate(qp);
     const double mrt = merit();
     if (!std::isfinite(mrt)) {
       st.status = QpStatus::kNumericalError;
@@ -834,50 +847,31 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
       st.message = "iteration limit reached";
       break;
     }
-    if (!factor(qp)) {
+    if (!factor_and_predict(qp)) {
       st.status = QpStatus::kNumericalError;
       st.message = "Riccati factorisation failed (input Hessian not positive)";
       break;
     }
     if (m_ == 0) {
-      solve_step(qp, false, 0.0);
+      forward<true>(qp, &s1, &s2);
       take_step(1.0);
       continue;
     }
-    // Predictor (affine scaling) step.
-    solve_step(qp, false, 0.0);
-    const double a_aff = max_step(true);
-    double comp_aff = 0.0;
-    auto acc = [&](const auto& b) {
-      for (std::size_t k = 0; k < b.on.size(); ++k) {
-        for (std::size_t j = 0; j < b.on[k].size(); ++j) {
-          if (b.on[k][j]) {
-            const int jj = static_cast<int>(j);
-            comp_aff +=
-                (b.t[k][jj] + a_aff * b.dt_aff[k][jj]) * (b.lam[k][jj] + a_aff * b.dlam_aff[k][jj]);
-          }
-        }
-      }
-    };
-    acc(umin_);
-    acc(umax_);
-    acc(dumin_);
-    acc(dumax_);
-    acc(xmin_);
-    acc(xmax_);
-    acc(esl_);
+    // Predictor (affine scaling) step. Its complementarity sum(t + a dt)(lam + a dlam)
+    // is expanded into sums the forward pass accumulated (no extra pass over the rows).
+    const double a_aff = forward<true>(qp, &s1, &s2);
+    const double comp_aff = std::max(0.0, comp_ + a_aff * s1 + a_aff * a_aff * s2);
     const double mu_aff = comp_aff / m_;
     double sigma = mu_ > 0.0 ? mu_aff / mu_ : 0.0;
     sigma = std::min(1.0, sigma * sigma * sigma);
     // Corrector-centring step on the same factorisation.
-    solve_step(qp, true, sigma * mu_);
-    const double a = std::min(1.0, settings_.step_fraction * max_step(false));
+    correct(qp, sigma * mu_);
+    const double a = std::min(1.0, settings_.step_fraction * forward<false>(qp, &s1, &s2));
     take_step(a);
   }
   if (st.status != QpStatus::kSolved && best_merit < std::numeric_limits<double>::infinity()) {
     restore_best();
-    constraint_values(qp);
-    residuals(qp);
+    evaluate(qp);
     if (best_merit <= 1.0) st.status = QpStatus::kSolved;
   }
   st.primal_residual = res_primal_;
