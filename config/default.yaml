@@ -206,6 +206,7 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
   allowed_addresses: [127.0.0.1]
   initial_peers: []               # unicast discovery peers, a subset of allowed_addresses; [] = all
   shared_memory: true             # also the SHM transport (same host only)
+  data_sharing: true              # 100 Hz topics by data-sharing within a host (Fast DDS AUTO); false: off
   max_initial_peers_range: 32     # participants per address reachable by unicast discovery, 1..120
   lease_duration_s: 3.0           # a silent participant is dropped after this, 0.5..60 s
   announcement_period_s: 1.0      # participant announcements, < lease_duration_s

@@ -225,6 +225,7 @@ void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
     check_addresses(r, k("initial_peers"), c->initial_peers);
   }
   r.get(k("shared_memory"), &c->shared_memory);
+  r.get(k("data_sharing"), &c->data_sharing);
   std::int64_t peers = c->max_initial_peers_range;
   if (r.get(k("max_initial_peers_range"), &peers, Range<std::int64_t>{1, 120}, "participants")) {
     c->max_initial_peers_range = static_cast<std::uint32_t>(peers);

@@ -27,6 +27,10 @@ struct DdsSettings {
   // all of them. E.g. a host that should only announce itself to the hosts it talks to.
   std::vector<std::string> initial_peers;
   bool shared_memory = true;  // also add the SHM transport (same host only)
+  // Data-sharing delivery (Fast DDS AUTO: used between endpoints of one host when the type
+  // is bounded and unkeyed, as all 100 Hz types are) for the periodic topics; false turns
+  // it off, so that samples go through the transports (SHM / UDP). A lever to measure.
+  bool data_sharing = true;
   uint32_t max_initial_peers_range =
       32;  // [-] participants per host reachable by unicast discovery, 1..120
   double lease_duration_s =

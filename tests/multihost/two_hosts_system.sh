@@ -48,17 +48,19 @@ for h in A B; do
   python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" || { echo "FAIL: render $h"; exit 1; }
 done
 declare -A PID_OF
-# Real-time levers as deploy/kite-run --rt (RT_PLAN there): the 100 Hz critical path on
-# CPU 1, the MPC on CPU 0 (clamped to the CPUs present).
+# Real-time levers as deploy/kite-run --rt (RT_PLANS["pipeline"] there): the plant and
+# the 100 Hz critical path on CPU 1, priorities rising downstream; MPC and planner on CPU 0
+# (clamped to the CPUs present).
 NCPU=$(nproc)
 rt_args() {
   local prio=0 cpu=-1
   case "$1" in
-    kite_sim) prio=45 cpu=1 ;;
-    sensor_acquisition) prio=44 cpu=1 ;;
-    estimator) prio=43 cpu=1 ;;
-    tracking_loop) prio=42 cpu=1 ;;
+    kite_sim) prio=42 cpu=1 ;;
+    sensor_acquisition) prio=43 cpu=1 ;;
+    estimator) prio=44 cpu=1 ;;
+    tracking_loop) prio=45 cpu=1 ;;
     mpc_guidance) prio=40 cpu=0 ;;
+    path_planner) prio=20 cpu=0 ;;
   esac
   [ "$cpu" -ge "$NCPU" ] && cpu=-1
   echo "--mlock"

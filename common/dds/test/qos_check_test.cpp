@@ -161,6 +161,16 @@ TEST(QosCheck, InitialPeersSubsetOfTheAllowedAddresses) {
   EXPECT_NE(s.validate().find("dds.initial_peers"), std::string::npos);
 }
 
+TEST(TopicQos, DataSharingAutoOnPeriodicTopicsUnlessOff) {
+  DdsSettings s;
+  EXPECT_EQ(writer_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
+  EXPECT_EQ(reader_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
+  s.data_sharing = false;
+  EXPECT_EQ(writer_qos(kKiteState, s).data_sharing().kind(), fdds::OFF);
+  EXPECT_EQ(reader_qos(kMeasurement, s).data_sharing().kind(), fdds::OFF);
+  EXPECT_EQ(writer_qos(kReferencePath, s).data_sharing().kind(), fdds::AUTO);  // slow topics
+}
+
 // The shipped XML profile for external tools is the same profile: load it with the
 // library (the 2.9.1 XSD is unreliable) and check the resulting QoS in code.
 TEST(QosCheck, ShippedXmlProfilePassesTheCheck) {
