@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <string>
@@ -16,22 +17,35 @@
 
 namespace kite::bench {
 
-// Times every solve of the wrapped solver [us].
+// This thread's CPU time [us]: unlike the wall time it excludes preemption by other
+// processes, which dominates the wall-time tail on the shared machine.
+inline double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
+// Times every solve of the wrapped solver [us], wall and thread CPU time.
 class TimedSolver final : public mpc::QpSolverInterface {
  public:
   explicit TimedSolver(std::unique_ptr<mpc::QpSolverInterface> inner) : inner_(std::move(inner)) {}
   qp::QpStats solve(const mpc::MpcQp& problem, mpc::MpcQpSolution* solution) override {
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const qp::QpStats s = inner_->solve(problem, solution);
     last_us_ =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    last_cpu_us_ = thread_cpu_us() - c0;
     return s;
   }
+  void reset_warm_start() override { inner_->reset_warm_start(); }
   double last_us() const { return last_us_; }
+  double last_cpu_us() const { return last_cpu_us_; }
 
  private:
   std::unique_ptr<mpc::QpSolverInterface> inner_;
   double last_us_ = 0.0;
+  double last_cpu_us_ = 0.0;
 };
 
 struct BenchSetup {

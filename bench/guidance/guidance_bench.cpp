@@ -1,7 +1,8 @@
 // guidance-bench: percentile figures of the QP solve and of the full guidance step
 // (delay prediction + lobe-aware reference search + linearisation + QP) at H = 30, over
 // closed-loop states sampled along and around the reference. Prints
-// {"qp_solve_us": {"p50","p99","max"}, "guidance_step_us": {...}, "iterations": {"p50","max"}}.
+// {"qp_solve_us": {"p50","p99","max"}, "guidance_step_us": {...}, "iterations": {"p50","max"}}
+// (wall time) plus the same figures in thread CPU time ("*_cpu_us") and means.
 #include "bench_common.hpp"
 #include "qp/riccati_ipm.hpp"
 
@@ -20,6 +21,12 @@ double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1.0);
   return v[std::min(k, v.size() - 1)];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
 }  // namespace
@@ -59,10 +66,10 @@ int main(int argc, char** argv) {
   mpc.set_solver(&solver);
 
   kite::bench::Sampler sampler(setup, seed);
-  std::vector<double> qp_us, step_us, iters;
-  qp_us.reserve(static_cast<std::size_t>(samples));
-  step_us.reserve(static_cast<std::size_t>(samples));
-  iters.reserve(static_cast<std::size_t>(samples));
+  std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters;
+  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters}) {
+    v->reserve(static_cast<std::size_t>(samples));
+  }
   int fallbacks = 0, not_solved = 0, globals = 0;
   double max_distance = 0.0;
   kite::model::Vec2 xi;
@@ -74,12 +81,15 @@ int main(int argc, char** argv) {
       xi = sampler.start_segment(&mpc);
     }
     stamp += setup.settings.ts;
+    const double c0 = kite::bench::thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const kite::mpc::GuidanceOutput& out = mpc.step(stamp, xi);
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    step_cpu.push_back(kite::bench::thread_cpu_us() - c0);
     step_us.push_back(us);
     qp_us.push_back(solver.last_us());
+    qp_cpu.push_back(solver.last_cpu_us());
     iters.push_back(out.qp.iterations);
     if (out.status != kite::mpc::GuidanceStatus::kOk) ++fallbacks;
     if (out.qp.status != kite::qp::QpStatus::kSolved) ++not_solved;
@@ -96,10 +106,21 @@ int main(int argc, char** argv) {
                        {{"p50", percentile(step_us, 0.5)},
                         {"p99", percentile(step_us, 0.99)},
                         {"max", percentile(step_us, 1.0)}}},
+                      {"qp_solve_cpu_us",
+                       {{"p50", percentile(qp_cpu, 0.5)},
+                        {"p99", percentile(qp_cpu, 0.99)},
+                        {"max", percentile(qp_cpu, 1.0)},
+                        {"mean", mean(qp_cpu)}}},
+                      {"guidance_step_cpu_us",
+                       {{"p50", percentile(step_cpu, 0.5)},
+                        {"p99", percentile(step_cpu, 0.99)},
+                        {"max", percentile(step_cpu, 1.0)},
+                        {"mean", mean(step_cpu)}}},
                       {"iterations",
                        {{"p50", percentile(iters, 0.5)},
                         {"p99", percentile(iters, 0.99)},
-                        {"max", percentile(iters, 1.0)}}},
+                        {"max", percentile(iters, 1.0)},
+                        {"mean", mean(iters)}}},
                       {"samples", samples},
                       {"horizon", setup.settings.horizon},
                       {"path_points", setup.path.size()},
@@ -115,6 +136,11 @@ int main(int argc, char** argv) {
               << j["qp_solve_us"]["p99"] << "  max " << j["qp_solve_us"]["max"] << "\n"
               << "guidance_step_us  p50 " << j["guidance_step_us"]["p50"] << "  p99 "
               << j["guidance_step_us"]["p99"] << "  max " << j["guidance_step_us"]["max"] << "\n"
+              << "qp_solve_cpu_us   p50 " << j["qp_solve_cpu_us"]["p50"] << "  p99 "
+              << j["qp_solve_cpu_us"]["p99"] << "  mean " << j["qp_solve_cpu_us"]["mean"] << "\n"
+              << "guidance_step_cpu p50 " << j["guidance_step_cpu_us"]["p50"] << "  p99 "
+              << j["guidance_step_cpu_us"]["p99"] << "  mean " << j["guidance_step_cpu_us"]["mean"]
+              << "\n"
               << "iterations        p50 " << j["iterations"]["p50"] << "  max "
               << j["iterations"]["max"] << "\n"
               << "samples " << samples << ", not solved " << not_solved << ", fallbacks "

@@ -114,7 +114,7 @@ int figures(int n, bool warm, bool stress) {
       "\"%s\", "
       "\"warm_start\": %s, \"unsolved\": %d,\n"
       " \"qp_solve_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"mean\": %.2f},\n"
-      " \"qp_solve_cpu_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f},\n"
+      " \"qp_solve_cpu_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"mean\": %.2f},\n"
       " \"iterations\": {\"p50\": %.0f, \"p99\": %.0f, \"max\": %.0f}}\n",
       kH, qps.size(),
       stress ? "generic+partial_bounds" : "kite(60%)+tight_inputs+tight_rates+violated_soft",
@@ -124,7 +124,13 @@ int figures(int n, bool warm, bool stress) {
         for (double x : us) m += x;
         return m / static_cast<double>(us.size());
       }(),
-      pct(cpu, 0.5), pct(cpu, 0.99), pct(cpu, 1.0), pct(its, 0.5), pct(its, 0.99), pct(its, 1.0));
+      pct(cpu, 0.5), pct(cpu, 0.99), pct(cpu, 1.0),
+      [&] {
+        double m = 0;
+        for (double x : cpu) m += x;
+        return m / static_cast<double>(cpu.size());
+      }(),
+      pct(its, 0.5), pct(its, 0.99), pct(its, 1.0));
   return unsolved == 0 ? 0 : 1;
 }
 

@@ -11,6 +11,7 @@ class RiccatiSolver final : public QpSolverInterface {
   qp::QpStats solve(const MpcQp& problem, MpcQpSolution* solution) override {
     return ipm_.solve(problem, solution);
   }
+  void reset_warm_start() override { ipm_.reset_warm_start(); }
 
  private:
   qp::RiccatiIpm<2, 1> ipm_;

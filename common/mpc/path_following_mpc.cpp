@@ -269,6 +269,9 @@ const GuidanceOutput& PathFollowingMpc::step(double stamp, const Vec2& xi_k) noe
   if (settings_.constrained) {
     build_bounds();
     if (solver_ != nullptr) {
+      // A warm start (IpmSettings::warm_start) shifts the solver's own previous solution
+      // by one stage; after a re-localisation that guess is unrelated to this problem.
+      if (found.global) solver_->reset_warm_start();
       out_.qp = solver_->solve(qp_, &sol_);
     } else {
       out_.qp.status = qp::QpStatus::kInvalidInput;

@@ -46,6 +46,9 @@ class QpSolverInterface {
  public:
   virtual ~QpSolverInterface() = default;
   virtual qp::QpStats solve(const MpcQp& problem, MpcQpSolution* solution) = 0;
+  // The next problem is not the previous one shifted by a stage (new path, time jump,
+  // global re-localisation): a warm-starting solver should start cold. Default: nothing.
+  virtual void reset_warm_start() {}
 };
 
 // The project's structured interior-point solver for horizon H (allocates).

@@ -105,8 +105,11 @@ class RiccatiIpm {
   void row_values(const Qp& qp);  // g_ = g(v) for every row (0 where a row cannot exist)
   void cold_start(const Qp& qp);
   void warm_start(const Qp& qp);
-  void evaluate(const Qp& qp);  // rp = g(v) - t, dual and dynamics residuals, norms, mu
-  // Backward pass: barrier weights, slack elimination, Riccati factors and the affine
+  // With kStep, first takes the step alpha along the last direction. Then: rp = g(v) - t,
+  // 1/t, sig = lam/t, the predictor's beta, dual and dynamics residuals, norms, mu.
+  template <bool kStep>
+  void evaluate(const Qp& qp, double alpha);
+  // Backward pass: slack elimination, Riccati factors and the affine
   // (predictor) right-hand side. False if an input block is not positive definite.
   bool factor_and_predict(const Qp& qp);
   void correct(const Qp& qp, double sigma_mu);  // backward pass, corrector right-hand side
@@ -117,7 +120,6 @@ class RiccatiIpm {
   double forward(const Qp& qp, double* s1, double* s2);
   void stage_rhs(int i, const double* beta);  // reduced gradients of stage i from beta
   void vector_stage(const Qp& qp, int i);     // affine part p_i, k_i of the value function
-  void take_step(double alpha);
   double objective(const Qp& qp) const;
   void iterate(const Qp& qp, QpStats* st);  // the Mehrotra loop from the current point
   void save_best();

@@ -6,10 +6,11 @@
 // Layout for speed (docs/qp-solver.md, "implementation"): all rows of a stage sit in one
 // fixed-size array, rows whose bound is off are kept inert (t = 1, lam = 0, rp = dt =
 // dlam = 0, multiplied by on = 0 where a direction enters), and each Mehrotra iteration is
-// five passes over the stages: evaluate (forward: residuals), factor_and_predict
-// (backward: weights, Riccati factors, predictor right-hand side), forward (predictor
-// direction and step), correct (backward: corrector right-hand side), forward (corrector
-// direction and step), then take_step. 1/t is formed once per row and iteration.
+// five passes over the stages: evaluate (forward: the step just taken, residuals, 1/t and
+// the barrier weights), factor_and_predict (backward: Riccati factors, predictor
+// right-hand side), forward (predictor direction and step), correct (backward: corrector
+// right-hand side), forward (corrector direction and step). 1/t is formed once per row
+// and iteration.
 #pragma once
 
 #include "qp/riccati_ipm.hpp"
@@ -345,51 +346,102 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   }
 }
 
-// Row residuals rp = g - t, dynamics residuals, the Lagrangian gradient in x, u, e, their
-// norms (with the scale of the dual test) and the complementarity.
+// One pass over the stages: (after a step) the updated iterate, then per row the residual
+// rp = g - t, the complementarity, 1/t, sig = lam/t and the predictor's
+// beta = (t lam + lam rp)/t = sig (t + rp); per stage the dynamics residual and the
+// Lagrangian gradient in x, u, e with their norms and the scale of the dual test.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::evaluate(const Qp& qp) {
+template <bool kStep>
+void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
   using detail::amax;
   using detail::inf_norm;
   const int H = horizon_;
-  double rp = 0.0, rd = 0.0, scale = 1.0, comp = 0.0;
-  row_values(qp);
-  {
-    const std::size_t nr = on_.size();
-    const double* on = on_.data();
-    const double* g = g_.data();
-    const double* t = t_.data();
-    const double* lam = lam_.data();
-    double* rpv = rp_.data();
-    for (std::size_t r = 0; r < nr; ++r) {
-      const double v = on[r] * (g[r] - t[r]);
-      rpv[r] = v;
-      rp = amax(rp, std::abs(v));
-      comp += t[r] * lam[r];
+  if constexpr (kStep) {
+    for (int i = 0; i <= H; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (i < H) u_[k] += alpha * du_[k];
+      if (i >= 1) {
+        x_[k] += alpha * dx_[k];
+        e_[k] += alpha * de_[k];
+        pi_[k] += alpha * dpi_[k];
+      }
     }
   }
+  double rp = 0.0, rd = 0.0, scale = 1.0, comp = 0.0;
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double* on = on_.data() + k * NB;
-    const double* lam = lam_.data() + k * NB;
+    const std::size_t o = k * NB;
+    const double* on = on_.data() + o;
+    const double* b = bnd_.data() + o;
+    double* t = t_.data() + o;
+    double* lam = lam_.data() + o;
+    double g[NB] = {};
     if (i < H) {
-      rdyn_[k] = qp.A[k] * x_[k] + qp.B[k] * u_[k] + qp.c[k] - x_[k + 1];
-      rp = amax(rp, inf_norm(rdyn_[k]));
-      // Stationarity in u_i: the rate rows of stage i+1 contain -u_i (stage H has none).
-      const double* lam1 = lam + NB;
-      const VecU hu = 2.0 * qp.R[k].cwiseProduct(u_[k]);
-      const VecU bp = qp.B[k].transpose() * pi_[k + 1];
+      const VecU& w = i == 0 ? qp.u_prev : u_[k - 1];
       for (int j = 0; j < NU; ++j) {
-        const double r = hu[j] + qp.r[k][j] + bp[j] - lam[kUmin + j] + lam[kUmax + j] -
-                         lam[kDumin + j] + lam[kDumax + j] + lam1[kDumin + j] - lam1[kDumax + j];
-        rdu_[k][j] = r;
-        rd = amax(rd, std::abs(r));
-        scale = amax(scale, amax(amax(std::abs(hu[j]), std::abs(qp.r[k][j])), std::abs(bp[j])));
-        scale = amax(scale, amax(amax(lam[kUmin + j], lam[kUmax + j]),
-                                 amax(lam[kDumin + j], lam[kDumax + j])));
+        const double u = u_[k][j];
+        const double du = u - w[j];
+        g[kUmin + j] = u - b[kUmin + j];
+        g[kUmax + j] = b[kUmax + j] - u;
+        g[kDumin + j] = du - b[kDumin + j];
+        g[kDumax + j] = b[kDumax + j] - du;
       }
     }
     if (i >= 1) {
+      for (int j = 0; j < NX; ++j) {
+        const double x = x_[k][j];
+        const double e = e_[k][j];
+        g[kXmin + j] = x - b[kXmin + j] + e;
+        g[kXmax + j] = b[kXmax + j] - x + e;
+        g[kEsl + j] = e;
+      }
+    }
+    {
+      const double* dt = dt_.data() + o;
+      const double* dl = dlam_.data() + o;
+      double* rpv = rp_.data() + o;
+      double* it = inv_t_.data() + o;
+      double* sig = sig_.data() + o;
+      double* beta = beta_.data() + o;
+      for (int r = 0; r < NB; ++r) {
+        double tr = t[r], lr = lam[r];
+        if constexpr (kStep) {
+          tr += alpha * dt[r];
+          lr += alpha * dl[r];
+          t[r] = tr;
+          lam[r] = lr;
+        }
+        const double v = on[r] * (g[r] - tr);
+        rpv[r] = v;
+        rp = amax(rp, std::abs(v));
+        comp += tr * lr;
+        const double inv = 1.0 / tr;
+        const double sg = lr * inv;
+        it[r] = inv;
+        sig[r] = sg;
+        beta[r] = sg * (tr + v);
+      }
+    }
+    if (i < H) {
+      rdyn_[k] = qp.A[k] * x_[k] + qp.B[k] * u_[k] + qp.c[k] - x_[k + 1];
+      rp = amax(rp, inf_norm(rdyn_[k]));
+    }
+    if (i >= 1) {
+      // Stationarity in u_{i-1}: the rate rows of stage i contain -u_{i-1} (stage H has
+      // none); formed here, when the multipliers of both stages are up to date.
+      const auto km = k - 1;
+      const double* lm = lam - NB;
+      const VecU hu = 2.0 * qp.R[km].cwiseProduct(u_[km]);
+      const VecU bp = qp.B[km].transpose() * pi_[k];
+      for (int j = 0; j < NU; ++j) {
+        const double r = hu[j] + qp.r[km][j] + bp[j] - lm[kUmin + j] + lm[kUmax + j] -
+                         lm[kDumin + j] + lm[kDumax + j] + lam[kDumin + j] - lam[kDumax + j];
+        rdu_[km][j] = r;
+        rd = amax(rd, std::abs(r));
+        scale = amax(scale, amax(amax(std::abs(hu[j]), std::abs(qp.r[km][j])), std::abs(bp[j])));
+        scale = amax(
+            scale, amax(amax(lm[kUmin + j], lm[kUmax + j]), amax(lm[kDumin + j], lm[kDumax + j])));
+      }
       const VecX hx = 2.0 * qp.Q[k].cwiseProduct(x_[k]);
       VecX ap = VecX::Zero();
       if (i < H) ap = qp.A[k].transpose() * pi_[k + 1];
@@ -419,9 +471,8 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp) {
 
 // Reduced right-hand side of stage i, r~ = r_d + D' beta, then the slack elimination on x.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::stage_rhs(int i, const double* beta_all) {
+void RiccatiIpm<NX, NU>::stage_rhs(int i, const double* beta) {
   const auto k = static_cast<std::size_t>(i);
-  const double* beta = beta_all + k * NB;
   if (i >= 1) {
     for (int j = 0; j < NX; ++j) {
       const double bmin = beta[kXmin + j], bmax = beta[kXmax + j];
@@ -461,24 +512,7 @@ void RiccatiIpm<NX, NU>::vector_stage(const Qp& qp, int i) {
 template <int NX, int NU>
 bool RiccatiIpm<NX, NU>::factor_and_predict(const Qp& qp) {
   const int H = horizon_;
-  // Per row: 1/t once per iteration, sig = lam/t, and the predictor's
-  // beta = (t lam + lam rp)/t = sig (t + rp).
-  {
-    const std::size_t nr = on_.size();
-    const double* t = t_.data();
-    const double* lam = lam_.data();
-    const double* rp = rp_.data();
-    double* it = inv_t_.data();
-    double* sig = sig_.data();
-    double* beta = beta_.data();
-    for (std::size_t r = 0; r < nr; ++r) {
-      const double inv = 1.0 / t[r];
-      const double s = lam[r] * inv;
-      it[r] = inv;
-      sig[r] = s;
-      beta[r] = s * (t[r] + rp[r]);
-    }
-  }
+  // 1/t, sig and the predictor's beta per row come from evaluate().
   for (int i = H; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const double* sig = sig_.data() + k * NB;
@@ -503,7 +537,7 @@ bool RiccatiIpm<NX, NU>::factor_and_predict(const Qp& qp) {
         qxx_[k][j] = q;
       }
     }
-    stage_rhs(i, beta_.data());
+    stage_rhs(i, beta_.data() + k * NB);
     if (i == H) {
       P_[k].setZero();
       P_[k].template topLeftCorner<NX, NX>() = qxx_[k].asDiagonal();
@@ -584,23 +618,21 @@ bool RiccatiIpm<NX, NU>::factor_and_predict(const Qp& qp) {
 // predictor's by w = (dt_aff dlam_aff - sigma mu)/t; only the vector recursion is redone.
 template <int NX, int NU>
 void RiccatiIpm<NX, NU>::correct(const Qp& qp, double sigma_mu) {
-  {
-    const std::size_t nr = on_.size();
-    const double* on = on_.data();
-    const double* it = inv_t_.data();
-    const double* dta = dt_aff_.data();
-    const double* dla = dlam_aff_.data();
-    const double* beta = beta_.data();
-    double* w = w_.data();
-    double* bc = beta_c_.data();
-    for (std::size_t r = 0; r < nr; ++r) {
+  for (int i = horizon_; i >= 0; --i) {
+    const std::size_t o = static_cast<std::size_t>(i) * NB;
+    const double* on = on_.data() + o;
+    const double* it = inv_t_.data() + o;
+    const double* dta = dt_aff_.data() + o;
+    const double* dla = dlam_aff_.data() + o;
+    const double* beta = beta_.data() + o;
+    double* w = w_.data() + o;
+    double bc[NB];
+    for (int r = 0; r < NB; ++r) {
       const double v = (dta[r] * dla[r] - on[r] * sigma_mu) * it[r];
       w[r] = v;
       bc[r] = beta[r] + v;
     }
-  }
-  for (int i = horizon_; i >= 0; --i) {
-    stage_rhs(i, beta_c_.data());
+    stage_rhs(i, bc);
     vector_stage(qp, i);
   }
 }
@@ -674,29 +706,6 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
   *s1 = sum1;
   *s2 = sum2;
   return a;
-}
-
-template <int NX, int NU>
-void RiccatiIpm<NX, NU>::take_step(double alpha) {
-  const int H = horizon_;
-  for (int i = 0; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (i < H) u_[k] += alpha * du_[k];
-    if (i >= 1) {
-      x_[k] += alpha * dx_[k];
-      e_[k] += alpha * de_[k];
-      pi_[k] += alpha * dpi_[k];
-    }
-  }
-  const std::size_t nr = on_.size();
-  double* t = t_.data();
-  double* lam = lam_.data();
-  const double* dt = dt_.data();
-  const double* dl = dlam_.data();
-  for (std::size_t r = 0; r < nr; ++r) {
-    t[r] += alpha * dt[r];
-    lam[r] += alpha * dl[r];
-  }
 }
 
 // Copies between vectors of equal size reuse their storage: no allocation.
@@ -822,8 +831,8 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
                      res_dual_ / (settings_.tol_dual * dual_scale_), mu_ / settings_.tol_gap});
   };
   double s1 = 0.0, s2 = 0.0;
+  evaluate<false>(qp, 0.0);
   for (;; ++it) {
-    evaluate(qp);
     const double mrt = merit();
     if (!std::isfinite(mrt)) {
       st.status = QpStatus::kNumericalError;
@@ -854,7 +863,7 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     }
     if (m_ == 0) {
       forward<true>(qp, &s1, &s2);
-      take_step(1.0);
+      evaluate<true>(qp, 1.0);
       continue;
     }
     // Predictor (affine scaling) step. Its complementarity sum(t + a dt)(lam + a dlam)
@@ -867,11 +876,11 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
     // Corrector-centring step on the same factorisation.
     correct(qp, sigma * mu_);
     const double a = std::min(1.0, settings_.step_fraction * forward<false>(qp, &s1, &s2));
-    take_step(a);
+    evaluate<true>(qp, a);  // the step, then the residuals at the new point
   }
   if (st.status != QpStatus::kSolved && best_merit < std::numeric_limits<double>::infinity()) {
     restore_best();
-    evaluate(qp);
+    evaluate<false>(qp, 0.0);
     if (best_merit <= 1.0) st.status = QpStatus::kSolved;
   }
   st.primal_residual = res_primal_;
