@@ -118,6 +118,7 @@ class AcquisitionNode : public kite::service::Node {
       state = now - last_rx_ < std::chrono::milliseconds(100) ? kite_msgs::SERVICE_RUNNING
                                                               : kite_msgs::SERVICE_DEGRADED;
     }
+    if (!health_.due(state)) return;  // the text only when a report goes out (2 Hz)
     // Per-reason counts in the text, e.g. "crc=1 length=1 ..." (the tests parse it).
     text_.clear();
     for (int i = 1; i < static_cast<int>(Reject::kCount); ++i) {

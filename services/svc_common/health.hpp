@@ -53,6 +53,11 @@ class HealthReporter {
   void cycle_begin() noexcept { t0_ = std::chrono::steady_clock::now(); }
   void cycle_end() noexcept;
 
+  // True when poll(state, ...) would publish now (period elapsed or state changed): lets a
+  // shell build an expensive report text only then, not every cycle.
+  bool due(std::uint8_t state) const {
+    return writer_ && (std::chrono::steady_clock::now() >= next_ || state != last_state_);
+  }
   // Publishes a report if one is due (or `force`). `latest`: the latest measurement
   // header processed. `text`: the latest problem ("" when fine).
   void poll(std::uint8_t state, const kite_msgs::Header& latest, std::uint64_t rejected_inputs,
