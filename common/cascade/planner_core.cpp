@@ -81,11 +81,12 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
     if (have_plan_ && last_width_ > 0.0 && last_vr_ > 0.0) {
       ps.omega = last_omega_ * (vr / last_vr_) * (last_width_ / cascade_.path_width_rad);
     } else {
-      const planner::OmegaChoice w = planner::omega_for_width(ps, p, cascade_.path_width_rad);
+      const planner::OmegaChoice w =
+          planner::omega_for_width(ps, p, cascade_.path_width_rad, &shapes_);
       if (w.ok) ps.omega = w.omega;
     }
   }
-  planner::PlanResult plan = planner::plan_adaptive(ps, p, path_lr);
+  planner::PlanResult plan = planner::plan_adaptive(ps, p, path_lr, &shapes_);
   if (plan.ok) {
     have_plan_ = true;
     last_omega_ = plan.path.omega;

@@ -11,6 +11,8 @@
 //     last plan (width ~ (v/r)/omega*: one plan per update instead of ~20), unless the path
 //     would turn faster than the rate bound.
 //  3. outputs TrackingLimitsMsg and ReferencePathMsg with path_id + 1.
+// The headings of the recent N are kept across updates (planner::ShapeCache: bit-identical,
+// ~6 amplitude roots per update saved).
 // On failure (limits below l_r_min, path refused) the previous path/limits stay in force and
 // the output says why (error). Allocates (not on the 10 ms path). Deterministic.
 #pragma once
@@ -51,6 +53,8 @@ class PlannerCore {
   // The last plan, to rescale omega* for the width without iterating (the size ~ (v/r)/omega*).
   bool have_plan_ = false;
   double last_omega_ = 0.0, last_vr_ = 0.0, last_width_ = 0.0;
+  // Headings of the recent point counts N (they do not depend on the model parameters).
+  planner::ShapeCache shapes_;
   PlannerOutput out_;
 };
 

@@ -32,14 +32,13 @@ int points_for(double omega, double ts) {
 
 // Headings of one period: shape g_i, amplitude A from the zero-mean vertical velocity
 // condition sum cos(A g_i) = 0.
-struct Headings {
-  std::string error;
-  double amplitude = 0.0;
-  std::vector<double> gamma;
-};
+using Headings = ShapeCache::Entry;
 
-Headings headings(const PlannerSettings& s, int n) {
+Headings compute_headings(const PlannerSettings& s, int n) {
   Headings h;
+  h.n = n;
+  h.harmonic3 = s.harmonic3;
+  h.l_m = s.l_m;
   const int half = n / 2;
   std::vector<double> g(static_cast<std::size_t>(n));
   double peak = 0.0;
@@ -59,19 +58,14 @@ Headings headings(const PlannerSettings& s, int n) {
   };
   const double a_lo = 0.5 * kPi / peak;  // all |gamma| <= pi/2: mean cos > 0
   const double a_max = s.l_m / peak;
-  // First sign change in [a_lo, a_max] by a scan, then bisection to adjacent doubles.
+  // First sign change on the scan grid a_k = a_lo + (a_max - a_lo) k / kScan, k = 1..kScan,
+  // then bisection to adjacent doubles. mean_cos is non-increasing in a on [0, pi/peak), which
+  // contains [a_lo, a_max] (d/da = -mean(g_i sin(a g_i)) <= 0 while |a g_i| < pi, and
+  // l_m < pi), so the first grid point with mean_cos <= 0 is found by bisection over k: the
+  // same point as a linear scan, in 7 sums instead of up to 64.
   constexpr int kScan = 64;
-  double lo = a_lo;
-  double hi = -1.0;
-  for (int k = 1; k <= kScan; ++k) {
-    const double a = a_lo + (a_max - a_lo) * k / kScan;
-    if (mean_cos(a) <= 0.0) {
-      hi = a;
-      break;
-    }
-    lo = a;
-  }
-  if (hi < 0.0) {
+  const auto scan_point = [&](int k) { return a_lo + (a_max - a_lo) * k / kScan; };
+  if (mean_cos(scan_point(kScan)) > 0.0) {
     std::ostringstream os;
     os << "cannot close the path with |gamma*| <= l_m = " << s.l_m
        << " rad: the mean vertical velocity stays positive (needs a larger l_m, b3 = 0 needs "
@@ -79,6 +73,14 @@ Headings headings(const PlannerSettings& s, int n) {
     h.error = os.str();
     return h;
   }
+  int k_pos = 0;      // a_lo (k = 0) or the last grid point with mean_cos > 0
+  int k_neg = kScan;  // the first grid point with mean_cos <= 0
+  while (k_neg - k_pos > 1) {
+    const int k = (k_pos + k_neg) / 2;
+    (mean_cos(scan_point(k)) <= 0.0 ? k_neg : k_pos) = k;
+  }
+  double lo = k_pos == 0 ? a_lo : scan_point(k_pos);
+  double hi = scan_point(k_neg);
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (mid <= lo || mid >= hi) break;
@@ -92,6 +94,17 @@ Headings headings(const PlannerSettings& s, int n) {
     h.gamma[static_cast<std::size_t>(i) + static_cast<std::size_t>(half)] = -gi;
   }
   return h;
+}
+
+// The headings for n from the cache (computed and kept on a miss); without a cache computed
+// into *local. The reference is valid until the next insertion into the cache.
+const Headings& headings(const PlannerSettings& s, int n, ShapeCache* cache, Headings* local) {
+  if (cache != nullptr) {
+    if (const Headings* e = cache->find(n, s.harmonic3, s.l_m)) return *e;
+    return cache->insert(compute_headings(s, n));
+  }
+  *local = compute_headings(s, n);
+  return *local;
 }
 
 double rate_peak(const std::vector<double>& gamma, double ts) {
@@ -144,9 +157,10 @@ struct Path {
 };
 
 // Headings and points for N, with the crossing at theta_c and the axis at phi_c.
-Path generate(const PlannerSettings& s, const model::ModelParams& p, int n) {
+Path generate(const PlannerSettings& s, const model::ModelParams& p, int n, ShapeCache* cache) {
   Path out;
-  out.h = headings(s, n);
+  Headings local;
+  out.h = headings(s, n, cache, &local);
   if (!out.h.error.empty()) {
     out.error = out.h.error;
     return out;
@@ -188,6 +202,29 @@ std::string validate_request(const PlannerSettings& s, const model::ModelParams&
 
 }  // namespace
 
+const ShapeCache::Entry* ShapeCache::find(int n, double harmonic3, double l_m) const {
+  for (const Entry& e : entries_) {
+    if (e.n == n && e.harmonic3 == harmonic3 && e.l_m == l_m) {
+      ++hits_;
+      return &e;
+    }
+  }
+  return nullptr;
+}
+
+const ShapeCache::Entry& ShapeCache::insert(Entry e) {
+  ++misses_;
+  if (entries_.size() < kCapacity) {
+    entries_.reserve(kCapacity);  // entries never move: references stay valid until replaced
+    entries_.push_back(std::move(e));
+    return entries_.back();
+  }
+  Entry& slot = entries_[next_];
+  next_ = (next_ + 1) % kCapacity;
+  slot = std::move(e);
+  return slot;
+}
+
 std::string PlannerSettings::validate() const {
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "(0, 1] s");
   if (!finite(omega) || omega <= 0.0) return range_error("omega", omega, "(0, inf) rad/s");
@@ -225,13 +262,14 @@ std::string PlannerSettings::validate() const {
   return {};
 }
 
-PlanResult plan(const PlannerSettings& s, const model::ModelParams& p, double l_r) {
+PlanResult plan(const PlannerSettings& s, const model::ModelParams& p, double l_r,
+                ShapeCache* cache) {
   PlanResult r;
   r.error = validate_request(s, p);
   if (r.error.empty() && !(l_r > 0.0)) r.error = range_error("l_r", l_r, "(0, inf] rad/s");
   if (!r.error.empty()) return r;
   const int n = points_for(s.omega, s.ts);
-  Path path = generate(s, p, n);
+  Path path = generate(s, p, n, cache);
   if (!path.error.empty()) {
     r.error = path.error;
     return r;
@@ -261,7 +299,7 @@ PlanResult plan(const PlannerSettings& s, const model::ModelParams& p, double l_
   } else if (r.rate_peak > l_r) {
     os << "omega* = " << omega << " rad/s cannot be flown with l_r = " << l_r
        << " rad/s: the heading rate reaches " << r.rate_peak << " rad/s";
-    const OmegaChoice c = largest_omega(s, p, l_r);
+    const OmegaChoice c = largest_omega(s, p, l_r, cache);
     if (c.ok) os << "; the largest flyable omega* is " << c.omega << " rad/s";
   } else if (!(r.closure_error < kClosureTol)) {
     os << "internal: closure error " << r.closure_error << " rad above " << kClosureTol;
@@ -285,7 +323,8 @@ PlanResult plan(const PlannerSettings& s, const model::ModelParams& p, double l_
   return r;
 }
 
-OmegaChoice largest_omega(const PlannerSettings& s, const model::ModelParams& p, double l_r) {
+OmegaChoice largest_omega(const PlannerSettings& s, const model::ModelParams& p, double l_r,
+                          ShapeCache* cache) {
   OmegaChoice c;
   c.error = validate_request(s, p);
   if (c.error.empty() && !(l_r > 0.0)) c.error = range_error("l_r", l_r, "(0, inf] rad/s");
@@ -298,7 +337,8 @@ OmegaChoice largest_omega(const PlannerSettings& s, const model::ModelParams& p,
   }
   // Continuous estimate: rate peak = A omega max|g'|, A about 2.4 / max|g|; then walk N.
   const int probe = std::max(8, points_for(0.3, s.ts));
-  const Headings h = headings(s, probe);
+  Headings local;
+  const Headings& h = headings(s, probe, cache, &local);
   if (!h.error.empty()) {
     c.error = h.error;
     return c;
@@ -306,7 +346,7 @@ OmegaChoice largest_omega(const PlannerSettings& s, const model::ModelParams& p,
   const double omega_est = l_r / (rate_peak(h.gamma, s.ts) / (2.0 * kPi / (probe * s.ts)));
   int n = std::max(8, points_for(omega_est, s.ts) - 8);
   for (; n <= s.max_points; n += 2) {
-    const Headings hn = headings(s, n);
+    const Headings& hn = headings(s, n, cache, &local);
     if (!hn.error.empty()) {
       c.error = hn.error;
       return c;
@@ -322,7 +362,8 @@ OmegaChoice largest_omega(const PlannerSettings& s, const model::ModelParams& p,
   return c;
 }
 
-OmegaChoice omega_for_width(const PlannerSettings& s, const model::ModelParams& p, double width) {
+OmegaChoice omega_for_width(const PlannerSettings& s, const model::ModelParams& p, double width,
+                            ShapeCache* cache) {
   OmegaChoice c;
   c.error = validate_request(s, p);
   if (c.error.empty() && !(width > 0.0 && width < 2.0 * kPi)) {
@@ -332,7 +373,7 @@ OmegaChoice omega_for_width(const PlannerSettings& s, const model::ModelParams& 
   double omega = s.omega;
   int n = points_for(omega, s.ts);
   for (int it = 0; it < 20; ++it) {
-    const Path path = generate(s, p, n);
+    const Path path = generate(s, p, n, cache);
     if (!path.error.empty()) {
       c.error = path.error;
       return c;
@@ -357,8 +398,9 @@ OmegaChoice omega_for_width(const PlannerSettings& s, const model::ModelParams& 
   return c;
 }
 
-PlanResult plan_adaptive(const PlannerSettings& s, const model::ModelParams& p, double l_r) {
-  const OmegaChoice c = largest_omega(s, p, l_r);
+PlanResult plan_adaptive(const PlannerSettings& s, const model::ModelParams& p, double l_r,
+                         ShapeCache* cache) {
+  const OmegaChoice c = largest_omega(s, p, l_r, cache);
   if (!c.ok) {
     PlanResult r;
     r.error = c.error;
@@ -366,7 +408,7 @@ PlanResult plan_adaptive(const PlannerSettings& s, const model::ModelParams& p, 
   }
   PlannerSettings t = s;
   t.omega = std::min(s.omega, c.omega);
-  return plan(t, p, l_r);
+  return plan(t, p, l_r, cache);
 }
 
 }  // namespace kite::planner

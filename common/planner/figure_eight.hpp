@@ -31,8 +31,11 @@
 #include "planner/reference_path.hpp"
 
 #include <string>
+#include <vector>
 
 namespace kite::planner {
+
+class ShapeCache;  // below: headings kept across re-plans
 
 struct PlannerSettings {
   double omega = 0.35;           // [rad/s] requested cycle frequency omega*; the plan realises
@@ -68,7 +71,8 @@ struct PlanResult {
 // would fly) when: settings or params invalid; omega* too high for the rate bound l_r
 // [rad/s] (pass +inf to skip that check); |gamma*| <= l_m cannot close the path; the path
 // leaves the bounds; closure error above 1e-9 rad.
-PlanResult plan(const PlannerSettings& settings, const model::ModelParams& params, double l_r);
+PlanResult plan(const PlannerSettings& settings, const model::ModelParams& params, double l_r,
+                ShapeCache* cache = nullptr);
 
 struct OmegaChoice {
   bool ok = false;
@@ -77,15 +81,42 @@ struct OmegaChoice {
   int points = 0;      // N
 };
 
+// The headings of one period for N points depend only on (N, harmonic3, l_m), not on the model
+// parameters, and their amplitude A costs ~50 sums of N/2 cosines (the root of the closure
+// condition to adjacent doubles). A planner that re-plans (twice per eight, with l_r and hence N
+// moving a little) keeps the last few here; results are bit-identical with and without it.
+// Not thread-safe: one cache per planner.
+class ShapeCache {
+ public:
+  struct Entry {
+    int n = 0;
+    double harmonic3 = 0.0, l_m = 0.0;
+    std::string error;
+    double amplitude = 0.0;
+    std::vector<double> gamma;
+  };
+  static constexpr std::size_t kCapacity = 32;
+  const Entry* find(int n, double harmonic3, double l_m) const;
+  const Entry& insert(Entry e);  // replaces the oldest entry when full
+  std::size_t hits() const { return hits_; }
+  std::size_t misses() const { return misses_; }
+
+ private:
+  std::vector<Entry> entries_;
+  std::size_t next_ = 0;
+  mutable std::size_t hits_ = 0;
+  std::size_t misses_ = 0;
+};
+
 // Largest omega* = 2 pi/(N ts), N even, whose discrete heading rate is <= l_r [rad/s].
 OmegaChoice largest_omega(const PlannerSettings& settings, const model::ModelParams& params,
-                          double l_r);
+                          double l_r, ShapeCache* cache = nullptr);
 // omega* whose path has the given phi range `width` [rad] (nearest even N).
 OmegaChoice omega_for_width(const PlannerSettings& settings, const model::ModelParams& params,
-                            double width);
+                            double width, ShapeCache* cache = nullptr);
 // What the adaptive planner calls when l_r (or the model) changes: settings.omega capped at
 // largest_omega(l_r), then plan().
 PlanResult plan_adaptive(const PlannerSettings& settings, const model::ModelParams& params,
-                         double l_r);
+                         double l_r, ShapeCache* cache = nullptr);
 
 }  // namespace kite::planner

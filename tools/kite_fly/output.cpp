@@ -1,8 +1,10 @@
 #include "output.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace kite::fly {
 
@@ -54,6 +56,60 @@ std::string write_text(const std::string& path, const std::string& text) {
 
 namespace {
 
+// timeseries.csv is ~30 000 rows of 29 numbers: formatted with std::to_chars into one buffer
+// written in large blocks (printf's locale-aware formatting per field was ~8 % of a run).
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::FILE* fp) : fp_(fp) { buf_.resize(kBlock + kRowMax); }
+  CsvWriter& fixed(double v, int precision) {
+    sep();
+    const auto r = std::to_chars(buf_.data() + n_, buf_.data() + buf_.size(), v,
+                                 std::chars_format::fixed, precision);
+    n_ = static_cast<std::size_t>(r.ptr - buf_.data());
+    return *this;
+  }
+  template <typename Int>
+  CsvWriter& integer(Int v) {
+    sep();
+    const auto r = std::to_chars(buf_.data() + n_, buf_.data() + buf_.size(), v);
+    n_ = static_cast<std::size_t>(r.ptr - buf_.data());
+    return *this;
+  }
+  void text(const char* s) {
+    flush();
+    ok_ = ok_ && std::fputs(s, fp_) >= 0;
+  }
+  void end_row() {
+    buf_[n_++] = '\n';
+    first_ = true;
+    if (n_ >= kBlock) flush();
+  }
+  // Writes the rest and closes the file; false on any write error.
+  bool close() {
+    flush();
+    ok_ = std::fclose(fp_) == 0 && ok_;
+    return ok_;
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 1 << 20;
+  // One row never exceeds this: 29 fields of at most ~330 characters (%.6f of 1e308).
+  static constexpr std::size_t kRowMax = 16384;
+  void sep() {
+    if (!first_) buf_[n_++] = ',';
+    first_ = false;
+  }
+  void flush() {
+    if (n_ > 0) ok_ = ok_ && std::fwrite(buf_.data(), 1, n_, fp_) == n_;
+    n_ = 0;
+  }
+  std::FILE* fp_;
+  std::vector<char> buf_;
+  std::size_t n_ = 0;
+  bool first_ = true;
+  bool ok_ = true;
+};
+
 nlohmann::json points(const std::vector<model::Vec2>& v) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& x : v) a.push_back({x(0), x(1)});
@@ -76,21 +132,25 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
   if (!f.records().empty()) {
     std::FILE* fp = std::fopen((dir + "/timeseries.csv").c_str(), "w");
     if (fp == nullptr) return "cannot write " + dir + "/timeseries.csv";
-    std::fprintf(fp,
-                 "t,meas_theta,meas_phi,meas_r,est_theta,est_phi,est_gamma,true_theta,true_phi,"
-                 "true_r,true_gamma,gamma_cmd,gamma_hat,delta,mode,ref_theta,ref_phi,"
-                 "path_error_rad,l_r,C0,K,t_d,v,r,K_eff_true,t_d_eff_true,qp_iterations,"
-                 "qp_time_us,path_id\n");
+    CsvWriter w(fp);
+    w.text(
+        "t,meas_theta,meas_phi,meas_r,est_theta,est_phi,est_gamma,true_theta,true_phi,"
+        "true_r,true_gamma,gamma_cmd,gamma_hat,delta,mode,ref_theta,ref_phi,"
+        "path_error_rad,l_r,C0,K,t_d,v,r,K_eff_true,t_d_eff_true,qp_iterations,"
+        "qp_time_us,path_id\n");
+    // The same digits as printf "%.Nf" (both round the exact binary value correctly).
     for (const CycleRecord& r : f.records()) {
-      std::fprintf(fp,
-                   "%.2f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.5f,%d,"
-                   "%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f,%.5f,%.4f,%d,%.1f,%u\n",
-                   r.t, r.meas_theta, r.meas_phi, r.meas_r, r.est_theta, r.est_phi, r.est_gamma,
-                   r.true_theta, r.true_phi, r.true_r, r.true_gamma, r.gamma_cmd, r.gamma_hat,
-                   r.delta, r.mode, r.ref_theta, r.ref_phi, r.path_error_rad, r.l_r, r.c0, r.K,
-                   r.t_d, r.v, r.r, r.K_eff, r.t_d_eff, r.qp_iterations, r.qp_time_us, r.path_id);
+      w.fixed(r.t, 2).fixed(r.meas_theta, 6).fixed(r.meas_phi, 6).fixed(r.meas_r, 4);
+      w.fixed(r.est_theta, 6).fixed(r.est_phi, 6).fixed(r.est_gamma, 6);
+      w.fixed(r.true_theta, 6).fixed(r.true_phi, 6).fixed(r.true_r, 4).fixed(r.true_gamma, 6);
+      w.fixed(r.gamma_cmd, 6).fixed(r.gamma_hat, 6).fixed(r.delta, 5).integer(r.mode);
+      w.fixed(r.ref_theta, 6).fixed(r.ref_phi, 6).fixed(r.path_error_rad, 6);
+      w.fixed(r.l_r, 5).fixed(r.c0, 5).fixed(r.K, 5).fixed(r.t_d, 4).fixed(r.v, 3).fixed(r.r, 3);
+      w.fixed(r.K_eff, 5).fixed(r.t_d_eff, 4).integer(r.qp_iterations).fixed(r.qp_time_us, 1);
+      w.integer(r.path_id).end_row();
     }
-    std::fclose(fp);
+    const bool ok = w.close();
+    if (!ok) return "cannot write " + dir + "/timeseries.csv";
   }
 
   nlohmann::json snaps = nlohmann::json::array();
