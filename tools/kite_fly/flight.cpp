@@ -158,8 +158,7 @@ double Flight::nearest_on_path(double theta, double phi, int* index) {
   const int n = static_cast<int>(path_u_.size());
   double best = -2.0;
   int best_i = 0;
-  auto scan = [&](int i) {
-    const int j = ((i % n) + n) % n;
+  auto scan = [&](int j) {  // j in [0, n)
     const double c = u.dot(path_u_[static_cast<std::size_t>(j)]);
     if (c > best) {
       best = c;
@@ -172,7 +171,13 @@ double Flight::nearest_on_path(double theta, double phi, int* index) {
   } else {
     // The nearest point moves by about one point per cycle; a window of +-200 points
     // (2 s of path) with a full search every second keeps this exact in practice and cheap.
-    for (int i = near_index_ - 200; i <= near_index_ + 200; ++i) scan(i);
+    // Same order of points as i = near - 200 .. near + 200 taken modulo n, without the modulo.
+    constexpr int kWindow = 200;
+    int j = ((near_index_ - kWindow) % n + n) % n;
+    for (int k = 0; k <= 2 * kWindow; ++k) {
+      scan(j);
+      if (++j == n) j = 0;
+    }
     --full_search_countdown_;
   }
   near_index_ = best_i;
@@ -374,8 +379,9 @@ bool Flight::step() {
   // 7. The plant moves on by one period.
   plant_->step(ts_);
   ++k_;
-  const sim::Truth after = plant_->truth();
-  if (plant_->crashed() || !std::isfinite(after.theta_rad) || after.theta_rad <= 0.0) {
+  // The plant flags ground contact (theta <= 0) and a non-finite or out-of-range state itself
+  // (KitePlant::substep), so no truth() (3 force evaluations) is needed here.
+  if (plant_->crashed()) {
     summary_.crashed = true;
     finished_ = true;
   }
