@@ -9,3 +9,12 @@ add_executable(kite-fly main.cpp)
 target_compile_definitions(kite-fly PRIVATE KITE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(kite-fly PRIVATE kite_fly_lib CLI11::CLI11 kite_warnings)
 install(TARGETS kite-fly RUNTIME DESTINATION bin)
+
+# The process itself: exit code 0 and a complete run directory (tools/kite_fly/test).
+if(KITE_BUILD_TESTS)
+  add_test(NAME kite_fly_exit
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/kite_fly_exit.sh $<TARGET_FILE:kite-fly>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(kite_fly_exit PROPERTIES LABELS integration TIMEOUT 300)
+endif()
