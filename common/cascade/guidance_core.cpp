@@ -1,6 +1,8 @@
 #include "cascade/guidance_core.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 namespace kite::cascade {
 
@@ -35,8 +37,95 @@ std::string GuidanceCore::set_params(const ModelParametersMsg& params) {
   return mpc_.set_params(params.params);
 }
 
-void GuidanceCore::applied_command(double gamma_cmd) noexcept {
-  if (started_ && std::isfinite(gamma_cmd)) mpc_.replace_last_command(gamma_cmd);
+void GuidanceCore::tracking_report(const SteeringCommandMsg& steering) noexcept {
+  if (!have_step_) return;  // the history is the fresh one of the first solve
+  if (steering.mode == kSteeringNormal) {
+    // The tracking loop followed our command (or its plan): our own history is the
+    // reference, whichever steering sample arrived first. The first such report of a state
+    // we solved arms the fallback reports; those of earlier states are start-up, dropped.
+    if (!armed_ && steering.header.seq >= first_seq_) {
+      armed_ = true;
+      arm_seq_ = steering.header.seq;
+      int keep = 0;
+      for (int r = 0; r < n_reports_; ++r) {
+        if (reports_[r].seq > arm_seq_) {
+          reports_[keep++] = reports_[r];
+        } else {
+          ++reports_dropped_;
+        }
+      }
+      n_reports_ = keep;
+    }
+    return;
+  }
+  if (!std::isfinite(steering.gamma_cmd) || (armed_ && steering.header.seq < arm_seq_)) {
+    ++reports_dropped_;
+    return;
+  }
+  if (n_reports_ == kMaxReports) {
+    for (int i = 1; i < kMaxReports; ++i) reports_[i - 1] = reports_[i];
+    --n_reports_;
+    ++reports_dropped_;
+  }
+  reports_[n_reports_++] =
+      Report{steering.header.seq, steering.header.stamp_ns, steering.gamma_cmd};
+}
+
+void GuidanceCore::apply_reports(std::uint64_t stamp_ns) noexcept {
+  if (n_reports_ == 0 || !have_step_ || !armed_) return;
+  if (stamp_ns < step_stamp_ns_) {  // time went back: the reports belong to another run
+    reports_dropped_ += static_cast<std::uint64_t>(n_reports_);
+    n_reports_ = 0;
+    return;
+  }
+  // Elapsed steps since the last MPC step, rounded as the MPC does.
+  const double ts = mpc_.settings().ts;
+  const double steps =
+      (static_cast<double>(stamp_ns) * 1e-9 - static_cast<double>(step_stamp_ns_) * 1e-9) / ts;
+  if (!(steps < 1e6)) {
+    reports_dropped_ += static_cast<std::uint64_t>(n_reports_);
+    n_reports_ = 0;
+    return;
+  }
+  const auto n = static_cast<std::int64_t>(std::lround(steps));
+  if (n < 1) return;  // a redo of the last stamp: keep the reports for the next step
+  // The history of this step, oldest to newest, is the entries of the states
+  // seq_p + j, j = n - kHistoryLen .. n - 1 (p = last step; j > 0 are the missed cycles the
+  // MPC would fill by repeating gamma_cmd_p).
+  const auto ts_ns = static_cast<std::int64_t>(std::llround(ts * 1e9));
+  const std::int64_t j_oldest = n - kHistoryLen;
+  bool any = false;
+  int keep = 0;
+  for (int r = 0; r < n_reports_; ++r) {
+    const Report& rep = reports_[r];
+    const std::int64_t j =
+        static_cast<std::int64_t>(rep.seq) - static_cast<std::int64_t>(step_seq_);
+    if (j >= n) {  // a state at or after this one: its entry does not exist yet
+      reports_[keep++] = rep;
+      continue;
+    }
+    const std::int64_t expect = static_cast<std::int64_t>(step_stamp_ns_) + j * ts_ns;
+    const std::int64_t off = static_cast<std::int64_t>(rep.stamp_ns) - expect;
+    if (j < j_oldest || off > ts_ns / 2 || off < -ts_ns / 2) {
+      ++reports_dropped_;
+      continue;
+    }
+    if (!any) {
+      for (int idx = 0; idx < kHistoryLen; ++idx) {
+        const std::int64_t jj = j_oldest + idx;
+        hist_buf_[static_cast<std::size_t>(idx)] =
+            mpc_.history(jj <= 0 ? static_cast<int>(-jj) : 0);
+      }
+      any = true;
+    }
+    hist_buf_[static_cast<std::size_t>(j - j_oldest)] = rep.gamma_cmd;
+    ++reports_applied_;
+  }
+  n_reports_ = keep;
+  if (any) {
+    (void)mpc_.set_history(hist_buf_.data(), kHistoryLen);  // finite by tracking_report()
+    prev_cmd_ = model::wrap_pi(hist_buf_[kHistoryLen - 1]);
+  }
 }
 
 const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept {
@@ -57,8 +146,13 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
     mpc_.reset_history(state.gamma);
     started_ = true;
   }
+  apply_reports(state.header.stamp_ns);
   const double stamp = static_cast<double>(state.header.stamp_ns) * 1e-9;
   const mpc::GuidanceOutput& g = mpc_.step(stamp, model::Vec2(state.theta, state.phi));
+  if (!have_step_) first_seq_ = state.header.seq;
+  have_step_ = true;
+  step_seq_ = state.header.seq;
+  step_stamp_ns_ = state.header.stamp_ns;
   out_.gamma_cmd = g.gamma_cmd;
   const double ts = mpc_.settings().ts;
   const std::uint64_t ts_ns = static_cast<std::uint64_t>(std::llround(ts * 1e9));

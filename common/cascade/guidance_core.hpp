@@ -10,12 +10,36 @@
 // the MPC from the stamp spacing). The command is projected onto |gamma_cmd_k - gamma_cmd_{k-1}|
 // <= l_r Ts (1 - 1e-9): the interior-point solution meets the rate bound only to ~1e-14, and the
 // tracking loop's robust performance (9) is a hard contract.
+//
+// Command history of the delay predictor (section 3.1: xi_hat_{k+d} from xi_k and the past
+// MPC inputs gamma_cmd_{k-d..k-1}) -- a function of the inputs of step() only, so that a
+// replay of kite/state + slow inputs reproduces the live commands bit for bit:
+//  - each step appends the guidance's OWN command gamma_cmd_k, keyed by the state's header
+//    (seq, stamp_ns); a missed cycle (stamp gap) repeats the previous command (the MPC).
+//  - the tracking loop's steering/command is NOT used while it reports mode NORMAL (it applied
+//    the guidance's command or its plan): which steering sample is "the latest" at a given
+//    state depends on scheduling, not on the data.
+//  - tracking_report() with a mode other than NORMAL (FALLBACK, FAULT, STARTING) says the
+//    tracking loop did NOT apply the guidance at that state (guidance silent or late, state
+//    unusable): its gamma_cmd replaces the history entry of the state with the same header
+//    seq (and a stamp within Ts/2 of that entry's), at the next step(), if that entry is still
+//    in the history window (kHistoryLen steps). Reports of later states wait; unmatched or
+//    older ones are dropped.
+//  - such reports count only once the tracking loop has followed THIS guidance: after a NORMAL
+//    report of a state at or after the first solved one ("armed"); reports of earlier states
+//    are dropped. Before that the tracking loop is in its own start-up fallback (no command
+//    yet, or the first solve still running), which the fresh history (the estimated heading,
+//    then the own commands) replaces.
+// So a nominal flight (no FALLBACK / FAULT after the first NORMAL) is reproduced bit for bit by
+// replaying kite/state + slow inputs alone, without steering/command (tests/golden).
 #pragma once
 
 #include "cascade/cascade_settings.hpp"
 #include "cascade/messages.hpp"
 #include "mpc/path_following_mpc.hpp"
 
+#include <array>
+#include <cstdint>
 #include <string>
 
 namespace kite::cascade {
@@ -32,9 +56,17 @@ class GuidanceCore {
 
   const HeadingCommandMsg& step(const KiteStateMsg& state) noexcept;
 
-  // The heading command the tracking loop actually applied for the last step (after a
-  // fallback downstream): keeps the MPC's command history (delay prediction) truthful.
-  void applied_command(double gamma_cmd) noexcept;
+  // The tracking loop's steering/command for one state (header = that kite/state): a NORMAL
+  // one arms the reports, the others are kept (rule above) and applied at the next step().
+  void tracking_report(const SteeringCommandMsg& steering) noexcept;
+
+  // Steps of history the reports can reach (the MPC's history: kMaxDelaySteps + 2).
+  static constexpr int kHistoryLen = mpc::kMaxDelaySteps + 2;
+  static constexpr int kMaxReports = 16;
+  int pending_reports() const noexcept { return n_reports_; }
+  bool reports_armed() const noexcept { return armed_; }
+  std::uint64_t reports_applied() const noexcept { return reports_applied_; }
+  std::uint64_t reports_dropped() const noexcept { return reports_dropped_; }
 
   const HeadingCommandMsg& output() const noexcept { return out_; }
   const mpc::PathFollowingMpc& mpc() const noexcept { return mpc_; }
@@ -52,6 +84,26 @@ class GuidanceCore {
   std::uint64_t prev_stamp_ns_ = 0;
   double prev_cmd_ = 0.0;
   HeadingCommandMsg out_;
+
+  // Command history bookkeeping: the state of the last MPC step (its history entry is the
+  // newest) and the pending FALLBACK / FAULT reports.
+  struct Report {
+    std::uint64_t seq = 0;
+    std::uint64_t stamp_ns = 0;
+    double gamma_cmd = 0.0;
+  };
+  void apply_reports(std::uint64_t stamp_ns) noexcept;
+  bool have_step_ = false;
+  bool armed_ = false;
+  std::uint64_t first_seq_ = 0;  // seq of the first MPC step
+  std::uint64_t arm_seq_ = 0;
+  std::uint64_t step_seq_ = 0;
+  std::uint64_t step_stamp_ns_ = 0;
+  std::array<Report, kMaxReports> reports_{};
+  int n_reports_ = 0;
+  std::uint64_t reports_applied_ = 0;
+  std::uint64_t reports_dropped_ = 0;
+  std::array<double, kHistoryLen> hist_buf_{};  // oldest to newest, for set_history
 };
 
 }  // namespace kite::cascade

@@ -1,8 +1,10 @@
 // kite-mpc_guidance: delay compensation and path-following MPC (paper section 3, eq. 10)
 // every cycle (README.md), wrapping kite::cascade::GuidanceCore. Data-driven: each
 // kite/state sample is one solve; guidance/reference_path, guidance/limits and
-// model/parameters (transient-local) are taken whenever new; the steering/command the
-// tracking loop actually applied keeps the MPC's command history (delay prediction) true.
+// model/parameters (transient-local) are taken whenever new. The MPC's command history
+// (delay prediction) is its own past commands: the core uses a steering/command only when
+// the tracking loop reports that it did NOT apply the guidance (mode FALLBACK / FAULT after
+// having followed it), matched to its state by header seq (GuidanceCore header, README).
 #include "cascade/guidance_core.hpp"
 #include "dds/data_waiter.hpp"
 #include "dds/messages.hpp"
@@ -65,14 +67,17 @@ class GuidanceNode : public kite::service::Node {
   }
 
   kite::service::StepResult step() override {
-    take_slow_inputs();
     const auto r = waiter_.wait(std::chrono::milliseconds(100));
+    // After the wait: a path / limits / parameters sample that arrived while we waited is
+    // in force for this state (a lockstep replay acknowledges it before the next state).
+    take_slow_inputs();
     if (r == kite::dds::WaitResult::kData && state_r_->take_latest(state_idl_) > 0) {
       health_.cycle_begin();
       const auto t0 = std::chrono::steady_clock::now();
       bool fresh = false;
       if (const auto* s = steer_r_->latest(&fresh); s != nullptr && fresh) {
-        core_.applied_command(s->gamma_cmd());
+        kite::svc::to_msg(*s, &steer_);
+        core_.tracking_report(steer_);
       }
       kite::svc::to_msg(state_idl_, &state_);
       kite::cascade::HeadingCommandMsg out = core_.step(state_);
@@ -131,6 +136,7 @@ class GuidanceNode : public kite::service::Node {
   kite::cascade::KiteStateMsg state_;
   kite::cascade::ModelParametersMsg params_;
   kite::cascade::TrackingLimitsMsg limits_;
+  kite::cascade::SteeringCommandMsg steer_;
   kite_msgs::HeadingCommand cmd_;
   uint64_t solver_problems_ = 0;
   bool valid_ = false;

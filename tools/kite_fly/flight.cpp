@@ -288,7 +288,7 @@ bool Flight::step() {
 
   // 5. Tracking loop.
   const cascade::SteeringCommandMsg& sc = tracking_->step(m.header.stamp_ns, &eo.state, &cmd);
-  if (sc.mode != cascade::kSteeringNormal) guidance_.applied_command(sc.gamma_cmd);
+  guidance_.tracking_report(sc);  // used only in FALLBACK / FAULT (GuidanceCore header)
 
   // 6. Actuator.
   plant_->set_command(sc.delta);
