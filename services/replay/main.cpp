@@ -5,7 +5,10 @@
 //   absolute CLOCK_MONOTONIC schedule (no drift), origin = first message + --start.
 //   Samples are written unchanged, header included (the stamps are data, DESIGN rule 2).
 //   Config topics (reliable, transient-local) recorded before --start are published at
-//   t0 with their latest value, so a service under test has its parameters.
+//   t0 with their latest value, so a service under test has its parameters. The messages
+//   are decoded into memory before t0; each is deserialized before its sleep, the sleep
+//   is clock_nanosleep(TIMER_ABSTIME) to --spin-us before the target, then a spin, then
+//   only the DDS write (--rt-priority: SCHED_FIFO, --mlock: mlockall; refusals warn).
 // Lockstep mode (--lockstep): no clock. Each sample of a trigger topic is written, then
 //   the replay waits until every --lockstep-output topic has delivered one more sample;
 //   other inputs are written first and acknowledged (reliable) or given --settle-us
@@ -26,13 +29,16 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -67,6 +73,8 @@ struct ReplayOptions {
   double deadline_ms = 16.0;
   int rt_priority = 0;
   std::string timing_csv;
+  int spin_us = 200;
+  bool mlock = false;
 };
 
 uint64_t mono_ns() {
@@ -86,6 +94,22 @@ void sleep_until_mono(uint64_t t) {
     ts.tv_sec = static_cast<time_t>(until / 1000000000ULL);
     ts.tv_nsec = static_cast<long>(until % 1000000000ULL);
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+}
+
+// One message of the timed replay, payload in one buffer (decoded before t0).
+struct TimedMessage {
+  uint64_t log_time = 0;
+  uint16_t channel = 0;
+  size_t offset = 0;
+  size_t size = 0;
+};
+
+void lock_memory_impl(spdlog::logger& log) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    log.warn("mlockall refused: {} (memory not locked)", std::strerror(errno));
+  } else {
+    log.info("memory locked");
   }
 }
 
@@ -279,8 +303,9 @@ class ReplayNode : public kite::service::Node {
     uint64_t expected = 0;  // outputs expected per output topic (lockstep)
     std::string failure;
     std::vector<int64_t> errors_ns;
-    errors_ns.reserve(stats.message_count);
     std::vector<std::pair<uint64_t, uint64_t>> timing;  // target, actual [ns since t0]
+    std::vector<TimedMessage> timed;                    // timed mode: [origin, end]
+    std::vector<uint8_t> payloads;                      // their bytes
 
     auto publish = [&](Input& in, const uint8_t* d, size_t n) -> bool {
       if (!in.writer->write(d, n)) {
@@ -297,6 +322,12 @@ class ReplayNode : public kite::service::Node {
         if (!publish(inputs_[id], bytes.data(), bytes.size())) return false;
         if (opt_.lockstep)
           inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+      }
+      // An acknowledged sample is in the reader's history, but a listener-mode reader
+      // (latest value) hands it to the service loop a moment later: settle before the
+      // first trigger, or the service may answer it with its configured defaults.
+      if (opt_.lockstep && !pending_config.empty()) {
+        std::this_thread::sleep_for(std::chrono::microseconds(opt_.settle_us));
       }
       return true;
     };
@@ -320,8 +351,8 @@ class ReplayNode : public kite::service::Node {
             }
             return true;
           }
-          if (!started && !start_now()) return false;
           if (opt_.lockstep) {
+            if (!started && !start_now()) return false;
             if (!publish(in, m.data, m.size)) return false;
             if (in.trigger) {
               uint64_t seq = 0;
@@ -331,24 +362,54 @@ class ReplayNode : public kite::service::Node {
               wait_outputs(expected, seq, in.topic);
             } else if (in.spec->kind != kite::dds::TopicKind::kPeriodic) {
               in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+              std::this_thread::sleep_for(std::chrono::microseconds(opt_.settle_us));
             } else {
               std::this_thread::sleep_for(std::chrono::microseconds(opt_.settle_us));
             }
             return true;
           }
-          const uint64_t target =
-              t0 + static_cast<uint64_t>(static_cast<double>(m.log_time - origin) / opt_.rate);
-          sleep_until_mono(target);
-          const uint64_t actual = mono_ns();
-          if (!publish(in, m.data, m.size)) return false;
-          errors_ns.push_back(static_cast<int64_t>(actual - target));
-          if (!opt_.timing_csv.empty()) timing.emplace_back(target - t0, actual - t0);
+          // Timed: decoded into memory first, so no chunk decompression, file read or
+          // allocation happens between two scheduled writes.
+          timed.push_back(
+              TimedMessage{m.log_time, m.channel_id, payloads.size(), static_cast<size_t>(m.size)});
+          payloads.insert(payloads.end(), m.data, m.data + m.size);
           return true;
         },
         mc::ReadOrder::kLogTime, &ids);
     if (!st.ok()) {
       ctx_.logger->error("{}: {}", opt_.file, st.message);
       return StepResult::kFailed;
+    }
+    if (!opt_.lockstep && failure.empty()) {
+      errors_ns.reserve(timed.size());
+      if (!opt_.timing_csv.empty()) timing.reserve(timed.size());
+      if (opt_.mlock) lock_memory();
+      if (!timed.empty() && !start_now()) {
+        ctx_.logger->error("{}", failure);
+        return StepResult::kFailed;
+      }
+      const uint64_t spin_ns = static_cast<uint64_t>(std::max(opt_.spin_us, 0)) * 1000;
+      for (const TimedMessage& tm : timed) {
+        if (kite::service::stop_requested()) break;
+        Input& in = inputs_[tm.channel];
+        // Deserialize before sleeping: only the DDS write is on the clock.
+        if (!in.writer->prepare(payloads.data() + tm.offset, tm.size)) {
+          failure = in.writer->error();
+          break;
+        }
+        const uint64_t target =
+            t0 + static_cast<uint64_t>(static_cast<double>(tm.log_time - origin) / opt_.rate);
+        sleep_until_mono(target > spin_ns ? target - spin_ns : 0);
+        uint64_t actual = mono_ns();
+        while (actual < target) actual = mono_ns();  // the last --spin-us: no wake-up latency
+        if (!in.writer->write_prepared()) {
+          failure = in.writer->error();
+          break;
+        }
+        ++in.written;
+        errors_ns.push_back(static_cast<int64_t>(actual - target));
+        if (!opt_.timing_csv.empty()) timing.emplace_back(target - t0, actual - t0);
+      }
     }
     if (!failure.empty()) {
       ctx_.logger->error("{}", failure);
@@ -408,6 +469,8 @@ class ReplayNode : public kite::service::Node {
       }
     }
   }
+
+  void lock_memory() { lock_memory_impl(*ctx_.logger); }
 
   void report_timing(std::vector<int64_t>& e) {
     if (e.empty()) return;
@@ -600,7 +663,7 @@ int main(int argc, char** argv) {
     app.add_option("--lockstep-timeout-s", opt->lockstep_timeout_s, "[s] wait for one output")
         ->capture_default_str();
     app.add_option("--settle-us", opt->settle_us,
-                   "[us] lockstep pause after a best-effort non-trigger input")
+                   "[us] lockstep pause after a non-trigger input (after its ack if reliable)")
         ->capture_default_str();
     app.add_option("--out", opt->out, "Record the received outputs into this MCAP file");
     app.add_flag("--compare", opt->compare,
@@ -619,6 +682,10 @@ int main(int argc, char** argv) {
     app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
         ->capture_default_str();
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
+    app.add_option("--spin-us", opt->spin_us,
+                   "[us] timed mode: sleep until this long before a write, then spin")
+        ->capture_default_str();
+    app.add_flag("--mlock", opt->mlock, "timed mode: lock memory (mlockall) before t0");
   };
   spec.factory = [opt](const kite::service::ServiceContext& ctx) {
     return std::make_unique<ReplayNode>(ctx, *opt);

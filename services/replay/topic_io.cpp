@@ -135,6 +135,9 @@ class TypedWriter final : public SampleWriter {
   ~TypedWriter() override = default;
 
   bool write(const uint8_t* data, size_t size) override {
+    return prepare(data, size) && write_prepared();
+  }
+  bool prepare(const uint8_t* data, size_t size) override {
     if (size > payload_.max_size) payload_.reserve(static_cast<uint32_t>(size));
     std::memcpy(payload_.data, data, size);
     payload_.length = static_cast<uint32_t>(size);
@@ -152,6 +155,9 @@ class TypedWriter final : public SampleWriter {
                " bytes does not deserialize as " + writer_->spec().type_name;
       return false;
     }
+    return true;
+  }
+  bool write_prepared() override {
     if (!writer_->write_as_is(sample_)) {
       error_ = "'" + name_ + "': DDS refused the write";
       return false;

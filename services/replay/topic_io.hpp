@@ -52,6 +52,12 @@ class SampleWriter {
   // Deserializes `data` into the typed sample and writes it as is. False (with error())
   // if the payload does not deserialize or DDS refused.
   virtual bool write(const uint8_t* data, size_t size) = 0;
+  // The two halves of write(): prepare() deserializes into the writer's one typed sample
+  // (allocation only when a sequence grows), write_prepared() hands it to DDS. The timed
+  // replay prepares the next message before it sleeps, so only the DDS write is on the
+  // clock.
+  virtual bool prepare(const uint8_t* data, size_t size) = 0;
+  virtual bool write_prepared() = 0;
   virtual int32_t matched_readers() const = 0;
   virtual uint64_t written() const = 0;
   // Reliable topics: blocks until every matched reader acknowledged (or timeout).

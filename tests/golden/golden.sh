@@ -6,8 +6,10 @@
 #     the committed flight replayed in lockstep into a fresh kite-estimator must give the
 #     recorded kite/state bit for bit (all but header.publish_stamp_ns);
 #  2. mpc_guidance: kite/state, model/parameters, guidance/reference_path and
-#     guidance/limits replayed in lockstep into a fresh kite-mpc_guidance must give the
-#     recorded guidance/heading_command bit for bit.
+#     guidance/limits (NOT steering/command: the guidance's command history is its own
+#     commands, GuidanceCore header) replayed in lockstep into a fresh kite-mpc_guidance
+#     must give the recorded guidance/heading_command bit for bit (all but
+#     header.publish_stamp_ns and solver.solve_time_us, wall-clock diagnostics).
 # Exit 0 pass, 1 a difference (kite-replay names the topic and seq), 77 skipped
 # (service binaries or recording missing).
 set -eu
@@ -44,7 +46,30 @@ if [ "$WHICH" = estimator ] || [ "$WHICH" = all ]; then
   lockstep estimator "kite/measurement,steering/command" kite/measurement kite/state
 fi
 [ "$WHICH" = mpc_guidance ] || [ "$WHICH" = all ] || { echo "outputs in $T"; exit $FAIL; }
-lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits,steering/command" \
-  kite/state guidance/heading_command "--compare-ignore solver.solve_time_us"  # wall time of the solve: diagnostics
+# The replay starts at the kite/state of the first solved heading command: until then the
+# live guidance had no path (DDS delivered the transient-local path to it later than to the
+# recorder), and an unsolved step leaves no trace in GuidanceCore, so a fresh guidance that
+# gets path, limits and parameters at t0 (the latest ones before --start) is in the same
+# state. The recorded heading commands before that are not compared.
+START=$("$BIN/kite-mcap" cat "$REC" | python3 -c '
+import json, sys
+t0 = None
+state_log = {}
+for line in sys.stdin:
+    m = json.loads(line)
+    if t0 is None:
+        t0 = m["log_time"]
+    d = m["data"]
+    if m["topic"] == "kite/state":
+        state_log[d["header"]["seq"]] = m["log_time"]
+    elif m["topic"] == "guidance/heading_command" and d["path_version"] > 0:
+        seq = d["header"]["seq"]
+        if seq in state_log:
+            print("%.9f" % max(0.0, (state_log[seq] - t0) * 1e-9 - 1e-6))
+            break
+')
+echo "golden mpc_guidance: from the first solved state, --start ${START:-0} s"
+lockstep mpc_guidance "kite/state,model/parameters,guidance/reference_path,guidance/limits" \
+  kite/state guidance/heading_command "--start ${START:-0} --compare-ignore solver.solve_time_us"  # solve wall time: diagnostics
 echo "outputs in $T"
 exit $FAIL
