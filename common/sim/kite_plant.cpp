@@ -34,6 +34,7 @@ KitePlant::KitePlant(const SimSettings& settings)
   tether_drag_per_m_ =
       s_.tether.lines * s_.tether.drag_coefficient * d * s_.tether.drag_lumping_factor;
   winch_sqrt_ = s_.winch.model == "sqrt";
+  sin_max_roll_ = std::sin(s_.kite.max_roll_rad);  // once: deriv() runs ~45 times per 10 ms
 
   const InitialSettings& in = s_.initial;
   x_[kTh] = in.theta_rad;
@@ -116,8 +117,7 @@ void KitePlant::deriv(const X& x, double t, double u, X* xdot, Aux* aux) const {
     const Vec3 l0 = e_d.cross(y0);
     // Roll by the line-length difference; positive delta tilts the lift to -y0, the
     // kite's right seen from the ground station.
-    const double sin_max = std::sin(s_.kite.max_roll_rad);
-    s_psi = std::clamp(x[kDelta] / s_.kite.steering_lever_m, -sin_max, sin_max);
+    s_psi = std::clamp(x[kDelta] / s_.kite.steering_lever_m, -sin_max_roll_, sin_max_roll_);
     const double c_psi = std::sqrt(1.0 - s_psi * s_psi);
     const double qa = 0.5 * rho * va_n * va_n * s_.kite.area_m2;
     // Steering adds drag; quadratic (smooth at delta = 0) rather than KPS3's |u_s|, so

@@ -151,6 +151,7 @@ class KitePlant {
   Rng sensor_rng_;
   double tether_mass_per_m_ = 0.0;  // [kg/m] all lines
   double tether_drag_per_m_ = 0.0;  // [m^2/m] Cd * d * lines * lumping
+  double sin_max_roll_ = 0.0;       // sin(kite.max_roll_rad)
   bool winch_sqrt_ = false;
   bool crashed_ = false;
   std::uint32_t sequence_ = 0;
