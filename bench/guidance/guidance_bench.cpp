@@ -36,10 +36,11 @@ int main(int argc, char** argv) {
   int samples = 12000;
   unsigned seed = 1;
   bool json = false;
-  bool warm = false;
+  bool warm = false, cold = false;
   app.add_option("--samples", samples, "number of guidance steps (>= 1)")->capture_default_str();
   app.add_option("--seed", seed, "seed of the state sampler")->capture_default_str();
-  app.add_flag("--warm-start", warm, "warm-start the interior-point solver");
+  app.add_flag("--warm-start", warm, "warm-start the interior-point solver (the default)");
+  app.add_flag("--cold-start", cold, "cold-start the interior-point solver at every step");
   app.add_flag("--json", json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
   if (samples < 1) {
@@ -52,7 +53,8 @@ int main(int argc, char** argv) {
     std::cerr << "guidance-bench: " << setup.error << "\n";
     return 1;
   }
-  setup.settings.ipm.warm_start = warm;
+  if (warm || cold) setup.settings.ipm.warm_start = !cold;
+  warm = setup.settings.ipm.warm_start;
   kite::mpc::PathFollowingMpc mpc;
   std::string e = mpc.configure(setup.settings, kite::mpc::kMaxDelaySteps);
   if (e.empty()) e = mpc.set_params(setup.params);

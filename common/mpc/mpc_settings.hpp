@@ -45,10 +45,16 @@ struct MpcSettings {
 
   // Interior-point solver settings. The gap tolerance is tighter than the solver default:
   // with R = 5e-3 a complementarity of 1e-8 still moves u by ~1e-5 rad.
+  // Warm start: consecutive guidance QPs are the previous one shifted by a stage, so the
+  // solver starts from its own previous solution shifted by one stage (deterministic: the
+  // state is only the solver's last solve; reset after a global re-localisation; a failed
+  // warm start falls back to a cold start in the same call). Mean iterations in
+  // guidance-bench 9.2 -> 5.7 (docs/qp-solver.md).
   qp::IpmSettings ipm = default_ipm();
   static qp::IpmSettings default_ipm() {
     qp::IpmSettings s;
     s.tol_gap = 1e-10;
+    s.warm_start = true;
     return s;
   }
 

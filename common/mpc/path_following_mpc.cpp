@@ -270,8 +270,9 @@ const GuidanceOutput& PathFollowingMpc::step(double stamp, const Vec2& xi_k) noe
     build_bounds();
     if (solver_ != nullptr) {
       // A warm start (IpmSettings::warm_start) shifts the solver's own previous solution
-      // by one stage; after a re-localisation that guess is unrelated to this problem.
-      if (found.global) solver_->reset_warm_start();
+      // by one stage: right only for the next cycle of the same flight, not after a
+      // re-localisation (path change, time jump), a redo of a cycle or missed cycles.
+      if (found.global || elapsed != 1) solver_->reset_warm_start();
       out_.qp = solver_->solve(qp_, &sol_);
     } else {
       out_.qp.status = qp::QpStatus::kInvalidInput;

@@ -58,6 +58,9 @@ struct IpmSettings {
   // warm-started iteration does not converge, the same call restarts cold.
   bool warm_start = false;
   double warm_floor = 1e-2;  // (0, 1e6)
+  // Iteration limit of the warm-started attempt before the cold restart, [1, 1000]. Kite
+  // sequences converge warm in 3-15 iterations (12 already cut off useful attempts).
+  int warm_max_iterations = 20;
 
   // Empty when fine, else names the field and its allowed range.
   std::string validate() const;
@@ -121,7 +124,7 @@ class RiccatiIpm {
   void stage_rhs(int i, const double* beta);  // reduced gradients of stage i from beta
   void vector_stage(const Qp& qp, int i);     // affine part p_i, k_i of the value function
   double objective(const Qp& qp) const;
-  void iterate(const Qp& qp, QpStats* st);  // the Mehrotra loop from the current point
+  void iterate(const Qp& qp, int max_iterations, QpStats* st);  // Mehrotra loop from here
   void save_best();
   void restore_best();
   void write_solution(Solution* sol) const;

@@ -800,13 +800,17 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
   } else {
     cold_start(qp);
   }
-  iterate(qp, &st);
+  iterate(qp,
+          warm ? std::min(settings_.max_iterations, settings_.warm_max_iterations)
+               : settings_.max_iterations,
+          &st);
   if (warm && st.status != QpStatus::kSolved) {
     // An interior-point warm start can fail when the problem changed a lot since the
-    // last cycle: fall back to a cold start (bounded cost: 2 x max_iterations).
+    // last cycle: fall back to a cold start (bounded cost: warm_max_iterations +
+    // max_iterations).
     const int warm_its = st.iterations;
     cold_start(qp);
-    iterate(qp, &st);
+    iterate(qp, settings_.max_iterations, &st);
     st.iterations += warm_its;
   }
   st.objective = objective(qp);
@@ -816,7 +820,7 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
 }
 
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
+void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, QpStats* stp) {
   QpStats& st = *stp;
   st.message = "";
 
@@ -852,7 +856,7 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, QpStats* stp) {
       st.message = "iterates diverged from the best point (ill-conditioned step)";
       break;
     }
-    if (it >= settings_.max_iterations) {
+    if (it >= max_iterations) {
       st.message = "iteration limit reached";
       break;
     }
