@@ -12,7 +12,8 @@
 //     would turn faster than the rate bound.
 //  3. outputs TrackingLimitsMsg and ReferencePathMsg with path_id + 1.
 // The headings of the recent N are kept across updates (planner::ShapeCache: bit-identical,
-// ~6 amplitude roots per update saved).
+// ~6 amplitude roots per update saved); an update with the K, t_d of the previous one (v, r
+// only, after a rejected fit) reuses its limits (the robust analysis depends on K, t_d only).
 // On failure (limits below l_r_min, path refused) the previous path/limits stay in force and
 // the output says why (error). Allocates (not on the 10 ms path). Deterministic.
 #pragma once
@@ -53,6 +54,12 @@ class PlannerCore {
   // The last plan, to rescale omega* for the width without iterating (the size ~ (v/r)/omega*).
   bool have_plan_ = false;
   double last_omega_ = 0.0, last_vr_ = 0.0, last_width_ = 0.0;
+  // The limits of the last update and the K, t_d they were computed for.
+  bool have_limits_ = false;
+  double limits_K_ = 0.0, limits_t_d_ = 0.0;
+  TrackingLimitsMsg limits_cache_;
+  bool limits_ok_ = false;
+  std::string limits_error_;
   // Headings of the recent point counts N (they do not depend on the model parameters).
   planner::ShapeCache shapes_;
   PlannerOutput out_;
