@@ -1,5 +1,7 @@
 #include "mpc/delay_predictor.hpp"
 
+#include "mpc/wrap.hpp"
+
 #include <algorithm>
 
 namespace kite::mpc {
@@ -43,7 +45,7 @@ model::Vec2 predict_delay(const model::Vec2& xi_k, const CommandHistory& history
   for (int j = 0; j < d; ++j) {
     // gamma_{k+j} = gamma_cmd_{k+j-d} = back(d - 1 - j).
     xi = model::f_d(xi, history.back(d - 1 - j), params, ts);
-    xi(1) = model::wrap_pi(xi(1));
+    xi(1) = wrap_angle(xi(1));
     if (points != nullptr) points[j + 1] = xi;
   }
   return xi;

@@ -1,5 +1,7 @@
 #include "mpc/path_following_mpc.hpp"
 
+#include "mpc/wrap.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,7 +9,6 @@
 namespace kite::mpc {
 
 using model::Vec2;
-using model::wrap_pi;
 
 const char* to_string(GuidanceStatus s) {
   switch (s) {
@@ -116,8 +117,8 @@ std::string PathFollowingMpc::set_reference(const planner::ReferencePath& path,
   gamma_ref_.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    xi_ref_[k] = Vec2(path.xi[k](0), wrap_pi(path.xi[k](1)));
-    gamma_ref_[k] = wrap_pi(path.gamma[k]);
+    xi_ref_[k] = Vec2(path.xi[k](0), wrap_angle(path.xi[k](1)));
+    gamma_ref_[k] = wrap_angle(path.gamma[k]);
   }
   if (n != n_ref_ || path_id != path_id_) path_changed_ = true;
   n_ref_ = n;
@@ -163,7 +164,7 @@ void PathFollowingMpc::set_solver(QpSolverInterface* solver) {
 }
 
 void PathFollowingMpc::reset_history(double gamma_cmd) {
-  history_.reset(std::isfinite(gamma_cmd) ? wrap_pi(gamma_cmd) : 0.0);
+  history_.reset(std::isfinite(gamma_cmd) ? wrap_angle(gamma_cmd) : 0.0);
   history_loaded_ = true;
 }
 
@@ -175,14 +176,14 @@ std::string PathFollowingMpc::set_history(const double* oldest_to_newest, int n)
       return "set_history: command " + std::to_string(i) + " is not finite";
     }
   }
-  history_.reset(wrap_pi(oldest_to_newest[0]));
-  for (int i = 1; i < n; ++i) history_.push(wrap_pi(oldest_to_newest[i]));
+  history_.reset(wrap_angle(oldest_to_newest[0]));
+  for (int i = 1; i < n; ++i) history_.push(wrap_angle(oldest_to_newest[i]));
   history_loaded_ = true;
   return {};
 }
 
 void PathFollowingMpc::replace_last_command(double gamma_applied) {
-  if (std::isfinite(gamma_applied)) history_.replace_newest(wrap_pi(gamma_applied));
+  if (std::isfinite(gamma_applied)) history_.replace_newest(wrap_angle(gamma_applied));
 }
 
 void PathFollowingMpc::hold(GuidanceStatus status, double gamma) noexcept {
@@ -306,7 +307,7 @@ void PathFollowingMpc::linearise(int l, const Vec2& xi_hat, double gamma_prev) n
   for (int i = 0; i <= h; ++i) {
     const double g = gamma_ref_[static_cast<std::size_t>(ref(l + i))];
     g_hat_[static_cast<std::size_t>(i + 1)] =
-        g_hat_[static_cast<std::size_t>(i)] + wrap_pi(g - g_hat_[static_cast<std::size_t>(i)]);
+        g_hat_[static_cast<std::size_t>(i)] + wrap_angle(g - g_hat_[static_cast<std::size_t>(i)]);
   }
   for (int i = 0; i < h; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -317,14 +318,14 @@ void PathFollowingMpc::linearise(int l, const Vec2& xi_hat, double gamma_prev) n
     qp_.B[k] = model::jacobian_gamma(xs, gs, params_, ts);
     if (settings_.reference_residual) {
       Vec2 c = model::f_d(xs, gs, params_, ts) - xi_ref_[static_cast<std::size_t>(ref(j + 1))];
-      c(1) = wrap_pi(c(1));
+      c(1) = wrap_angle(c(1));
       qp_.c[k] = c;
     } else {
       qp_.c[k].setZero();
     }
   }
   const Vec2& x_l = xi_ref_[static_cast<std::size_t>(l)];
-  qp_.x0 = Vec2(xi_hat(0) - x_l(0), wrap_pi(xi_hat(1) - x_l(1)));
+  qp_.x0 = Vec2(xi_hat(0) - x_l(0), wrap_angle(xi_hat(1) - x_l(1)));
 
   // The previous command, expressed in the unwrapped frame of g_hat_.
   double anchor = gamma_prev;
@@ -333,7 +334,7 @@ void PathFollowingMpc::linearise(int l, const Vec2& xi_hat, double gamma_prev) n
     anchor = std::clamp(gamma_prev, -lm, lm);
     out_.prev_command_clamped = anchor != gamma_prev;
   }
-  const double u_prev = wrap_pi(anchor - g_hat_[0]);
+  const double u_prev = wrap_angle(anchor - g_hat_[0]);
   anchor_ = g_hat_[0] + u_prev;
   box_offset_ = kTwoPi * std::round((anchor_ - anchor) / kTwoPi);
   qp_.u_prev(0) = u_prev;
@@ -427,12 +428,12 @@ void PathFollowingMpc::finish(int l, double gamma_prev) noexcept {
       u_[k] = g - g_hat_[k + 1];
     }
     prev_unwrapped = g;
-    out_.gamma_sequence.push_back(wrap_pi(g));
+    out_.gamma_sequence.push_back(wrap_angle(g));
   }
   double prev = gamma_prev;
   for (int i = 0; i < h; ++i) {
     const double g = out_.gamma_sequence[i];
-    out_.gamma_rate.push_back(wrap_pi(g - prev) / ts);
+    out_.gamma_rate.push_back(wrap_angle(g - prev) / ts);
     prev = g;
   }
 
@@ -440,7 +441,7 @@ void PathFollowingMpc::finish(int l, double gamma_prev) noexcept {
   Vec2 chi = qp_.x0;
   for (int i = 0; i <= h; ++i) {
     const Vec2& xs = xi_ref_[static_cast<std::size_t>(ref(l + i))];
-    out_.mpc_prediction.push_back(Vec2(xs(0) + chi(0), wrap_pi(xs(1) + chi(1))));
+    out_.mpc_prediction.push_back(Vec2(xs(0) + chi(0), wrap_angle(xs(1) + chi(1))));
     if (i < h) {
       const auto k = static_cast<std::size_t>(i);
       chi = qp_.A[k] * chi + qp_.B[k] * u_[k] + qp_.c[k];

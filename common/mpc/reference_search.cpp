@@ -1,5 +1,7 @@
 #include "mpc/reference_search.hpp"
 
+#include "mpc/wrap.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,7 +11,7 @@ namespace kite::mpc {
 double ReferenceSearch::distance_sq(const model::Vec2& xi, const model::Vec2& ref,
                                     double cos_theta) {
   const double dth = xi(0) - ref(0);
-  const double dph = cos_theta * model::wrap_pi(xi(1) - ref(1));
+  const double dph = cos_theta * wrap_angle(xi(1) - ref(1));
   return dth * dth + dph * dph;
 }
 
@@ -50,7 +52,7 @@ SearchResult ReferenceSearch::find(const model::Vec2& xi, double gamma_hat, int 
   double best = std::numeric_limits<double>::infinity();
   int best_i = 0;
   for (int i = 0; i < n; ++i) {
-    const double dg = model::wrap_pi(gamma_ref[i] - gamma_hat);
+    const double dg = wrap_angle(gamma_ref[i] - gamma_hat);
     const double score = distance_sq(xi, xi_ref[i], ct) + s.heading_weight * dg * dg;
     if (score < best) {
       best = score;

@@ -1,8 +1,11 @@
 #include "mpc/delay_predictor.hpp"
+#include "mpc/wrap.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 namespace kite::mpc {
@@ -53,3 +56,28 @@ TEST(DelayPredictor, EqualsDExplicitSteps) {
 
 }  // namespace
 }  // namespace kite::mpc
+
+// The hot-path wrap must be model::wrap_pi bit for bit (the guidance output must not
+// change): dense grid over several turns, the branch edges and non-finite values.
+TEST(WrapAngle, BitIdenticalToModelWrapPi) {
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            M_PI,
+                            -M_PI,
+                            2 * M_PI,
+                            -2 * M_PI,
+                            3 * M_PI,
+                            1e-300,
+                            1e300,
+                            std::nextafter(M_PI, 0.0),
+                            std::nextafter(-M_PI, 0.0),
+                            std::nextafter(M_PI, 4.0),
+                            std::nextafter(-M_PI, -4.0)};
+  for (int i = -200000; i <= 200000; ++i) xs.push_back(i * 1.2345e-4);
+  for (double x : xs) {
+    const double a = kite::mpc::wrap_angle(x), b = kite::model::wrap_pi(x);
+    EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << x;
+  }
+  EXPECT_TRUE(std::isnan(kite::mpc::wrap_angle(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_TRUE(std::isnan(kite::mpc::wrap_angle(std::numeric_limits<double>::infinity())));
+}
