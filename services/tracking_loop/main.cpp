@@ -98,6 +98,7 @@ class TrackingNode : public kite::service::Node {
       kite::svc::to_msg(state_idl_, &state_);
       have_state_ = true;
       last_state_rx_ = now_wall;
+      meas_since_state_ = false;
       const uint64_t now = state_.header.stamp_ns;
       run(now);
     } else {
@@ -105,7 +106,14 @@ class TrackingNode : public kite::service::Node {
       // the measurement clock, once per new measurement (or per period without any).
       const uint64_t silent_ns = static_cast<uint64_t>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(now_wall - last_state_rx_).count());
-      const bool silent = silent_ns >= deadline_ns_;
+      // The measurement clock alive (a measurement since the last state): the estimator is
+      // silent -> FAULT after one deadline. Nothing at all since the last state (the whole
+      // host stalled, or the acquisition died): one more period of grace first, so that
+      // after a stall of the machine the frame that the (lower-priority) plant and chain
+      // still deliver is taken instead of a FAULT cycle; a dead clock still gives FAULT.
+      if (new_meas) meas_since_state_ = true;
+      const bool silent =
+          silent_ns >= deadline_ns_ + (meas_since_state_ || !have_state_ ? 0 : ts_ns_);
       if (silent) {
         uint64_t now = last_now_ + ts_ns_;
         const bool tick =
@@ -195,6 +203,7 @@ class TrackingNode : public kite::service::Node {
   kite_msgs::SteeringCommand steer_;
   bool have_state_ = false;
   bool have_cmd_ = false;
+  bool meas_since_state_ = false;  // a kite/measurement arrived after the latest kite/state
   uint8_t out_mode_ = kite::cascade::kSteeringFault;
   uint64_t steps_ = 0;
   uint64_t last_now_ = 0;
