@@ -8,7 +8,9 @@
 #  2. missed deadlines of a deadline-requesting reader of the 5 periodic topics, without
 #     and with the recorder running;
 #  3. replay timing error at rate 1 (write time - scheduled time, p50/p99/max) of the
-#     recording of step 1, with a subscriber matched.
+#     recording of step 1, with a subscriber matched; KITE_REPLAY_ARGS is passed to
+#     kite-replay, e.g. "--rt-priority 48 --mlock --spin-us 100" (docs/replay.md).
+# bench/replay/record_cost.sh: the same question on the whole system (kite-run x2).
 set -eu
 BUILD=${1:-$(dirname "$0")/../../build}
 SECS=${2:-20}

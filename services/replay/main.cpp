@@ -73,7 +73,7 @@ struct ReplayOptions {
   double deadline_ms = 16.0;
   int rt_priority = 0;
   std::string timing_csv;
-  int spin_us = 200;
+  int spin_us = 100;
   bool mlock = false;
 };
 
@@ -103,6 +103,14 @@ struct TimedMessage {
   uint16_t channel = 0;
   size_t offset = 0;
   size_t size = 0;
+};
+
+// --timing-csv row [ns since t0]: schedule, write start, write end.
+struct TimingRow {
+  uint64_t target = 0;
+  uint64_t actual = 0;
+  uint64_t written = 0;
+  uint16_t channel = 0;
 };
 
 void lock_memory_impl(spdlog::logger& log) {
@@ -303,9 +311,9 @@ class ReplayNode : public kite::service::Node {
     uint64_t expected = 0;  // outputs expected per output topic (lockstep)
     std::string failure;
     std::vector<int64_t> errors_ns;
-    std::vector<std::pair<uint64_t, uint64_t>> timing;  // target, actual [ns since t0]
-    std::vector<TimedMessage> timed;                    // timed mode: [origin, end]
-    std::vector<uint8_t> payloads;                      // their bytes
+    std::vector<TimingRow> timing;
+    std::vector<TimedMessage> timed;  // timed mode: [origin, end]
+    std::vector<uint8_t> payloads;    // their bytes
 
     auto publish = [&](Input& in, const uint8_t* d, size_t n) -> bool {
       if (!in.writer->write(d, n)) {
@@ -408,7 +416,9 @@ class ReplayNode : public kite::service::Node {
         }
         ++in.written;
         errors_ns.push_back(static_cast<int64_t>(actual - target));
-        if (!opt_.timing_csv.empty()) timing.emplace_back(target - t0, actual - t0);
+        if (!opt_.timing_csv.empty()) {
+          timing.push_back(TimingRow{target - t0, actual - t0, mono_ns() - t0, tm.channel});
+        }
       }
     }
     if (!failure.empty()) {
@@ -431,8 +441,11 @@ class ReplayNode : public kite::service::Node {
     report_timing(errors_ns);
     if (!opt_.timing_csv.empty()) {
       std::ofstream f(opt_.timing_csv);
-      f << "target_ns,actual_ns\n";
-      for (const auto& [t, a] : timing) f << t << "," << a << "\n";
+      f << "target_ns,actual_ns,written_ns,topic\n";
+      for (const auto& r : timing) {
+        f << r.target << "," << r.actual << "," << r.written << "," << inputs_[r.channel].topic
+          << "\n";
+      }
     }
     for (const auto& [id, in] : inputs_) {
       ctx_.logger->info("'{}': {} written", in.topic, in.written);
