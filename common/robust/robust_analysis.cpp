@@ -29,13 +29,16 @@ std::vector<double> frequency_grid(const GridSettings& g, const std::vector<doub
   for (int i = 0; i < g.points; ++i) {
     w[static_cast<std::size_t>(i)] = std::exp(l0 + (l1 - l0) * i / (g.points - 1));
   }
+  // The log grid is sorted (exp and the rounding of its argument are monotone in i; checked),
+  // so the few kinks are inserted in place instead of sorting all the points (the sort was
+  // ~4 % of a kite-fly run: ~50 grid scans per planner update). Same sequence as a sort.
+  if (!std::is_sorted(w.begin(), w.end())) std::sort(w.begin(), w.end());
   for (double e : extra) {
     if (std::isfinite(e) && e > g.w_min && e < g.w_max) {
       // Both sides of a kink: W_p and W_m are continuous there, but this keeps the peak exact.
-      w.push_back(e);
+      w.insert(std::upper_bound(w.begin(), w.end(), e), e);
     }
   }
-  std::sort(w.begin(), w.end());
   return w;
 }
 
