@@ -9,7 +9,8 @@
 # in % of one core (its CPU seconds up to the stop / (SECONDS + 1.5 s settle before the
 # simulator starts)). The load average before and after each run is printed: the machine
 # is shared, and the baseline already shows what the load costs.
-# KITE_RUN_ARGS (default "--rt", as deployed) is passed to both runs.
+# KITE_RUN_ARGS (default "--rt", as deployed) is passed to both runs; KITE_RECORD_FIRST=1
+# flies the recorded run first.
 set -eu
 HERE=$(readlink -f "$(dirname "$0")")
 ROOT=$(readlink -f "$HERE/../..")
@@ -25,8 +26,13 @@ run() {  # $1 tag, $2... extra kite-run options
     ${KITE_RUN_ARGS:---rt} "$@" || echo "kite-run $tag: exit $? (figures still read)"
   echo "   after: load average $(cut -d' ' -f1-3 /proc/loadavg)"
 }
-run without
-run with --record "$T/all.mcap"
+if [ "${KITE_RECORD_FIRST:-0}" = "1" ]; then  # the other order, to see drift of the load
+  run with --record "$T/all.mcap"
+  run without
+else
+  run without
+  run with --record "$T/all.mcap"
+fi
 python3 - "$T" "$SECS" <<'PY'
 import json, os, sys
 t, secs = sys.argv[1], float(sys.argv[2])
