@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -41,6 +42,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the state sampler")->capture_default_str();
   app.add_flag("--warm-start", warm, "warm-start the interior-point solver (the default)");
   app.add_flag("--cold-start", cold, "cold-start the interior-point solver at every step");
+  double warm_floor = 0.0, init_slack = 0.0, init_dual = 0.0, step_fraction = 0.0;
+  app.add_option("--warm-floor", warm_floor, "IpmSettings::warm_floor (0: the MPC default)");
+  app.add_option("--init-slack", init_slack, "IpmSettings::init_slack (0: the MPC default)");
+  app.add_option("--init-dual", init_dual, "IpmSettings::init_dual (0: the MPC default)");
+  app.add_option("--step-fraction", step_fraction,
+                 "IpmSettings::step_fraction (0: the MPC default)");
   app.add_flag("--json", json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
   if (samples < 1) {
@@ -55,6 +62,10 @@ int main(int argc, char** argv) {
   }
   if (warm || cold) setup.settings.ipm.warm_start = !cold;
   warm = setup.settings.ipm.warm_start;
+  if (warm_floor > 0.0) setup.settings.ipm.warm_floor = warm_floor;
+  if (init_slack > 0.0) setup.settings.ipm.init_slack = init_slack;
+  if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
+  if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;
   std::string e = mpc.configure(setup.settings, kite::mpc::kMaxDelaySteps);
   if (e.empty()) e = mpc.set_params(setup.params);
@@ -73,6 +84,9 @@ int main(int argc, char** argv) {
     v->reserve(static_cast<std::size_t>(samples));
   }
   int fallbacks = 0, not_solved = 0, globals = 0;
+  // Advance of the reference index between consecutive steps (0, 1, 2, 3, other).
+  std::array<int, 5> advance{};
+  int prev_index = -1;
   double max_distance = 0.0;
   kite::model::Vec2 xi;
   std::uint64_t path_id = 1;
@@ -96,6 +110,12 @@ int main(int argc, char** argv) {
     if (out.status != kite::mpc::GuidanceStatus::kOk) ++fallbacks;
     if (out.qp.status != kite::qp::QpStatus::kSolved) ++not_solved;
     if (out.global_search) ++globals;
+    if (prev_index >= 0 && !out.global_search) {
+      const int n = mpc.reference_size();
+      const int a = ((out.ref_index - prev_index) % n + n) % n;
+      ++advance[static_cast<std::size_t>(std::min(a, 4))];
+    }
+    prev_index = out.ref_index;
     max_distance = std::max(max_distance, out.ref_distance);
     xi = sampler.advance(xi, out.gamma_cmd);
   }
@@ -130,6 +150,7 @@ int main(int argc, char** argv) {
                       {"not_solved", not_solved},
                       {"fallbacks", fallbacks},
                       {"global_searches", globals},
+                      {"ref_index_advance", advance},
                       {"max_ref_distance", max_distance}};
   if (json) {
     std::cout << j.dump(2) << "\n";

@@ -50,11 +50,15 @@ struct MpcSettings {
   // state is only the solver's last solve; reset after a global re-localisation; a failed
   // warm start falls back to a cold start in the same call). Mean iterations in
   // guidance-bench 9.2 -> 5.7 (docs/qp-solver.md).
+  // Cold start (first cycle, after a re-localisation): start multipliers init_dual = 0.01
+  // instead of the solver's 1 (a smaller initial complementarity): guidance-bench
+  // --cold-start mean iterations 9.3 -> 7.2, p99 14 -> 11, same tolerances.
   qp::IpmSettings ipm = default_ipm();
   static qp::IpmSettings default_ipm() {
     qp::IpmSettings s;
     s.tol_gap = 1e-10;
     s.warm_start = true;
+    s.init_dual = 0.01;
     return s;
   }
 
