@@ -661,7 +661,7 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
     dx_[k + 1] = dx;
     dz.template head<NX>() = dx;
     dz.template tail<NU>() = du;
-    dpi_[k + 1] = (P_[k + 1] * dz + p_[k + 1]).template head<NX>();
+    dpi_[k + 1] = P_[k + 1].template topRows<NX>() * dz + p_[k + 1].template head<NX>();
     double* ddx = dd_.data() + (k + 1) * NB;
     for (int j = 0; j < NX; ++j) {
       const double de = -(rte_[k + 1][j] + hxe_[k + 1][j] * dx[j]) * hee_inv_[k + 1][j];
@@ -691,10 +691,12 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
   for (std::size_t r = 0; r < nr; ++r) {
     const double dt = on[r] * ddv[r] + rp[r];
     double dl = -lam[r] - sig[r] * dt;
-    if constexpr (!kAffine) dl -= w[r];
-    dtv[r] = dt;
-    dlv[r] = dl;
-    if constexpr (kAffine) {
+    if constexpr (!kAffine) {
+      dl -= w[r];
+      dtv[r] = dt;
+      dlv[r] = dl;
+    } else {
+      // The affine direction is only needed by the corrector (its step is not taken).
       dta[r] = dt;
       dla[r] = dl;
       sum1 += t[r] * dl + lam[r] * dt;
@@ -866,7 +868,11 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, QpStats* stp)
       break;
     }
     if (m_ == 0) {
+      // No rows: one Newton step. forward<true> writes only the affine row directions,
+      // so the (inert) row directions the step uses are cleared here.
       forward<true>(qp, &s1, &s2);
+      std::fill(dt_.begin(), dt_.end(), 0.0);
+      std::fill(dlam_.begin(), dlam_.end(), 0.0);
       evaluate<true>(qp, 1.0);
       continue;
     }
