@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--warm-floor", warm_floor, "IpmSettings::warm_floor (0: the MPC default)");
   app.add_option("--init-slack", init_slack, "IpmSettings::init_slack (0: the MPC default)");
   app.add_option("--init-dual", init_dual, "IpmSettings::init_dual (0: the MPC default)");
+  int warm_max = 0;
+  app.add_option("--warm-max-iterations", warm_max,
+                 "IpmSettings::warm_max_iterations (0: the MPC default)");
   app.add_option("--step-fraction", step_fraction,
                  "IpmSettings::step_fraction (0: the MPC default)");
   app.add_flag("--json", json, "print one JSON object");
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
   warm = setup.settings.ipm.warm_start;
   if (warm_floor > 0.0) setup.settings.ipm.warm_floor = warm_floor;
   if (init_slack > 0.0) setup.settings.ipm.init_slack = init_slack;
+  if (warm_max > 0) setup.settings.ipm.warm_max_iterations = warm_max;
   if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
   if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;
