@@ -17,12 +17,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace kite::qp {
 
 namespace detail {
 inline double amax(double a, double b) { return a > b ? a : b; }
+// Two doubles in one 128-bit register (GCC/Clang vector extension; SSE2 on x86-64).
+using V2 = double __attribute__((vector_size(16)));
+inline V2 load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
 template <typename M>
 double inf_norm(const M& m) {
   return m.cwiseAbs().maxCoeff();
@@ -397,13 +406,34 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
       }
     }
     {
+      // Element-wise part first, two rows per step in 128-bit vectors (GCC/Clang vector
+      // extension, SSE2 on x86-64 without -march: two divisions per instruction; the same
+      // IEEE operations per element, so bit-identical), then the norm and the
+      // complementarity sum in the original row order.
       const double* dt = dt_.data() + o;
       const double* dl = dlam_.data() + o;
       double* rpv = rp_.data() + o;
       double* it = inv_t_.data() + o;
       double* sig = sig_.data() + o;
       double* beta = beta_.data() + o;
-      for (int r = 0; r < NB; ++r) {
+      int r = 0;
+      for (; r + 1 < NB; r += 2) {
+        detail::V2 tr = detail::load2(t + r), lr = detail::load2(lam + r);
+        if constexpr (kStep) {
+          tr += alpha * detail::load2(dt + r);
+          lr += alpha * detail::load2(dl + r);
+          detail::store2(t + r, tr);
+          detail::store2(lam + r, lr);
+        }
+        const detail::V2 v = detail::load2(on + r) * (detail::load2(g + r) - tr);
+        detail::store2(rpv + r, v);
+        const detail::V2 inv = 1.0 / tr;
+        const detail::V2 sg = lr * inv;
+        detail::store2(it + r, inv);
+        detail::store2(sig + r, sg);
+        detail::store2(beta + r, sg * (tr + v));
+      }
+      for (; r < NB; ++r) {
         double tr = t[r], lr = lam[r];
         if constexpr (kStep) {
           tr += alpha * dt[r];
@@ -413,13 +443,15 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
         }
         const double v = on[r] * (g[r] - tr);
         rpv[r] = v;
-        rp = amax(rp, std::abs(v));
-        comp += tr * lr;
         const double inv = 1.0 / tr;
         const double sg = lr * inv;
         it[r] = inv;
         sig[r] = sg;
         beta[r] = sg * (tr + v);
+      }
+      for (int q = 0; q < NB; ++q) {
+        rp = amax(rp, std::abs(rpv[q]));
+        comp += t[q] * lam[q];
       }
     }
     if (i < H) {
