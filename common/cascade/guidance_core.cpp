@@ -38,7 +38,7 @@ std::string GuidanceCore::set_params(const ModelParametersMsg& params) {
 }
 
 void GuidanceCore::tracking_report(const SteeringCommandMsg& steering) noexcept {
-  if (!have_step_) return;  // the history is the fresh one of the first solve
+  if (!started_) return;  // the history is the fresh one of the first solve
   if (steering.mode == kSteeringNormal) {
     // The tracking loop followed our command (or its plan): our own history is the
     // reference, whichever steering sample arrived first. The first such report of a state
@@ -72,8 +72,8 @@ void GuidanceCore::tracking_report(const SteeringCommandMsg& steering) noexcept 
 }
 
 void GuidanceCore::apply_reports(std::uint64_t stamp_ns) noexcept {
-  if (n_reports_ == 0 || !have_step_ || !armed_) return;
-  if (stamp_ns < step_stamp_ns_) {  // time went back: the reports belong to another run
+  if (n_reports_ == 0 || !armed_) return;  // armed implies a first step
+  if (stamp_ns < step_stamp_ns_) {         // time went back: the reports belong to another run
     reports_dropped_ += static_cast<std::uint64_t>(n_reports_);
     n_reports_ = 0;
     return;
@@ -145,12 +145,11 @@ const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept 
   if (!started_) {
     mpc_.reset_history(state.gamma);
     started_ = true;
+    first_seq_ = state.header.seq;
   }
   apply_reports(state.header.stamp_ns);
   const double stamp = static_cast<double>(state.header.stamp_ns) * 1e-9;
   const mpc::GuidanceOutput& g = mpc_.step(stamp, model::Vec2(state.theta, state.phi));
-  if (!have_step_) first_seq_ = state.header.seq;
-  have_step_ = true;
   step_seq_ = state.header.seq;
   step_stamp_ns_ = state.header.stamp_ns;
   out_.gamma_cmd = g.gamma_cmd;

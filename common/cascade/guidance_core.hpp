@@ -93,7 +93,6 @@ class GuidanceCore {
     double gamma_cmd = 0.0;
   };
   void apply_reports(std::uint64_t stamp_ns) noexcept;
-  bool have_step_ = false;
   bool armed_ = false;
   std::uint64_t first_seq_ = 0;  // seq of the first MPC step
   std::uint64_t arm_seq_ = 0;
