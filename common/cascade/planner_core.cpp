@@ -11,6 +11,63 @@ PlannerCore::PlannerCore(const planner::PlannerSettings& planner,
                          const CascadeSettings& cascade)
     : planner_(planner), robust_(robust), grid_(grid), cascade_(cascade) {}
 
+void PlannerCore::update_limits(const model::ModelParams& p) {
+  TrackingLimitsMsg lim;
+  bool ok = false;
+  limits_error_.clear();
+  robust::RobustSettings rs = robust_;
+  rs.K = p.K;
+  rs.t_d = p.t_d;
+  lim.l_m = rs.l_m;
+  lim.b_e = rs.b_e;
+  lim.delta_k_rel = rs.dK_rel;
+  lim.delta_t_d_rel = rs.dtd_rel;
+  if (cascade_.c0_policy == C0Policy::kMaximiseLr) {
+    const robust::GainChoice g = robust::c0_maximising_lr(rs, grid_);
+    if (g.ok) {
+      rs.C0 = g.C0;
+      lim.c0 = g.C0;
+      lim.l_r = g.l_r;
+      lim.c0_max_robust_stability = g.C0_max_rs;
+      ok = true;
+    } else {
+      limits_error_ = "C0 maximising l_r: " + g.error;
+    }
+  } else {
+    const robust::SearchResult c = robust::c0_max_robust_stability(rs, grid_);
+    if (c.ok) {
+      rs.C0 = cascade_.c0_margin * c.value;
+      const robust::SearchResult l = robust::lr_max_sufficient(rs, grid_);
+      if (l.ok) {
+        lim.c0 = rs.C0;
+        lim.l_r = l.value;
+        lim.c0_max_robust_stability = c.value;
+        ok = true;
+      } else {
+        limits_error_ = "l_r of (9): " + l.error;
+      }
+    } else {
+      limits_error_ = "C0 with robust stability: " + c.error;
+    }
+  }
+  if (ok) {
+    lim.l_r = std::min(lim.l_r, cascade_.l_r_max);
+    lim.robust_stability_margin = 1.0 - robust::peak_robust_stability(rs, grid_).value;
+    lim.robust_performance_margin = 1.0 - robust::peak_sufficient(rs, lim.l_r, grid_).value;
+    if (!(lim.l_r >= cascade_.l_r_min)) {
+      limits_error_ = "l_r below l_r_min";
+      ok = false;
+    }
+  }
+  lim.l_r_robust = lim.l_r;
+  if (!cascade_.rate_bound && ok) lim.l_r = 1e3;
+  lim.valid = ok;
+  have_limits_ = true;
+  limits_K_ = p.K;
+  limits_t_d_ = p.t_d;
+  limits_cache_ = lim;
+}
+
 const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
   out_.limits_updated = false;
   out_.path_updated = false;
@@ -20,69 +77,11 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
   // 1. Tracking limits (section 2.2): C0 and l_r. They depend on K and t_d only (the rest of
   // the robust settings is fixed): an update that carries the K, t_d of the previous one (a
   // rejected fit still updates v, r) reuses its limits instead of repeating the bisections.
-  TrackingLimitsMsg lim;
-  bool ok = false;
-  if (have_limits_ && p.K == limits_K_ && p.t_d == limits_t_d_) {
-    lim = limits_cache_;
-    lim.header = params.header;
-    ok = limits_ok_;
-    out_.error = limits_error_;
-  } else {
-    robust::RobustSettings rs = robust_;
-    rs.K = p.K;
-    rs.t_d = p.t_d;
-    lim.header = params.header;
-    lim.l_m = rs.l_m;
-    lim.b_e = rs.b_e;
-    lim.delta_k_rel = rs.dK_rel;
-    lim.delta_t_d_rel = rs.dtd_rel;
-    if (cascade_.c0_policy == C0Policy::kMaximiseLr) {
-      const robust::GainChoice g = robust::c0_maximising_lr(rs, grid_);
-      if (g.ok) {
-        rs.C0 = g.C0;
-        lim.c0 = g.C0;
-        lim.l_r = g.l_r;
-        lim.c0_max_robust_stability = g.C0_max_rs;
-        ok = true;
-      } else {
-        out_.error = "C0 maximising l_r: " + g.error;
-      }
-    } else {
-      const robust::SearchResult c = robust::c0_max_robust_stability(rs, grid_);
-      if (c.ok) {
-        rs.C0 = cascade_.c0_margin * c.value;
-        const robust::SearchResult l = robust::lr_max_sufficient(rs, grid_);
-        if (l.ok) {
-          lim.c0 = rs.C0;
-          lim.l_r = l.value;
-          lim.c0_max_robust_stability = c.value;
-          ok = true;
-        } else {
-          out_.error = "l_r of (9): " + l.error;
-        }
-      } else {
-        out_.error = "C0 with robust stability: " + c.error;
-      }
-    }
-    if (ok) {
-      lim.l_r = std::min(lim.l_r, cascade_.l_r_max);
-      lim.robust_stability_margin = 1.0 - robust::peak_robust_stability(rs, grid_).value;
-      lim.robust_performance_margin = 1.0 - robust::peak_sufficient(rs, lim.l_r, grid_).value;
-      if (!(lim.l_r >= cascade_.l_r_min)) {
-        out_.error = "l_r below l_r_min";
-        ok = false;
-      }
-    }
-    lim.l_r_robust = lim.l_r;
-    if (!cascade_.rate_bound && ok) lim.l_r = 1e3;
-    lim.valid = ok;
-    have_limits_ = true;
-    limits_K_ = p.K;
-    limits_t_d_ = p.t_d;
-    limits_cache_ = lim;
-    limits_ok_ = ok;
-    limits_error_ = out_.error;
-  }
+  if (!have_limits_ || p.K != limits_K_ || p.t_d != limits_t_d_) update_limits(p);
+  TrackingLimitsMsg lim = limits_cache_;
+  lim.header = params.header;
+  out_.error = limits_error_;
+  const bool ok = lim.valid;
   if (!ok) return out_;
   out_.limits = lim;
   out_.limits_updated = true;

@@ -54,11 +54,13 @@ class PlannerCore {
   // The last plan, to rescale omega* for the width without iterating (the size ~ (v/r)/omega*).
   bool have_plan_ = false;
   double last_omega_ = 0.0, last_vr_ = 0.0, last_width_ = 0.0;
+  // Computes the tracking limits for p.K, p.t_d into the cache below (header left unset,
+  // valid = false and limits_error_ set when they cannot be found).
+  void update_limits(const model::ModelParams& p);
   // The limits of the last update and the K, t_d they were computed for.
   bool have_limits_ = false;
   double limits_K_ = 0.0, limits_t_d_ = 0.0;
   TrackingLimitsMsg limits_cache_;
-  bool limits_ok_ = false;
   std::string limits_error_;
   // Headings of the recent point counts N (they do not depend on the model parameters).
   planner::ShapeCache shapes_;
