@@ -83,15 +83,23 @@ class TrackingNode : public kite::service::Node {
     health_.watch(*cmd_r_);
     auto* sw = steer_w_.get();
     health_.watch_writer(d::kSteeringCommand.name, [sw] { return sw->missed_deadlines(); });
-    last_state_rx_ = std::chrono::steady_clock::now();
+    last_state_rx_ = prev_wall_ = std::chrono::steady_clock::now();
     return {};
   }
 
   kite::service::StepResult step() override {
     take_slow_inputs();
     // Short wait: a silent state must turn into FAULT within one deadline.
-    const auto r = waiter_.wait(std::chrono::milliseconds(2));
+    const auto r = waiter_.wait(kWait);
     const auto now_wall = std::chrono::steady_clock::now();
+    // Held off the CPU (the loop wakes every kWait at most): during a stall of the machine
+    // neither this loop nor the chain upstream could run, so that time is not silence of
+    // the estimator; the silence clock pauses for it, and after the stall the chain gets
+    // its deadline to deliver. A dead estimator is still reported one observed deadline
+    // after its last state.
+    const auto held = now_wall - prev_wall_ - kWait;
+    if (held > std::chrono::nanoseconds(ts_ns_)) last_state_rx_ += held;
+    prev_wall_ = now_wall;
     bool new_meas = false;
     const kite_msgs::Measurement* meas = meas_r_->latest(&new_meas);
     if (r == kite::dds::WaitResult::kData && state_r_->take_latest(state_idl_) > 0) {
@@ -111,7 +119,12 @@ class TrackingNode : public kite::service::Node {
       // host stalled, or the acquisition died): one more period of grace first, so that
       // after a stall of the machine the frame that the (lower-priority) plant and chain
       // still deliver is taken instead of a FAULT cycle; a dead clock still gives FAULT.
-      if (new_meas) meas_since_state_ = true;
+      // Only a measurement newer than that state counts: the one the state was made from
+      // can reach this reader after the state (the estimator, above the acquisition,
+      // publishes before the acquisition's write has reached every reader).
+      if (new_meas && (!have_state_ || meas->header().stamp_ns() > state_.header.stamp_ns)) {
+        meas_since_state_ = true;
+      }
       const bool silent =
           silent_ns >= deadline_ns_ + (meas_since_state_ || !have_state_ ? 0 : ts_ns_);
       if (silent) {
@@ -207,7 +220,9 @@ class TrackingNode : public kite::service::Node {
   uint8_t out_mode_ = kite::cascade::kSteeringFault;
   uint64_t steps_ = 0;
   uint64_t last_now_ = 0;
+  static constexpr std::chrono::milliseconds kWait{2};
   std::chrono::steady_clock::time_point last_state_rx_{};
+  std::chrono::steady_clock::time_point prev_wall_{};  // the previous wake-up of step()
   std::chrono::steady_clock::time_point last_fault_step_{};
   std::string problem_;
 };

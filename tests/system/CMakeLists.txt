@@ -1,6 +1,6 @@
 # System tests (label integration): the whole ground station as separate processes over
 # DDS, started through deploy/kite-run, each test case inside its own network namespace
-# (tests/netns/run_in_netns.sh). About 2.5 minutes in total on 2 cores.
+# (tests/netns/run_in_netns.sh). About 3 minutes in total on 2 cores.
 if(KITE_BUILD_TESTS)
   add_executable(system_test system_test.cpp)
   set_target_properties(system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -13,7 +13,8 @@ if(KITE_BUILD_TESTS)
     list(APPEND _svc kite-fly)
   endif()
   add_dependencies(system_test ${_svc})
-  foreach(_case FullFlight GuidanceKilled EstimatorKilled CorruptFrames ServicesStartReportStop)
+  foreach(_case FullFlight GuidanceKilled EstimatorKilled MachineStall CorruptFrames
+                ServicesStartReportStop)
     add_test(NAME system_${_case}
              COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:system_test>
                      --gtest_filter=System.${_case})

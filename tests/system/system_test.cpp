@@ -120,10 +120,10 @@ TEST(System, FullFlight) {
   EXPECT_GT(s["cpu_s"].size(), 5U);
   // Path error within twice the in-process kite-fly figure for the same scenario.
   const std::string fly = out + "_fly";
-  // (kite-fly's exit code is not checked: it currently crashes at exit after writing its
-  // summary; the summary is what counts here.)
-  run(kBin + "/kite-fly --quiet --scenario " + kSrc +
-      "/config/scenarios/paper_reelout.yaml --duration 30 --out " + fly + " > /dev/null 2>&1");
+  ASSERT_EQ(
+      run(kBin + "/kite-fly --quiet --scenario " + kSrc +
+          "/config/scenarios/paper_reelout.yaml --duration 30 --out " + fly + " > /dev/null 2>&1"),
+      0);
   const auto f = read_json(fly + "/summary.json");
   const double fly_err = f.value("path_error_rms_rad", -1.0);
   const double dds_err = s.value("path_error_rms_rad", -1.0);
@@ -190,6 +190,27 @@ TEST(System, EstimatorKilled) {
   std::printf("FAULT %.1f ms after the last state (stamps); NORMAL %.0f ms after the restart\n",
               static_cast<double>(fault->field("stamp") - fault->field("state_stamp")) * 1e-6,
               static_cast<double>(normal->wall_ns - restart) * 1e-6);
+}
+
+TEST(System, MachineStall) {
+  const std::string out = out_dir("stall");
+  // The whole machine stops (every service and the simulator SIGSTOPped, the tracking loop
+  // resumed first, as the highest priority after a hypervisor stall): the deadlines are
+  // missed and counted, but neither stall is an estimator outage, so no FAULT cycle.
+  ASSERT_EQ(kite_run(out, 16, "--rt --stall 8:100 --stall 11:150"), 0) << "see " << out;
+  uint64_t first_stall = 0;
+  for (const auto& e : read_events(out + "/faults.log")) {
+    if (e.kind == "stall" && first_stall == 0) first_stall = e.wall_ns;
+  }
+  ASSERT_GT(first_stall, 0U);
+  const auto ev = read_events(out + "/events.log");
+  const Event* fault = first_mode_after(ev, "FAULT", first_stall - 500 * kMs);
+  EXPECT_EQ(fault, nullptr) << "a stall of the machine must not give FAULT; see " << out;
+  const auto s = read_json(out + "/summary.json");
+  expect_airborne(s);
+  uint64_t missed = 0;
+  for (const auto& [topic, n] : s["deadline_missed"].items()) missed += n.get<uint64_t>();
+  EXPECT_GT(missed, 0U) << "the stalls are missed deadlines, counted";
 }
 
 TEST(System, CorruptFrames) {
