@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench/system/nominal_run.sh [--rt] [--duration S] [--bin DIR]
+# bench/system/nominal_run.sh [--rt] [--duration S] [--bin DIR] [--probe]
 #
 # The 10-minute nominal run of the whole system (all services + the simulator, real
 # time, paper scenario) through deploy/kite-run, then the figures of issue 5: end-to-end
@@ -13,19 +13,33 @@ set -eu
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 DURATION=600
 EXTRA=""
+PROBE=0
+BIN=""
 while [ "$#" -gt 0 ]; do
   case "$1" in
     --rt) EXTRA="$EXTRA --rt" ;;
     --rt-plan) EXTRA="$EXTRA --rt-plan $2"; shift ;;
     --duration) DURATION=$2; shift ;;
-    --bin) EXTRA="$EXTRA --bin $2"; shift ;;
-    *) echo "usage: $0 [--rt] [--rt-plan P] [--duration S] [--bin DIR]" >&2; exit 2 ;;
+    --bin) EXTRA="$EXTRA --bin $2"; BIN=$2; shift ;;
+    --probe) PROBE=1 ;;
+    *) echo "usage: $0 [--rt] [--rt-plan P] [--duration S] [--bin DIR] [--probe]" >&2; exit 2 ;;
   esac
   shift
 done
 OUT=${OUT:-/tmp/kite_bench_system_$$}
+mkdir -p "$OUT"
 echo "start $(date -u +%H:%M:%S) UTC, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+if [ "$PROBE" = 1 ]; then
+  "${BIN:-$ROOT/build/bin}/kite-bench-wakeup" --seconds "$((DURATION + 8))" --log "$OUT/probe.log" \
+    > "$OUT/probe.txt" 2>&1 &
+  PROBE_PID=$!
+fi
 "$ROOT/deploy/kite-run" --duration "$DURATION" --out "$OUT" $EXTRA
+if [ "$PROBE" = 1 ]; then
+  wait "$PROBE_PID" || true
+  cat "$OUT/probe.txt"
+  python3 "$ROOT/bench/system/stall_correlate.py" "$OUT" "$OUT/probe.log"
+fi
 echo "end $(date -u +%H:%M:%S) UTC, load average $(cut -d' ' -f1-3 /proc/loadavg); run in $OUT"
 python3 - "$OUT/summary.json" <<'PY'
 import json, sys

@@ -1,7 +1,7 @@
 // kite-bench-wakeup: how long can this machine keep a SCHED_FIFO thread from running?
 // (a benchmark for docs/latency.md, not a test)
 //
-//   kite-bench-wakeup [--seconds S] [--priority P] [--period-us U]
+//   kite-bench-wakeup [--seconds S] [--priority P] [--period-us U] [--log FILE]
 //
 // One thread per CPU, pinned, SCHED_FIFO priority P (default 46, above every service of
 // deploy/kite-run --rt), memory locked, wakes every U us (default 1000) on an absolute
@@ -11,7 +11,9 @@
 // 5 ms on every CPU within the same 2 ms are counted as whole-machine stalls: no process
 // of the ground station can run then, whatever its priority, and a 100 Hz sample due in
 // that window is late. Prints per CPU max / p99.9 of the lateness and the counts of gaps
-// over 1, 5, 10 ms, then the whole-machine stalls with their times.
+// over 1, 5, 10 ms, then the whole-machine stalls with their times. --log FILE writes
+// every gap over 2 ms as "<CLOCK_REALTIME ns at the wake-up> <cpu> <gap us>", to set
+// beside a run's events (bench/system/nominal_run.sh --probe does).
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -39,6 +41,11 @@ struct Probe {
   int cpu = 0;
   std::vector<std::int64_t> gap_ns;    // per wake-up: time since the previous one
   std::vector<std::int64_t> stall_at;  // wake-up times after gaps > 5 ms
+  struct Gap {
+    std::int64_t realtime_ns;
+    std::int64_t gap_ns;
+  };
+  std::vector<Gap> long_gaps;  // gaps > 2 ms, for --log
   std::string error;
 };
 
@@ -67,6 +74,12 @@ void run(Probe* p, int priority, std::int64_t period_ns, std::int64_t end_ns) {
     if (gap > 5000000 + period_ns && p->stall_at.size() < p->stall_at.capacity()) {
       p->stall_at.push_back(n);
     }
+    if (gap > 2000000 && p->long_gaps.size() < p->long_gaps.capacity()) {
+      timespec rt{};
+      clock_gettime(CLOCK_REALTIME, &rt);
+      p->long_gaps.push_back(
+          {static_cast<std::int64_t>(rt.tv_sec) * 1000000000LL + rt.tv_nsec, gap});
+    }
     if (n >= end_ns) break;
     if (next < n - 10 * period_ns) next = n;  // after a long stall: no burst of catch-ups
   }
@@ -78,6 +91,7 @@ int main(int argc, char** argv) {
   double seconds = 30.0;
   int priority = 46;
   std::int64_t period_us = 1000;
+  std::string log_path;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--seconds") {
@@ -86,8 +100,11 @@ int main(int argc, char** argv) {
       priority = std::atoi(argv[i + 1]);
     } else if (a == "--period-us") {
       period_us = std::atoll(argv[i + 1]);
+    } else if (a == "--log") {
+      log_path = argv[i + 1];
     } else {
-      std::fprintf(stderr, "usage: %s [--seconds S] [--priority P] [--period-us U]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seconds S] [--priority P] [--period-us U] [--log FILE]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -105,6 +122,7 @@ int main(int argc, char** argv) {
     probes[static_cast<std::size_t>(c)].cpu = c;
     probes[static_cast<std::size_t>(c)].gap_ns.reserve(n_samples);
     probes[static_cast<std::size_t>(c)].stall_at.reserve(100000);
+    probes[static_cast<std::size_t>(c)].long_gaps.reserve(1000000);
   }
   const std::int64_t t0 = now_ns();
   const std::int64_t end = t0 + static_cast<std::int64_t>(seconds * 1e9);
@@ -112,6 +130,20 @@ int main(int argc, char** argv) {
   for (auto& p : probes) threads.emplace_back(run, &p, priority, period_ns, end);
   for (auto& t : threads) t.join();
 
+  if (!log_path.empty()) {
+    std::FILE* f = std::fopen(log_path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "cannot write %s\n", log_path.c_str());
+      return 1;
+    }
+    for (const auto& p : probes) {
+      for (const auto& g : p.long_gaps) {
+        std::fprintf(f, "%lld %d %lld\n", static_cast<long long>(g.realtime_ns), p.cpu,
+                     static_cast<long long>(g.gap_ns / 1000));
+      }
+    }
+    std::fclose(f);
+  }
   double load[3] = {0, 0, 0};
   getloadavg(load, 3);
   std::printf("wake-up probe: %d CPUs, SCHED_FIFO %d, period %lld us, %.0f s, load %.2f\n", ncpu,
