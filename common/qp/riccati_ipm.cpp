@@ -30,6 +30,7 @@ std::string IpmSettings::validate() const {
   if (!(init_slack > 0.0 && init_slack < 1e6)) return "init_slack must be in (0, 1e6)";
   if (!(init_dual > 0.0 && init_dual < 1e6)) return "init_dual must be in (0, 1e6)";
   if (!(warm_floor > 0.0 && warm_floor < 1e6)) return "warm_floor must be in (0, 1e6)";
+  if (!(warm_mu >= 0.0 && warm_mu < 1e6)) return "warm_mu must be in [0, 1e6)";
   if (warm_max_iterations < 1 || warm_max_iterations > 1000) {
     return "warm_max_iterations must be in [1, 1000]";
   }

@@ -58,6 +58,12 @@ struct IpmSettings {
   // warm-started iteration does not converge, the same call restarts cold.
   bool warm_start = false;
   double warm_floor = 1e-2;  // (0, 1e6)
+  // Warm start on one complementarity level, [0, 1e6); 0 (default): slacks and multipliers
+  // are only floored. > 0: each row keeps the variable that carries the information and
+  // sets the other so that t lam = warm_mu: a row active at the last solution (lam >= t)
+  // keeps lam (at least warm_floor) and gets t = warm_mu / lam; an inactive row keeps t
+  // (at least warm_floor) and gets lam = warm_mu / t (the centre of the path).
+  double warm_mu = 0.0;
   // Iteration limit of the warm-started attempt before the cold restart, [1, 1000]. Kite
   // sequences converge warm in 3-15 iterations (12 already cut off useful attempts).
   int warm_max_iterations = 20;
@@ -109,7 +115,7 @@ class RiccatiIpm {
   void cold_start(const Qp& qp);
   void warm_start(const Qp& qp);
   // With kStep, first takes the step alpha along the last direction. Then: rp = g(v) - t,
-  // 1/t, sig = lam/t, the predictor's beta, dual and dynamics residuals, norms, mu.
+  // 1/t, 1/lam, sig = lam/t, the predictor's beta, dual and dynamics residuals, norms, mu.
   template <bool kStep>
   void evaluate(const Qp& qp, double alpha);
   // Backward pass: slack elimination, Riccati factors and the affine
@@ -145,11 +151,14 @@ class RiccatiIpm {
   // w = (dt_aff dlam_aff - sigma mu)/t, corrector beta + w, D dv, directions.
   std::vector<double> on_, bnd_, g_, t_, lam_, rp_, inv_t_, sig_, beta_, w_, beta_c_, dd_;
   std::vector<double> dt_, dlam_, dt_aff_, dlam_aff_, t_best_, lam_best_;
+  // 1/lam (1 on off rows) for the ratio test, and 1 - on.
+  std::vector<double> inv_lam_, off_;
 
   // Residuals.
   std::vector<VecX> rdx_, rde_, rdyn_;
   std::vector<VecU> rdu_;
   double res_primal_ = 0, res_dual_ = 0, dual_scale_ = 1, mu_ = 0, comp_ = 0;
+  double data_scale_ = 1;  // max(1, |q|, |r|, |s| of existing slacks): per solve
 
   // Newton system: stage matrices, Riccati factors, reduced gradients, direction.
   std::vector<VecX> qxx_;      // diagonal state Hessian after slack elimination

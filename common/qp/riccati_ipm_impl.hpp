@@ -9,8 +9,8 @@
 // five passes over the stages: evaluate (forward: the step just taken, residuals, 1/t and
 // the barrier weights), factor_and_predict (backward: Riccati factors, predictor
 // right-hand side), forward (predictor direction and step), correct (backward: corrector
-// right-hand side), forward (corrector direction and step). 1/t is formed once per row
-// and iteration.
+// right-hand side), forward (corrector direction and step). 1/t and 1/lam are formed once
+// per row and iteration (evaluate); the forward passes' ratio test multiplies by them.
 #pragma once
 
 #include "qp/riccati_ipm.hpp"
@@ -19,6 +19,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace kite::qp {
 
@@ -32,6 +35,17 @@ inline V2 load2(const double* p) {
   return v;
 }
 inline void store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+// Element-wise max (a > b ? a : b, as amax; maxpd on x86-64).
+inline V2 vmax(V2 a, V2 b) {
+#if defined(__SSE2__)
+  return _mm_max_pd(a, b);
+#else
+  V2 m;
+  m[0] = a[0] > b[0] ? a[0] : b[0];
+  m[1] = a[1] > b[1] ? a[1] : b[1];
+  return m;
+#endif
+}
 template <typename M>
 double inf_norm(const M& m) {
   return m.cwiseAbs().maxCoeff();
@@ -55,12 +69,15 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
   for (auto* v : {&u_, &u_best_, &rdu_, &rtu_, &rtw_, &du_, &k_}) {
     v->assign(n, VecU::Zero());
   }
-  const auto nr = n * static_cast<std::size_t>(NB);
+  // Row arrays padded to an even length (two rows per 128-bit vector in forward); the pad
+  // row is off like every row whose bound does not exist.
+  const auto nr0 = n * static_cast<std::size_t>(NB);
+  const auto nr = nr0 + (nr0 & 1U);
   for (auto* v : {&on_, &bnd_, &g_, &lam_, &rp_, &sig_, &beta_, &w_, &beta_c_, &dd_, &dt_, &dlam_,
                   &dt_aff_, &dlam_aff_, &lam_best_}) {
     v->assign(nr, 0.0);
   }
-  for (auto* v : {&t_, &inv_t_, &t_best_}) v->assign(nr, 1.0);
+  for (auto* v : {&t_, &inv_t_, &inv_lam_, &off_, &t_best_}) v->assign(nr, 1.0);
   P_.assign(n, MatZ::Zero());
   p_.assign(n, VecZ::Zero());
   K_.assign(n, MatUZ::Zero());
@@ -180,6 +197,20 @@ void RiccatiIpm<NX, NU>::setup_masks(const Qp& qp) {
       }
     }
   }
+  for (std::size_t r = 0; r < on_.size(); ++r) off_[r] = 1.0 - on_[r];
+  // The constant terms of the scale of the dual test (evaluate adds the iterate's).
+  double ds = 1.0;
+  for (int i = 0; i <= H; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (i < H) ds = std::max(ds, detail::inf_norm(qp.r[k]));
+    if (i >= 1) {
+      ds = std::max(ds, detail::inf_norm(qp.q[k]));
+      for (int j = 0; j < NX; ++j) {
+        if (on_[k * NB + kEsl + j] != 0.0) ds = std::max(ds, std::abs(qp.s[k][j]));
+      }
+    }
+  }
+  data_scale_ = ds;
 }
 
 // g(v) of every row; rows that cannot exist at a stage (inputs at H, states at 0) stay 0,
@@ -336,14 +367,21 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
     }
   }
   const double fl = settings_.warm_floor;
+  const double wmu = settings_.warm_mu;
   const std::size_t nr = on_.size();
   for (std::size_t r = 0; r < nr; ++r) {
-    if (on_[r] != 0.0) {
-      t_[r] = std::max(t_[r], fl);
-      lam_[r] = std::max(lam_[r], fl);
-    } else {
+    if (on_[r] == 0.0) {
       t_[r] = 1.0;
       lam_[r] = 0.0;
+    } else if (wmu <= 0.0) {
+      t_[r] = std::max(t_[r], fl);
+      lam_[r] = std::max(lam_[r], fl);
+    } else if (lam_[r] >= t_[r]) {
+      lam_[r] = std::max(lam_[r], fl);
+      t_[r] = wmu / lam_[r];
+    } else {
+      t_[r] = std::max(t_[r], fl);
+      lam_[r] = wmu / t_[r];
     }
   }
   e_[0].setZero();
@@ -356,7 +394,7 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
 }
 
 // One pass over the stages: (after a step) the updated iterate, then per row the residual
-// rp = g - t, the complementarity, 1/t, sig = lam/t and the predictor's
+// rp = g - t, the complementarity, 1/t, 1/lam, sig = lam/t and the predictor's
 // beta = (t lam + lam rp)/t = sig (t + rp); per stage the dynamics residual and the
 // Lagrangian gradient in x, u, e with their norms and the scale of the dual test.
 template <int NX, int NU>
@@ -376,7 +414,8 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
       }
     }
   }
-  double rp = 0.0, rd = 0.0, scale = 1.0, comp = 0.0;
+  double rp = 0.0, rd = 0.0, scale = data_scale_, comp = 0.0, lam_max = 0.0;
+  detail::V2 rp2 = {0.0, 0.0}, comp2 = {0.0, 0.0}, lmax2 = {0.0, 0.0};
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const std::size_t o = k * NB;
@@ -406,32 +445,39 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
       }
     }
     {
-      // Element-wise part first, two rows per step in 128-bit vectors (GCC/Clang vector
-      // extension, SSE2 on x86-64 without -march: two divisions per instruction; the same
-      // IEEE operations per element, so bit-identical), then the norm and the
-      // complementarity sum in the original row order.
+      // Element-wise, two rows per step in 128-bit vectors (GCC/Clang vector extension,
+      // SSE2 on x86-64 without -march: two divisions per instruction), with the norm of
+      // rp, the complementarity sum and the largest multiplier (for the dual scale)
+      // accumulated per vector lane; an odd last row of a stage goes to the scalars.
+      using detail::V2;
       const double* dt = dt_.data() + o;
       const double* dl = dlam_.data() + o;
+      const double* off = off_.data() + o;
       double* rpv = rp_.data() + o;
       double* it = inv_t_.data() + o;
+      double* il = inv_lam_.data() + o;
       double* sig = sig_.data() + o;
       double* beta = beta_.data() + o;
       int r = 0;
       for (; r + 1 < NB; r += 2) {
-        detail::V2 tr = detail::load2(t + r), lr = detail::load2(lam + r);
+        V2 tr = detail::load2(t + r), lr = detail::load2(lam + r);
         if constexpr (kStep) {
           tr += alpha * detail::load2(dt + r);
           lr += alpha * detail::load2(dl + r);
           detail::store2(t + r, tr);
           detail::store2(lam + r, lr);
         }
-        const detail::V2 v = detail::load2(on + r) * (detail::load2(g + r) - tr);
+        const V2 v = detail::load2(on + r) * (detail::load2(g + r) - tr);
         detail::store2(rpv + r, v);
-        const detail::V2 inv = 1.0 / tr;
-        const detail::V2 sg = lr * inv;
+        const V2 inv = 1.0 / tr;
+        const V2 sg = lr * inv;
         detail::store2(it + r, inv);
+        detail::store2(il + r, 1.0 / (lr + detail::load2(off + r)));
         detail::store2(sig + r, sg);
         detail::store2(beta + r, sg * (tr + v));
+        rp2 = detail::vmax(rp2, detail::vmax(v, -v));
+        comp2 += tr * lr;
+        lmax2 = detail::vmax(lmax2, lr);
       }
       for (; r < NB; ++r) {
         double tr = t[r], lr = lam[r];
@@ -446,12 +492,12 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
         const double inv = 1.0 / tr;
         const double sg = lr * inv;
         it[r] = inv;
+        il[r] = 1.0 / (lr + off[r]);
         sig[r] = sg;
         beta[r] = sg * (tr + v);
-      }
-      for (int q = 0; q < NB; ++q) {
-        rp = amax(rp, std::abs(rpv[q]));
-        comp += t[q] * lam[q];
+        rp = amax(rp, std::abs(v));
+        comp += tr * lr;
+        lam_max = amax(lam_max, lr);
       }
     }
     if (i < H) {
@@ -470,33 +516,31 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
                          lm[kDumin + j] + lm[kDumax + j] + lam[kDumin + j] - lam[kDumax + j];
         rdu_[km][j] = r;
         rd = amax(rd, std::abs(r));
-        scale = amax(scale, amax(amax(std::abs(hu[j]), std::abs(qp.r[km][j])), std::abs(bp[j])));
-        scale = amax(
-            scale, amax(amax(lm[kUmin + j], lm[kUmax + j]), amax(lm[kDumin + j], lm[kDumax + j])));
+        scale = amax(scale, amax(std::abs(hu[j]), std::abs(bp[j])));
       }
       const VecX hx = 2.0 * qp.Q[k].cwiseProduct(x_[k]);
       VecX ap = VecX::Zero();
       if (i < H) ap = qp.A[k].transpose() * pi_[k + 1];
-      scale = amax(scale, amax(inf_norm(hx), inf_norm(qp.q[k])));
-      scale = amax(scale, amax(inf_norm(pi_[k]), inf_norm(ap)));
+      scale = amax(scale, amax(inf_norm(hx), amax(inf_norm(pi_[k]), inf_norm(ap))));
       for (int j = 0; j < NX; ++j) {
         const double lmin = lam[kXmin + j], lmax = lam[kXmax + j], le = lam[kEsl + j];
         const double r = hx[j] + qp.q[k][j] - pi_[k][j] - lmin + lmax + ap[j];
         rdx_[k][j] = r;
         rd = amax(rd, std::abs(r));
-        scale = amax(scale, amax(lmin, lmax));
         const double on_e = on[kEsl + j];
         const double he = 2.0 * qp.S[k][j] * e_[k][j];
         const double re = on_e * (he + qp.s[k][j] - lmin - lmax - le);
         rde_[k][j] = re;
         rd = amax(rd, std::abs(re));
-        scale = amax(scale, amax(amax(std::abs(he), on_e * std::abs(qp.s[k][j])), le));
+        scale = amax(scale, std::abs(he));
       }
     }
   }
-  res_primal_ = rp;
+  // The multipliers of all rows enter the scale of the dual test (off rows are 0).
+  res_primal_ = amax(rp, amax(rp2[0], rp2[1]));
   res_dual_ = rd;
-  dual_scale_ = scale;
+  dual_scale_ = amax(scale, amax(lam_max, amax(lmax2[0], lmax2[1])));
+  comp += comp2[0] + comp2[1];
   comp_ = comp;
   mu_ = m_ > 0 ? comp / m_ : 0.0;
 }
@@ -704,9 +748,12 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
     }
   }
   du_[static_cast<std::size_t>(H)].setZero();
-  // Rows: dt = D dv + rp, dlam = -(rc + lam dt)/t = -lam - sig dt (- w in the corrector),
-  // and the ratio test without a division unless the row limits the step:
-  // t + a dt < 0  <=>  -t/dt < a.
+  // Rows, two per step in 128-bit vectors (the row arrays have even length): dt = D dv +
+  // rp, dlam = -(rc + lam dt)/t = -lam - sig dt (- w in the corrector). Ratio test without
+  // a division or a branch per row: t + a dt >= 0 and lam + a dlam >= 0 for all rows iff
+  // a <= 1/m with m = max(-dt/t, -dlam/lam) = max(-dt (1/t), -dlam (1/lam)), the
+  // reciprocals from evaluate (off rows: dt = dlam = 0).
+  using detail::V2;
   const std::size_t nr = on_.size();
   const double* on = on_.data();
   const double* ddv = dd_.data();
@@ -714,32 +761,35 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
   const double* t = t_.data();
   const double* lam = lam_.data();
   const double* sig = sig_.data();
+  const double* it = inv_t_.data();
+  const double* il = inv_lam_.data();
   const double* w = w_.data();
   double* dtv = dt_.data();
   double* dlv = dlam_.data();
   double* dta = dt_aff_.data();
   double* dla = dlam_aff_.data();
-  double a = 1.0, sum1 = 0.0, sum2 = 0.0;
-  for (std::size_t r = 0; r < nr; ++r) {
-    const double dt = on[r] * ddv[r] + rp[r];
-    double dl = -lam[r] - sig[r] * dt;
+  V2 m2 = {0.0, 0.0}, sum1 = {0.0, 0.0}, sum2 = {0.0, 0.0};
+  for (std::size_t r = 0; r < nr; r += 2) {
+    const V2 dt = detail::load2(on + r) * detail::load2(ddv + r) + detail::load2(rp + r);
+    const V2 lr = detail::load2(lam + r);
+    V2 dl = -lr - detail::load2(sig + r) * dt;
     if constexpr (!kAffine) {
-      dl -= w[r];
-      dtv[r] = dt;
-      dlv[r] = dl;
+      dl -= detail::load2(w + r);
+      detail::store2(dtv + r, dt);
+      detail::store2(dlv + r, dl);
     } else {
       // The affine direction is only needed by the corrector (its step is not taken).
-      dta[r] = dt;
-      dla[r] = dl;
-      sum1 += t[r] * dl + lam[r] * dt;
+      detail::store2(dta + r, dt);
+      detail::store2(dla + r, dl);
+      sum1 += detail::load2(t + r) * dl + lr * dt;
       sum2 += dt * dl;
     }
-    if (t[r] + a * dt < 0.0) a = -t[r] / dt;
-    if (lam[r] + a * dl < 0.0) a = -lam[r] / dl;
+    m2 = detail::vmax(m2, detail::vmax(-dt * detail::load2(it + r), -dl * detail::load2(il + r)));
   }
-  *s1 = sum1;
-  *s2 = sum2;
-  return a;
+  *s1 = sum1[0] + sum1[1];
+  *s2 = sum2[0] + sum2[1];
+  const double m = detail::amax(m2[0], m2[1]);
+  return m > 1.0 ? 1.0 / m : 1.0;
 }
 
 // Copies between vectors of equal size reuse their storage: no allocation.

@@ -205,7 +205,7 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
                                 InstanceKind::kPartialBounds, InstanceKind::kGeneric};
   int n = 0, n_near = 0, n_unpolished = 0, n_outliers = 0, n_pos_slack = 0, n_active_u = 0,
       n_active_du = 0, n_off = 0;
-  double worst_diff = 0.0, worst_kkt = 0.0;
+  double worst_diff = 0.0, worst_kkt = 0.0, strict_diff = 0.0, strict_kkt = 0.0;
   for (int rep = 0; rep < 170; ++rep)
     for (InstanceKind kind : kinds) {
       const Qp qp = testing::make_kite_instance(rng, kind, kH);
@@ -237,6 +237,10 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
       EXPECT_NEAR(st.objective, ref.objective, 1e-7 * (1.0 + std::abs(ref.objective)));
       worst_diff = std::max(worst_diff, d);
       worst_kkt = std::max(worst_kkt, k);
+      if (strict) {
+        strict_diff = std::max(strict_diff, d);
+        strict_kkt = std::max(strict_kkt, k);
+      }
       // Coverage of the structure the brief asks for.
       bool pos = false, au = false, adu = false, off = false;
       for (int i = 0; i <= kH; ++i) {
@@ -269,6 +273,8 @@ TEST(RiccatiIpm, AgreesWithDenseReferenceAndSatisfiesKkt) {
       "instances %d: positive slacks %d, active input bounds %d, active rate bounds %d, "
       "with bounds off %d; worst |diff| %.3g, worst KKT %.3g\n",
       n, n_pos_slack, n_active_u, n_active_du, n_off, worst_diff, worst_kkt);
+  std::printf("strict cases (solved, reference polished): worst |diff| %.3g, worst KKT %.3g\n",
+              strict_diff, strict_kkt);
 }
 
 TEST(RiccatiIpm, InvalidInputIsReportedNotCrashed) {
@@ -452,22 +458,33 @@ TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
   std::mt19937_64 rng(21);
   IpmSettings ws;
   ws.warm_start = true;
-  Solver cold(kH), warm(kH, ws);
-  Sol sc(kH), sw(kH);
-  long it_cold = 0, it_warm = 0, n = 0;
+  // The MPC's warm start: one complementarity level instead of floors only.
+  IpmSettings wc = ws;
+  wc.warm_mu = 1e-5;
+  wc.warm_floor = 3e-3;
+  Solver cold(kH), warm(kH, ws), warm_c(kH, wc);
+  Sol sc(kH), sw(kH), swc(kH);
+  long it_cold = 0, it_warm = 0, it_warm_c = 0, n = 0;
   for (int seq = 0; seq < 20; ++seq) {
     Qp qp = testing::make_kite_instance(rng, static_cast<InstanceKind>(seq % 4), kH);
     warm.reset_warm_start();
+    warm_c.reset_warm_start();
     for (int step = 0; step < 10; ++step) {
       const QpStats a = cold.solve(qp, &sc);
       const QpStats b = warm.solve(qp, &sw);
+      const QpStats c = warm_c.solve(qp, &swc);
       ASSERT_EQ(a.status, QpStatus::kSolved);
       ASSERT_EQ(b.status, QpStatus::kSolved);
+      ASSERT_EQ(c.status, QpStatus::kSolved);
       EXPECT_NEAR(a.objective, b.objective, 1e-6 * (1.0 + std::abs(a.objective)));
       EXPECT_NEAR(sc.u[0][0], sw.u[0][0], 1e-3);
+      EXPECT_NEAR(a.objective, c.objective, 1e-6 * (1.0 + std::abs(a.objective)));
+      EXPECT_NEAR(sc.u[0][0], swc.u[0][0], 1e-3);
+      EXPECT_LE(kkt_violation(qp, swc), 1e-6);
       if (step > 0) {
         it_cold += a.iterations;
         it_warm += b.iterations;
+        it_warm_c += c.iterations;
         ++n;
       }
       // Next cycle: apply u_0, move one stage along the same data.
@@ -477,8 +494,11 @@ TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
       qp.u_prev = sc.u[0];
     }
   }
-  std::printf("warm start: mean iterations cold %.2f, warm %.2f over %ld shifted solves\n",
-              static_cast<double>(it_cold) / n, static_cast<double>(it_warm) / n, n);
+  std::printf(
+      "warm start: mean iterations cold %.2f, warm %.2f, warm with warm_mu 1e-5 %.2f over %ld "
+      "shifted solves\n",
+      static_cast<double>(it_cold) / n, static_cast<double>(it_warm) / n,
+      static_cast<double>(it_warm_c) / n, n);
 }
 
 }  // namespace
