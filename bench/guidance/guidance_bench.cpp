@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--warm-floor", warm_floor, "IpmSettings::warm_floor (0: the MPC default)");
   app.add_option("--init-slack", init_slack, "IpmSettings::init_slack (0: the MPC default)");
   app.add_option("--init-dual", init_dual, "IpmSettings::init_dual (0: the MPC default)");
+  double warm_mu = -1.0;
+  app.add_option("--warm-mu", warm_mu, "IpmSettings::warm_mu (< 0: the MPC default)");
   int warm_max = 0;
   app.add_option("--warm-max-iterations", warm_max,
                  "IpmSettings::warm_max_iterations (0: the MPC default)");
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
   if (warm_floor > 0.0) setup.settings.ipm.warm_floor = warm_floor;
   if (init_slack > 0.0) setup.settings.ipm.init_slack = init_slack;
   if (warm_max > 0) setup.settings.ipm.warm_max_iterations = warm_max;
+  if (warm_mu >= 0.0) setup.settings.ipm.warm_mu = warm_mu;
   if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
   if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;
@@ -84,7 +87,11 @@ int main(int argc, char** argv) {
 
   kite::bench::Sampler sampler(setup, seed);
   std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters;
-  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters}) {
+  // The same split by the kind of step: the first step of each segment (global search,
+  // cold QP start) and the continued steps (warm start). See docs/qp-solver.md.
+  std::vector<double> qp_cpu_cont, step_cpu_cont, iters_cont, qp_cpu_first, iters_first;
+  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters, &qp_cpu_cont, &step_cpu_cont,
+                  &iters_cont, &qp_cpu_first, &iters_first}) {
     v->reserve(static_cast<std::size_t>(samples));
   }
   int fallbacks = 0, not_solved = 0, globals = 0;
@@ -111,6 +118,14 @@ int main(int argc, char** argv) {
     qp_us.push_back(solver.last_us());
     qp_cpu.push_back(solver.last_cpu_us());
     iters.push_back(out.qp.iterations);
+    if (out.global_search) {
+      qp_cpu_first.push_back(qp_cpu.back());
+      iters_first.push_back(iters.back());
+    } else {
+      qp_cpu_cont.push_back(qp_cpu.back());
+      step_cpu_cont.push_back(step_cpu.back());
+      iters_cont.push_back(iters.back());
+    }
     if (out.status != kite::mpc::GuidanceStatus::kOk) ++fallbacks;
     if (out.qp.status != kite::qp::QpStatus::kSolved) ++not_solved;
     if (out.global_search) ++globals;
@@ -147,6 +162,36 @@ int main(int argc, char** argv) {
                         {"p99", percentile(iters, 0.99)},
                         {"max", percentile(iters, 1.0)},
                         {"mean", mean(iters)}}},
+                      // Continued steps only (no segment start): the closed loop between
+                      // re-localisations. And the segment starts alone.
+                      {"continued_steps",
+                       {{"samples", qp_cpu_cont.size()},
+                        {"qp_solve_cpu_us",
+                         {{"p50", percentile(qp_cpu_cont, 0.5)},
+                          {"p99", percentile(qp_cpu_cont, 0.99)},
+                          {"max", percentile(qp_cpu_cont, 1.0)},
+                          {"mean", mean(qp_cpu_cont)}}},
+                        {"guidance_step_cpu_us",
+                         {{"p50", percentile(step_cpu_cont, 0.5)},
+                          {"p99", percentile(step_cpu_cont, 0.99)},
+                          {"max", percentile(step_cpu_cont, 1.0)},
+                          {"mean", mean(step_cpu_cont)}}},
+                        {"iterations",
+                         {{"p50", percentile(iters_cont, 0.5)},
+                          {"p99", percentile(iters_cont, 0.99)},
+                          {"max", percentile(iters_cont, 1.0)},
+                          {"mean", mean(iters_cont)}}}}},
+                      {"segment_starts",
+                       {{"samples", qp_cpu_first.size()},
+                        {"qp_solve_cpu_us",
+                         {{"p50", percentile(qp_cpu_first, 0.5)},
+                          {"p99", percentile(qp_cpu_first, 0.99)},
+                          {"max", percentile(qp_cpu_first, 1.0)},
+                          {"mean", mean(qp_cpu_first)}}},
+                        {"iterations",
+                         {{"p50", percentile(iters_first, 0.5)},
+                          {"max", percentile(iters_first, 1.0)},
+                          {"mean", mean(iters_first)}}}}},
                       {"samples", samples},
                       {"horizon", setup.settings.horizon},
                       {"path_points", setup.path.size()},

@@ -53,12 +53,18 @@ struct MpcSettings {
   // Cold start (first cycle, after a re-localisation): start multipliers init_dual = 0.01
   // instead of the solver's 1 (a smaller initial complementarity): guidance-bench
   // --cold-start mean iterations 9.3 -> 7.2, p99 14 -> 11, same tolerances.
+  // Warm start on one complementarity level warm_mu = 1e-5 (rows active at the last
+  // solution keep lam, inactive ones keep t, the other variable is warm_mu / it) with
+  // floor 3e-3, instead of flooring t and lam at 1e-2: guidance-bench mean iterations
+  // 5.70 -> 4.12, p99 11 -> 8 (continued steps 11 -> 6), same tolerances.
   qp::IpmSettings ipm = default_ipm();
   static qp::IpmSettings default_ipm() {
     qp::IpmSettings s;
     s.tol_gap = 1e-10;
     s.warm_start = true;
     s.init_dual = 0.01;
+    s.warm_mu = 1e-5;
+    s.warm_floor = 3e-3;
     return s;
   }
 
