@@ -13,7 +13,10 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <string>
 
 namespace {
 
@@ -54,9 +57,18 @@ int main(int argc, char** argv) {
   app.add_option("--step-fraction", step_fraction,
                  "IpmSettings::step_fraction (0: the MPC default)");
   app.add_flag("--json", json, "print one JSON object");
+  int repeat = 1;
+  app.add_option("--repeat", repeat,
+                 "run the same closed-loop sequence N times (>= 1); N > 1 adds the per-step "
+                 "minimum CPU time over the runs (min_over_repeats) and checks that every run "
+                 "gives the same commands bit for bit")
+      ->capture_default_str();
+  std::string csv;
+  app.add_option("--samples-csv", csv,
+                 "write one line per step: iterations, qp_cpu_us, step_cpu_us, segment_start");
   CLI11_PARSE(app, argc, argv);
-  if (samples < 1) {
-    std::cerr << "guidance-bench: --samples must be >= 1\n";
+  if (samples < 1 || repeat < 1) {
+    std::cerr << "guidance-bench: --samples and --repeat must be >= 1\n";
     return 2;
   }
 
@@ -86,12 +98,12 @@ int main(int argc, char** argv) {
   mpc.set_solver(&solver);
 
   kite::bench::Sampler sampler(setup, seed);
-  std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters;
+  std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters, gammas;
   // The same split by the kind of step: the first step of each segment (global search,
   // cold QP start) and the continued steps (warm start). See docs/qp-solver.md.
   std::vector<double> qp_cpu_cont, step_cpu_cont, iters_cont, qp_cpu_first, iters_first;
-  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters, &qp_cpu_cont, &step_cpu_cont,
-                  &iters_cont, &qp_cpu_first, &iters_first}) {
+  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters, &gammas, &qp_cpu_cont,
+                  &step_cpu_cont, &iters_cont, &qp_cpu_first, &iters_first}) {
     v->reserve(static_cast<std::size_t>(samples));
   }
   int fallbacks = 0, not_solved = 0, globals = 0;
@@ -118,6 +130,7 @@ int main(int argc, char** argv) {
     qp_us.push_back(solver.last_us());
     qp_cpu.push_back(solver.last_cpu_us());
     iters.push_back(out.qp.iterations);
+    gammas.push_back(out.gamma_cmd);
     if (out.global_search) {
       qp_cpu_first.push_back(qp_cpu.back());
       iters_first.push_back(iters.back());
@@ -137,6 +150,59 @@ int main(int argc, char** argv) {
     prev_index = out.ref_index;
     max_distance = std::max(max_distance, out.ref_distance);
     xi = sampler.advance(xi, out.gamma_cmd);
+  }
+
+  // Repetitions 2..N re-run the same sequence (fresh MPC, solver and sampler: the same
+  // states and commands when the guidance is deterministic) and keep the per-step minimum
+  // of the CPU times: the cost of each step without the machine's interference.
+  std::vector<double> qp_cpu_min = qp_cpu, step_cpu_min = step_cpu;
+  bool repeat_identical = true;
+  for (int rep = 1; rep < repeat; ++rep) {
+    kite::mpc::PathFollowingMpc mpc_r;
+    std::string err = mpc_r.configure(setup.settings, kite::mpc::kMaxDelaySteps);
+    if (err.empty()) err = mpc_r.set_params(setup.params);
+    if (err.empty()) err = mpc_r.set_reference(setup.path, 1);
+    if (!err.empty()) {
+      std::cerr << "guidance-bench: " << err << "\n";
+      return 1;
+    }
+    kite::bench::TimedSolver solver_r(
+        kite::mpc::make_default_solver(setup.settings.horizon, setup.settings.ipm));
+    mpc_r.set_solver(&solver_r);
+    kite::bench::Sampler sampler_r(setup, seed);
+    kite::model::Vec2 xi_r;
+    std::uint64_t pid_r = 1;
+    double stamp_r = 0.0;
+    for (int k = 0; k < samples; ++k) {
+      if (k % sampler_r.segment_length() == 0) {
+        mpc_r.set_reference(setup.path, ++pid_r);  // new segment: re-localise
+        xi_r = sampler_r.start_segment(&mpc_r);
+      }
+      stamp_r += setup.settings.ts;
+      const double c0 = kite::bench::thread_cpu_us();
+      const kite::mpc::GuidanceOutput& out = mpc_r.step(stamp_r, xi_r);
+      const double cpu = kite::bench::thread_cpu_us() - c0;
+      const auto ks = static_cast<std::size_t>(k);
+      qp_cpu_min[ks] = std::min(qp_cpu_min[ks], solver_r.last_cpu_us());
+      step_cpu_min[ks] = std::min(step_cpu_min[ks], cpu);
+      // Bit-for-bit comparison of the command with the first run.
+      repeat_identical =
+          repeat_identical && std::memcmp(&gammas[ks], &out.gamma_cmd, sizeof(double)) == 0;
+      xi_r = sampler_r.advance(xi_r, out.gamma_cmd);
+    }
+  }
+
+  if (!csv.empty()) {
+    std::ofstream f(csv);
+    f << "iterations,qp_cpu_us,step_cpu_us,segment_start\n";
+    for (std::size_t k = 0; k < iters.size(); ++k) {
+      f << iters[k] << "," << qp_cpu[k] << "," << step_cpu[k] << ","
+        << (k % static_cast<std::size_t>(sampler.segment_length()) == 0 ? 1 : 0) << "\n";
+    }
+    if (!f) {
+      std::cerr << "guidance-bench: cannot write " << csv << "\n";
+      return 1;
+    }
   }
 
   nlohmann::json j = {{"qp_solve_us",
@@ -193,6 +259,7 @@ int main(int argc, char** argv) {
                           {"max", percentile(iters_first, 1.0)},
                           {"mean", mean(iters_first)}}}}},
                       {"samples", samples},
+                      {"repeat", repeat},
                       {"horizon", setup.settings.horizon},
                       {"path_points", setup.path.size()},
                       {"warm_start", warm},
@@ -201,6 +268,28 @@ int main(int argc, char** argv) {
                       {"global_searches", globals},
                       {"ref_index_advance", advance},
                       {"max_ref_distance", max_distance}};
+  if (repeat > 1) {
+    // Per step the least CPU time over the runs; continued steps as above.
+    std::vector<double> qp_min_cont, step_min_cont;
+    for (std::size_t k = 0; k < qp_cpu_min.size(); ++k) {
+      if (k % static_cast<std::size_t>(sampler.segment_length()) != 0) {
+        qp_min_cont.push_back(qp_cpu_min[k]);
+        step_min_cont.push_back(step_cpu_min[k]);
+      }
+    }
+    auto fig = [&](const std::vector<double>& v) {
+      return nlohmann::json{{"p50", percentile(v, 0.5)},
+                            {"p99", percentile(v, 0.99)},
+                            {"max", percentile(v, 1.0)},
+                            {"mean", mean(v)}};
+    };
+    j["min_over_repeats"] = {
+        {"repeat_identical", repeat_identical},
+        {"qp_solve_cpu_us", fig(qp_cpu_min)},
+        {"guidance_step_cpu_us", fig(step_cpu_min)},
+        {"continued_steps",
+         {{"qp_solve_cpu_us", fig(qp_min_cont)}, {"guidance_step_cpu_us", fig(step_min_cont)}}}};
+  }
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
