@@ -703,7 +703,15 @@ void RiccatiIpm<NX, NU>::correct(const Qp& qp, double sigma_mu) {
     const double* beta = beta_.data() + o;
     double* w = w_.data() + o;
     double bc[NB];
-    for (int r = 0; r < NB; ++r) {
+    int r = 0;
+    for (; r + 1 < NB; r += 2) {  // two rows per 128-bit vector, as in evaluate
+      const detail::V2 v =
+          (detail::load2(dta + r) * detail::load2(dla + r) - detail::load2(on + r) * sigma_mu) *
+          detail::load2(it + r);
+      detail::store2(w + r, v);
+      detail::store2(bc + r, detail::load2(beta + r) + v);
+    }
+    for (; r < NB; ++r) {
       const double v = (dta[r] * dla[r] - on[r] * sigma_mu) * it[r];
       w[r] = v;
       bc[r] = beta[r] + v;
