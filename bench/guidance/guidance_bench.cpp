@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--init-dual", init_dual, "IpmSettings::init_dual (0: the MPC default)");
   double warm_mu = -1.0;
   app.add_option("--warm-mu", warm_mu, "IpmSettings::warm_mu (< 0: the MPC default)");
+  int init_centred = -1;
+  app.add_option("--init-centred", init_centred,
+                 "IpmSettings::init_centred, 0 or 1 (< 0: the MPC default)");
   int warm_max = 0;
   app.add_option("--warm-max-iterations", warm_max,
                  "IpmSettings::warm_max_iterations (0: the MPC default)");
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
   if (init_slack > 0.0) setup.settings.ipm.init_slack = init_slack;
   if (warm_max > 0) setup.settings.ipm.warm_max_iterations = warm_max;
   if (warm_mu >= 0.0) setup.settings.ipm.warm_mu = warm_mu;
+  if (init_centred >= 0) setup.settings.ipm.init_centred = init_centred != 0;
   if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
   if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;

@@ -56,7 +56,9 @@ struct MpcSettings {
   // Warm start on one complementarity level warm_mu = 1e-5 (rows active at the last
   // solution keep lam, inactive ones keep t, the other variable is warm_mu / it) with
   // floor 3e-3, instead of flooring t and lam at 1e-2: guidance-bench mean iterations
-  // 5.70 -> 4.12, p99 11 -> 8 (continued steps 11 -> 6), same tolerances.
+  // 5.70 -> 4.12, p99 11 -> 8 (continued steps 11 -> 6), same tolerances. Cold starts
+  // on one complementarity level too (init_centred, init_slack 0.03): --cold-start mean
+  // iterations 7.22 -> 6.46, p99 11 -> 9 (seeds 2, 3: 7.17 -> 6.39, 7.13 -> 6.40).
   qp::IpmSettings ipm = default_ipm();
   static qp::IpmSettings default_ipm() {
     qp::IpmSettings s;
@@ -65,6 +67,8 @@ struct MpcSettings {
     s.init_dual = 0.01;
     s.warm_mu = 1e-5;
     s.warm_floor = 3e-3;
+    s.init_centred = true;
+    s.init_slack = 0.03;
     return s;
   }
 

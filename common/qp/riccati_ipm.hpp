@@ -52,6 +52,10 @@ struct IpmSettings {
   // init_dual * max(1, |grad J(v0)|_inf) (violated soft bounds: 2 S e + s). (0, 1e6)
   double init_slack = 0.1;
   double init_dual = 1.0;
+  // Cold start on one complementarity level: lam = mu0 / t with mu0 = init_slack * lam0
+  // (rows whose slack starts above init_slack get a smaller multiplier), instead of lam =
+  // lam0 on every row. Violated soft bounds keep their own start (above).
+  bool init_centred = false;
   // Warm start: take the solver's own last iterate shifted by one stage (stage i gets
   // what was stage i+1, the last stage repeats), with slacks and multipliers pushed up
   // to at least warm_floor. Only used after a kSolved call on the same solver; if the

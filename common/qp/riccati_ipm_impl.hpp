@@ -292,7 +292,8 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
       e_[k][j] = on[kEsl + j] != 0.0 ? v : 0.0;
     }
   }
-  // Slacks and multipliers on one complementarity level mu0 = init_slack * lam0. The
+  // Slacks and multipliers on one complementarity level mu0 = init_slack * lam0 (rows
+  // with g(v0) < init_slack; with init_centred every row: lam = mu0 / t). The
   // multipliers start at the scale of the cost gradient at v0, lam0 = init_dual *
   // max(1, |grad J(v0)|_inf): with S = 1e5 Q a violated soft bound gives gradients of
   // 1e4..1e5 and every bound that holds the plan against it needs a multiplier of that
@@ -315,8 +316,8 @@ void RiccatiIpm<NX, NU>::cold_start(const Qp& qp) {
   const std::size_t nr = on_.size();
   for (std::size_t r = 0; r < nr; ++r) {
     if (on_[r] != 0.0) {
-      lam_[r] = l0;
       t_[r] = std::max(g_[r], mu0 / l0);
+      lam_[r] = settings_.init_centred ? mu0 / t_[r] : l0;
     } else {
       t_[r] = 1.0;
       lam_[r] = 0.0;

@@ -452,6 +452,34 @@ TEST(RiccatiIpm, ThreeStatesTwoInputs) {
   }
 }
 
+// The MPC's cold start on one complementarity level (init_centred): the same answers as
+// the solver's default start on the kite families.
+TEST(RiccatiIpm, CentredColdStartGivesTheSameSolution) {
+  std::mt19937_64 rng(33);
+  IpmSettings sc;
+  sc.init_centred = true;
+  sc.init_dual = 0.01;
+  sc.init_slack = 0.03;
+  Solver plain(kH), centred(kH, sc);
+  Sol sp(kH), sq(kH);
+  long it_plain = 0, it_centred = 0;
+  const int n = 200;
+  for (int rep = 0; rep < n; ++rep) {
+    const Qp qp = testing::make_kite_instance(rng, static_cast<InstanceKind>(rep % 4), kH);
+    const QpStats a = plain.solve(qp, &sp);
+    const QpStats b = centred.solve(qp, &sq);
+    ASSERT_EQ(a.status, QpStatus::kSolved) << rep;
+    ASSERT_EQ(b.status, QpStatus::kSolved) << rep;
+    EXPECT_NEAR(a.objective, b.objective, 1e-6 * (1.0 + std::abs(a.objective))) << rep;
+    EXPECT_NEAR(sp.u[0][0], sq.u[0][0], 1e-3) << rep;
+    EXPECT_LE(kkt_violation(qp, sq), 1e-6) << rep;
+    it_plain += a.iterations;
+    it_centred += b.iterations;
+  }
+  std::printf("cold start: mean iterations default %.2f, centred (MPC) %.2f over %d instances\n",
+              static_cast<double>(it_plain) / n, static_cast<double>(it_centred) / n, n);
+}
+
 // Warm start from the shifted previous iterate: same answers as a cold start; the
 // iteration counts of both are printed (docs/qp-solver.md quotes them).
 TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
