@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -190,8 +191,10 @@ int main(int argc, char** argv) {
       qp_cpu_min[ks] = std::min(qp_cpu_min[ks], solver_r.last_cpu_us());
       step_cpu_min[ks] = std::min(step_cpu_min[ks], cpu);
       // Bit-for-bit comparison of the command with the first run.
-      repeat_identical =
-          repeat_identical && std::memcmp(&gammas[ks], &out.gamma_cmd, sizeof(double)) == 0;
+      std::uint64_t bits0 = 0, bits1 = 0;
+      std::memcpy(&bits0, &gammas[ks], sizeof bits0);
+      std::memcpy(&bits1, &out.gamma_cmd, sizeof bits1);
+      repeat_identical = repeat_identical && bits0 == bits1;
       xi_r = sampler_r.advance(xi_r, out.gamma_cmd);
     }
   }
