@@ -113,6 +113,7 @@ class RiccatiIpm {
   static constexpr int NB = 4 * NU + 3 * NX;
 
   const char* validate_qp(const Qp& qp, const Solution* sol, int* stage) const;
+  bool data_plausible(const Qp& qp) const;  // fast screen of validate_qp's stage checks
   const char* check_hard_feasibility(const Qp& qp, int* stage) const;
   void setup_masks(const Qp& qp);
   void row_values(const Qp& qp);  // g_ = g(v) for every row (0 where a row cannot exist)

@@ -105,6 +105,8 @@ const char* RiccatiIpm<NX, NU>::validate_qp(const Qp& qp, const Solution* sol, i
   if (!qp.x0.allFinite()) return "x0 is not finite";
   if (!qp.u_prev.allFinite()) return "u_prev is not finite";
   const int H = horizon_;
+  if (data_plausible(qp)) return nullptr;
+  // Something is wrong: find the first culprit (stage order, field order as below).
   for (int i = 0; i <= H; ++i) {
     *stage = i;
     const auto k = static_cast<std::size_t>(i);
@@ -130,6 +132,42 @@ const char* RiccatiIpm<NX, NU>::validate_qp(const Qp& qp, const Solution* sol, i
   }
   *stage = -1;
   return nullptr;
+}
+
+// One pass over the data without early exits: true iff every check of validate_qp's stage
+// loop holds. 0 * v is 0 for finite v and NaN for inf or NaN, so the sum `fin` stays 0
+// exactly when every value that must be finite is; a comparison with a NaN is false.
+template <int NX, int NU>
+bool RiccatiIpm<NX, NU>::data_plausible(const Qp& qp) const {
+  const int H = horizon_;
+  double fin = 0.0;
+  bool ok = true;
+  for (int i = 0; i <= H; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    for (int j = 0; j < NX; ++j) {
+      fin += 0.0 * qp.Q[k][j] + 0.0 * qp.q[k][j];
+      ok &= qp.Q[k][j] >= 0.0;
+    }
+    if (i < H) {
+      for (int j = 0; j < NX * NX; ++j) fin += 0.0 * qp.A[k].data()[j];
+      for (int j = 0; j < NX * NU; ++j) fin += 0.0 * qp.B[k].data()[j];
+      for (int j = 0; j < NX; ++j) fin += 0.0 * qp.c[k][j];
+      for (int j = 0; j < NU; ++j) {
+        fin += 0.0 * qp.R[k][j] + 0.0 * qp.r[k][j];
+        ok &= qp.R[k][j] > 0.0;
+        ok &= qp.umin[k][j] <= qp.umax[k][j];  // false if either is NaN
+        ok &= qp.dumin[k][j] <= qp.dumax[k][j];
+      }
+    }
+    if (i >= 1) {
+      for (int j = 0; j < NX; ++j) {
+        fin += 0.0 * qp.S[k][j] + 0.0 * qp.s[k][j];
+        ok &= qp.S[k][j] > 0.0;
+        ok &= qp.xmin[k][j] <= qp.xmax[k][j];
+      }
+    }
+  }
+  return ok && fin == 0.0;
 }
 
 // The hard constraints only involve u: the reachable interval of u_i under the input and
@@ -936,13 +974,15 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, QpStats* stp)
       st.message = "non-finite iterate";
       break;
     }
+    if (mrt <= 1.0) {
+      // Solved: the current point is the answer (no copy into the best-point storage).
+      best_merit = std::min(best_merit, mrt);
+      st.status = QpStatus::kSolved;
+      break;
+    }
     if (mrt < best_merit) {
       best_merit = mrt;
       save_best();
-    }
-    if (mrt <= 1.0) {
-      st.status = QpStatus::kSolved;
-      break;
     }
     if (mrt > 1e6 * best_merit) {
       st.status = QpStatus::kNumericalError;
