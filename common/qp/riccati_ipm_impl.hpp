@@ -395,15 +395,21 @@ void RiccatiIpm<NX, NU>::warm_start(const Qp& qp) {
   shift(e_, 1, H);
   shift(pi_, 1, H);
   x_[0] = qp.x0;
-  // Input rows of stages 0..H-2 and state rows of stages 1..H-1 take the next stage's.
-  for (int i = 0; i < H; ++i) {
-    const auto k = static_cast<std::size_t>(i) * NB;
-    const int r0 = i + 1 < H ? 0 : kXmin;
-    const int r1 = i >= 1 ? NB : kXmin;
-    for (int r = r0; r < r1; ++r) {
-      t_[k + r] = t_[k + NB + r];
-      lam_[k + r] = lam_[k + NB + r];
-    }
+  // Input rows of stages 0..H-2 and state rows of stages 1..H-1 take the next stage's:
+  // rows [d0, d1) take rows [d0 + NB, d1 + NB), three blocks in increasing order (the same
+  // forward copy as stage by stage; the state rows of stage 0 and the input rows of stage
+  // H-1 stay).
+  auto move_rows = [&](std::size_t d0, std::size_t d1) {
+    const auto s0 = static_cast<std::ptrdiff_t>(d0 + NB), s1 = static_cast<std::ptrdiff_t>(d1 + NB);
+    std::copy(t_.begin() + s0, t_.begin() + s1, t_.begin() + static_cast<std::ptrdiff_t>(d0));
+    std::copy(lam_.begin() + s0, lam_.begin() + s1, lam_.begin() + static_cast<std::ptrdiff_t>(d0));
+  };
+  if (H >= 2) {
+    const auto nb = static_cast<std::size_t>(NB);
+    const auto last = static_cast<std::size_t>(H - 1) * nb;
+    move_rows(0, kXmin);
+    move_rows(nb, last);
+    move_rows(last + kXmin, last + nb);
   }
   const double fl = settings_.warm_floor;
   const double wmu = settings_.warm_mu;
