@@ -199,55 +199,42 @@ const char* RiccatiIpm<NX, NU>::check_hard_feasibility(const Qp& qp, int* stage)
 
 template <int NX, int NU>
 void RiccatiIpm<NX, NU>::setup_masks(const Qp& qp) {
+  // One pass without branches on the data: per row on (1/0), off = 1 - on, the bound (0
+  // when off), the row count m_, and the constant terms of the scale of the dual test,
+  // max(1, |r|, |q|, |s| of existing slacks) (evaluate adds the iterate's).
   const int H = horizon_;
-  m_ = 0;
-  for (int i = 0; i <= H; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    double* on = on_.data() + k * NB;
-    double* b = bnd_.data() + k * NB;
-    for (int r = 0; r < NB; ++r) {
-      on[r] = 0.0;
-      b[r] = 0.0;
-    }
-    auto set = [&](int r, double v) {
-      if (Qp::is_bound(v)) {
-        on[r] = 1.0;
-        b[r] = v;
-        ++m_;
-      }
-    };
-    if (i < H) {
-      for (int j = 0; j < NU; ++j) {
-        set(kUmin + j, qp.umin[k][j]);
-        set(kUmax + j, qp.umax[k][j]);
-        set(kDumin + j, qp.dumin[k][j]);
-        set(kDumax + j, qp.dumax[k][j]);
-      }
-    }
-    if (i >= 1) {
-      for (int j = 0; j < NX; ++j) {
-        set(kXmin + j, qp.xmin[k][j]);
-        set(kXmax + j, qp.xmax[k][j]);
-        if (on[kXmin + j] != 0.0 || on[kXmax + j] != 0.0) {
-          on[kEsl + j] = 1.0;
-          ++m_;
-        }
-      }
-    }
-  }
-  for (std::size_t r = 0; r < on_.size(); ++r) off_[r] = 1.0 - on_[r];
-  // The constant terms of the scale of the dual test (evaluate adds the iterate's).
+  int m = 0;
   double ds = 1.0;
   for (int i = 0; i <= H; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (i < H) ds = std::max(ds, detail::inf_norm(qp.r[k]));
-    if (i >= 1) {
-      ds = std::max(ds, detail::inf_norm(qp.q[k]));
-      for (int j = 0; j < NX; ++j) {
-        if (on_[k * NB + kEsl + j] != 0.0) ds = std::max(ds, std::abs(qp.s[k][j]));
-      }
+    double* on = on_.data() + k * NB;
+    double* off = off_.data() + k * NB;
+    double* b = bnd_.data() + k * NB;
+    auto set = [&](int r, bool exists, double v) {
+      const bool ok = exists && Qp::is_bound(v);
+      on[r] = ok ? 1.0 : 0.0;
+      off[r] = ok ? 0.0 : 1.0;
+      b[r] = ok ? v : 0.0;
+      m += ok ? 1 : 0;
+    };
+    const bool has_u = i < H, has_x = i >= 1;
+    for (int j = 0; j < NU; ++j) {
+      set(kUmin + j, has_u, qp.umin[k][j]);
+      set(kUmax + j, has_u, qp.umax[k][j]);
+      set(kDumin + j, has_u, qp.dumin[k][j]);
+      set(kDumax + j, has_u, qp.dumax[k][j]);
+      if (has_u) ds = std::max(ds, std::abs(qp.r[k][j]));
+    }
+    for (int j = 0; j < NX; ++j) {
+      set(kXmin + j, has_x, qp.xmin[k][j]);
+      set(kXmax + j, has_x, qp.xmax[k][j]);
+      const bool e = on[kXmin + j] != 0.0 || on[kXmax + j] != 0.0;
+      set(kEsl + j, e, 0.0);
+      if (has_x) ds = std::max(ds, std::abs(qp.q[k][j]));
+      if (e) ds = std::max(ds, std::abs(qp.s[k][j]));
     }
   }
+  m_ = m;
   data_scale_ = ds;
 }
 
