@@ -13,7 +13,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <string>
 
 namespace {
 
@@ -46,15 +50,29 @@ int main(int argc, char** argv) {
   app.add_option("--warm-floor", warm_floor, "IpmSettings::warm_floor (0: the MPC default)");
   app.add_option("--init-slack", init_slack, "IpmSettings::init_slack (0: the MPC default)");
   app.add_option("--init-dual", init_dual, "IpmSettings::init_dual (0: the MPC default)");
+  double warm_mu = -1.0;
+  app.add_option("--warm-mu", warm_mu, "IpmSettings::warm_mu (< 0: the MPC default)");
+  int init_centred = -1;
+  app.add_option("--init-centred", init_centred,
+                 "IpmSettings::init_centred, 0 or 1 (< 0: the MPC default)");
   int warm_max = 0;
   app.add_option("--warm-max-iterations", warm_max,
                  "IpmSettings::warm_max_iterations (0: the MPC default)");
   app.add_option("--step-fraction", step_fraction,
                  "IpmSettings::step_fraction (0: the MPC default)");
   app.add_flag("--json", json, "print one JSON object");
+  int repeat = 1;
+  app.add_option("--repeat", repeat,
+                 "run the same closed-loop sequence N times (>= 1); N > 1 adds the per-step "
+                 "minimum CPU time over the runs (min_over_repeats) and checks that every run "
+                 "gives the same commands bit for bit")
+      ->capture_default_str();
+  std::string csv;
+  app.add_option("--samples-csv", csv,
+                 "write one line per step: iterations, qp_cpu_us, step_cpu_us, segment_start");
   CLI11_PARSE(app, argc, argv);
-  if (samples < 1) {
-    std::cerr << "guidance-bench: --samples must be >= 1\n";
+  if (samples < 1 || repeat < 1) {
+    std::cerr << "guidance-bench: --samples and --repeat must be >= 1\n";
     return 2;
   }
 
@@ -68,6 +86,8 @@ int main(int argc, char** argv) {
   if (warm_floor > 0.0) setup.settings.ipm.warm_floor = warm_floor;
   if (init_slack > 0.0) setup.settings.ipm.init_slack = init_slack;
   if (warm_max > 0) setup.settings.ipm.warm_max_iterations = warm_max;
+  if (warm_mu >= 0.0) setup.settings.ipm.warm_mu = warm_mu;
+  if (init_centred >= 0) setup.settings.ipm.init_centred = init_centred != 0;
   if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
   if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;
@@ -83,8 +103,12 @@ int main(int argc, char** argv) {
   mpc.set_solver(&solver);
 
   kite::bench::Sampler sampler(setup, seed);
-  std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters;
-  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters}) {
+  std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters, gammas;
+  // The same split by the kind of step: the first step of each segment (global search,
+  // cold QP start) and the continued steps (warm start). See docs/qp-solver.md.
+  std::vector<double> qp_cpu_cont, step_cpu_cont, iters_cont, qp_cpu_first, iters_first;
+  for (auto* v : {&qp_us, &step_us, &qp_cpu, &step_cpu, &iters, &gammas, &qp_cpu_cont,
+                  &step_cpu_cont, &iters_cont, &qp_cpu_first, &iters_first}) {
     v->reserve(static_cast<std::size_t>(samples));
   }
   int fallbacks = 0, not_solved = 0, globals = 0;
@@ -111,6 +135,15 @@ int main(int argc, char** argv) {
     qp_us.push_back(solver.last_us());
     qp_cpu.push_back(solver.last_cpu_us());
     iters.push_back(out.qp.iterations);
+    gammas.push_back(out.gamma_cmd);
+    if (out.global_search) {
+      qp_cpu_first.push_back(qp_cpu.back());
+      iters_first.push_back(iters.back());
+    } else {
+      qp_cpu_cont.push_back(qp_cpu.back());
+      step_cpu_cont.push_back(step_cpu.back());
+      iters_cont.push_back(iters.back());
+    }
     if (out.status != kite::mpc::GuidanceStatus::kOk) ++fallbacks;
     if (out.qp.status != kite::qp::QpStatus::kSolved) ++not_solved;
     if (out.global_search) ++globals;
@@ -122,6 +155,61 @@ int main(int argc, char** argv) {
     prev_index = out.ref_index;
     max_distance = std::max(max_distance, out.ref_distance);
     xi = sampler.advance(xi, out.gamma_cmd);
+  }
+
+  // Repetitions 2..N re-run the same sequence (fresh MPC, solver and sampler: the same
+  // states and commands when the guidance is deterministic) and keep the per-step minimum
+  // of the CPU times: the cost of each step without the machine's interference.
+  std::vector<double> qp_cpu_min = qp_cpu, step_cpu_min = step_cpu;
+  bool repeat_identical = true;
+  for (int rep = 1; rep < repeat; ++rep) {
+    kite::mpc::PathFollowingMpc mpc_r;
+    std::string err = mpc_r.configure(setup.settings, kite::mpc::kMaxDelaySteps);
+    if (err.empty()) err = mpc_r.set_params(setup.params);
+    if (err.empty()) err = mpc_r.set_reference(setup.path, 1);
+    if (!err.empty()) {
+      std::cerr << "guidance-bench: " << err << "\n";
+      return 1;
+    }
+    kite::bench::TimedSolver solver_r(
+        kite::mpc::make_default_solver(setup.settings.horizon, setup.settings.ipm));
+    mpc_r.set_solver(&solver_r);
+    kite::bench::Sampler sampler_r(setup, seed);
+    kite::model::Vec2 xi_r;
+    std::uint64_t pid_r = 1;
+    double stamp_r = 0.0;
+    for (int k = 0; k < samples; ++k) {
+      if (k % sampler_r.segment_length() == 0) {
+        mpc_r.set_reference(setup.path, ++pid_r);  // new segment: re-localise
+        xi_r = sampler_r.start_segment(&mpc_r);
+      }
+      stamp_r += setup.settings.ts;
+      const double c0 = kite::bench::thread_cpu_us();
+      const kite::mpc::GuidanceOutput& out = mpc_r.step(stamp_r, xi_r);
+      const double cpu = kite::bench::thread_cpu_us() - c0;
+      const auto ks = static_cast<std::size_t>(k);
+      qp_cpu_min[ks] = std::min(qp_cpu_min[ks], solver_r.last_cpu_us());
+      step_cpu_min[ks] = std::min(step_cpu_min[ks], cpu);
+      // Bit-for-bit comparison of the command with the first run.
+      std::uint64_t bits0 = 0, bits1 = 0;
+      std::memcpy(&bits0, &gammas[ks], sizeof bits0);
+      std::memcpy(&bits1, &out.gamma_cmd, sizeof bits1);
+      repeat_identical = repeat_identical && bits0 == bits1;
+      xi_r = sampler_r.advance(xi_r, out.gamma_cmd);
+    }
+  }
+
+  if (!csv.empty()) {
+    std::ofstream f(csv);
+    f << "iterations,qp_cpu_us,step_cpu_us,segment_start\n";
+    for (std::size_t k = 0; k < iters.size(); ++k) {
+      f << iters[k] << "," << qp_cpu[k] << "," << step_cpu[k] << ","
+        << (k % static_cast<std::size_t>(sampler.segment_length()) == 0 ? 1 : 0) << "\n";
+    }
+    if (!f) {
+      std::cerr << "guidance-bench: cannot write " << csv << "\n";
+      return 1;
+    }
   }
 
   nlohmann::json j = {{"qp_solve_us",
@@ -147,7 +235,38 @@ int main(int argc, char** argv) {
                         {"p99", percentile(iters, 0.99)},
                         {"max", percentile(iters, 1.0)},
                         {"mean", mean(iters)}}},
+                      // Continued steps only (no segment start): the closed loop between
+                      // re-localisations. And the segment starts alone.
+                      {"continued_steps",
+                       {{"samples", qp_cpu_cont.size()},
+                        {"qp_solve_cpu_us",
+                         {{"p50", percentile(qp_cpu_cont, 0.5)},
+                          {"p99", percentile(qp_cpu_cont, 0.99)},
+                          {"max", percentile(qp_cpu_cont, 1.0)},
+                          {"mean", mean(qp_cpu_cont)}}},
+                        {"guidance_step_cpu_us",
+                         {{"p50", percentile(step_cpu_cont, 0.5)},
+                          {"p99", percentile(step_cpu_cont, 0.99)},
+                          {"max", percentile(step_cpu_cont, 1.0)},
+                          {"mean", mean(step_cpu_cont)}}},
+                        {"iterations",
+                         {{"p50", percentile(iters_cont, 0.5)},
+                          {"p99", percentile(iters_cont, 0.99)},
+                          {"max", percentile(iters_cont, 1.0)},
+                          {"mean", mean(iters_cont)}}}}},
+                      {"segment_starts",
+                       {{"samples", qp_cpu_first.size()},
+                        {"qp_solve_cpu_us",
+                         {{"p50", percentile(qp_cpu_first, 0.5)},
+                          {"p99", percentile(qp_cpu_first, 0.99)},
+                          {"max", percentile(qp_cpu_first, 1.0)},
+                          {"mean", mean(qp_cpu_first)}}},
+                        {"iterations",
+                         {{"p50", percentile(iters_first, 0.5)},
+                          {"max", percentile(iters_first, 1.0)},
+                          {"mean", mean(iters_first)}}}}},
                       {"samples", samples},
+                      {"repeat", repeat},
                       {"horizon", setup.settings.horizon},
                       {"path_points", setup.path.size()},
                       {"warm_start", warm},
@@ -156,6 +275,28 @@ int main(int argc, char** argv) {
                       {"global_searches", globals},
                       {"ref_index_advance", advance},
                       {"max_ref_distance", max_distance}};
+  if (repeat > 1) {
+    // Per step the least CPU time over the runs; continued steps as above.
+    std::vector<double> qp_min_cont, step_min_cont;
+    for (std::size_t k = 0; k < qp_cpu_min.size(); ++k) {
+      if (k % static_cast<std::size_t>(sampler.segment_length()) != 0) {
+        qp_min_cont.push_back(qp_cpu_min[k]);
+        step_min_cont.push_back(step_cpu_min[k]);
+      }
+    }
+    auto fig = [&](const std::vector<double>& v) {
+      return nlohmann::json{{"p50", percentile(v, 0.5)},
+                            {"p99", percentile(v, 0.99)},
+                            {"max", percentile(v, 1.0)},
+                            {"mean", mean(v)}};
+    };
+    j["min_over_repeats"] = {
+        {"repeat_identical", repeat_identical},
+        {"qp_solve_cpu_us", fig(qp_cpu_min)},
+        {"guidance_step_cpu_us", fig(step_cpu_min)},
+        {"continued_steps",
+         {{"qp_solve_cpu_us", fig(qp_min_cont)}, {"guidance_step_cpu_us", fig(step_min_cont)}}}};
+  }
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
