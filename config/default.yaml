@@ -22,7 +22,7 @@ mpc:                  # path-following MPC, eq. (10), section 4
   phi_max_rad: 1.4
   # Interior-point solver of (10) (common/qp/riccati_ipm.hpp IpmSettings).
   ipm_max_iterations: 30
-  ipm_tol_gap: 1.0e-8    # mean complementarity at exit (1e-8 moves u by ~1e-5 rad: negligible)
+  ipm_tol_gap: 1.0e-10   # mean complementarity at exit (1e-8 left 2.7e-3 rad between cold and warm u_0: docs/qp-solver.md)
   ipm_warm_start: true   # start from the shifted previous solution (fewer iterations)
 
 robust:               # tracking limits of the Smith predictor, section 2.2 and appendix A
