@@ -53,10 +53,12 @@ struct MpcSettings {
   // Cold start (first cycle, after a re-localisation): start multipliers init_dual = 0.01
   // instead of the solver's 1 (a smaller initial complementarity): guidance-bench
   // --cold-start mean iterations 9.3 -> 7.2, p99 14 -> 11, same tolerances.
-  // Warm start on one complementarity level warm_mu = 1e-5 (rows active at the last
+  // Warm start on one complementarity level warm_mu = 1e-3 (rows active at the last
   // solution keep lam, inactive ones keep t, the other variable is warm_mu / it) with
   // floor 3e-3, instead of flooring t and lam at 1e-2: guidance-bench mean iterations
-  // 5.70 -> 4.12, p99 11 -> 8 (continued steps 11 -> 6), same tolerances. Cold starts
+  // 5.70 -> 5.37, p99 11 -> 8. warm_mu = 1e-5 gave 4.12 there, but in the closed loop
+  // (kite-fly, 3 scenarios x 2 seeds) its warm starts failed when a bound became active
+  // (max 28-34 iterations, warm attempt + cold restart; 1e-3: max 10-14). Cold starts
   // on one complementarity level too (init_centred, init_slack 0.03): --cold-start mean
   // iterations 7.22 -> 6.46, p99 11 -> 9 (seeds 2, 3: 7.17 -> 6.39, 7.13 -> 6.40).
   qp::IpmSettings ipm = default_ipm();
@@ -65,7 +67,7 @@ struct MpcSettings {
     s.tol_gap = 1e-10;
     s.warm_start = true;
     s.init_dual = 0.01;
-    s.warm_mu = 1e-5;
+    s.warm_mu = 1e-3;
     s.warm_floor = 3e-3;
     s.init_centred = true;
     s.init_slack = 0.03;
