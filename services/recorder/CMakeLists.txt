@@ -24,6 +24,6 @@ if(TARGET kite_mcap AND TARGET kite_msgs)
   target_include_directories(kite_recording PUBLIC ${CMAKE_SOURCE_DIR}/services)
 
   add_executable(kite-recorder main.cpp)
-  target_link_libraries(kite-recorder PRIVATE kite_recording kite_replay_io kite_service
+  target_link_libraries(kite-recorder PRIVATE kite_recording kite_replay_io kite_service kite_svc
                         kite_dds spdlog::spdlog CLI11::CLI11 kite_warnings)
 endif()

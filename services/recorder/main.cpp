@@ -12,12 +12,12 @@
 //   its last chunk (kite-mcap recover adds the summary).
 // Fallback: none needed; a failed write stops the recorder with exit 1.
 #include "dds/participant.hpp"
-#include "dds/realtime.hpp"
 #include "dds/stamp.hpp"
 #include "dds/topics.hpp"
 #include "recorder/recording_file.hpp"
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
+#include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
@@ -36,9 +36,9 @@ struct RecorderOptions {
   double chunk_duration_s = 1.0;
   double flush_s = 1.0;
   double duration_s = 0.0;  // 0: until stopped
-  uint32_t domain = 0;
-  double deadline_ms = 16.0;
-  int rt_priority = 0;
+  // --domain-id, --deadline-ms over the config's `dds` section; --rt-priority, --cpu,
+  // --mlock as every service (services/svc_common/runtime.hpp).
+  kite::svc::RuntimeOptions rt;
 };
 
 class RecorderNode : public kite::service::Node {
@@ -46,7 +46,7 @@ class RecorderNode : public kite::service::Node {
   RecorderNode(const kite::service::ServiceContext& ctx, const RecorderOptions& o)
       : ctx_(ctx), opt_(o) {}
 
-  std::string configure(const kite::config::SystemConfig&) override {
+  std::string configure(const kite::config::SystemConfig& config) override {
     namespace mc = kite::mcap;
     mc::WriterOptions wo;
     if (!mc::parse_compression(opt_.compression, wo.compression)) {
@@ -69,13 +69,12 @@ class RecorderNode : public kite::service::Node {
         specs.push_back(t);
       }
     }
-    if (opt_.rt_priority > 0) {
-      if (auto e = kite::dds::set_realtime_priority(opt_.rt_priority); !e.empty()) {
-        ctx_.logger->warn("{}", e);
-      }
-    }
-    settings_.domain_id = opt_.domain;
-    settings_.deadline_s = opt_.deadline_ms * 1e-3;
+    // Before the participant: its threads inherit priority and affinity.
+    kite::svc::apply_realtime(opt_.rt, *ctx_.logger);
+    // The participant as every service builds it: the config's `dds` section (allowed
+    // addresses, peers, discovery server, shared memory, data-sharing, lease), with
+    // --domain-id / --deadline-ms over it.
+    settings_ = kite::svc::dds_settings(config, opt_.rt);
     if (auto e = settings_.validate(); !e.empty()) return e;
 
     std::string topic_list;
@@ -189,13 +188,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--duration-s", opt->duration_s, "[s] stop after this long (0: on signal)")
         ->capture_default_str();
-    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")
-        ->capture_default_str();
-    app.add_option("--deadline-ms", opt->deadline_ms,
-                   "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
-        ->capture_default_str();
-    app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
-        ->capture_default_str();
+    kite::svc::add_runtime_options(app, &opt->rt);
   };
   spec.factory = [opt](const kite::service::ServiceContext& ctx) {
     return std::make_unique<RecorderNode>(ctx, *opt);

@@ -17,7 +17,6 @@
 //   same topic in the recording, matched by header.seq, equal except
 //   header.publish_stamp_ns. Exit 1 if any differs or is missing.
 #include "dds/participant.hpp"
-#include "dds/realtime.hpp"
 #include "dds/stamp.hpp"
 #include "dds/topics.hpp"
 #include "mcap/cdr.hpp"
@@ -25,15 +24,14 @@
 #include "recorder/recording_file.hpp"
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
+#include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <condition_variable>
@@ -69,12 +67,11 @@ struct ReplayOptions {
   bool compare = false;
   std::vector<std::string> compare_ignore;  // dotted member paths, e.g. solver.solve_time_us
   double wait_match_s = -1.0;               // <0: 2 s timed, 10 s lockstep
-  uint32_t domain = 0;
-  double deadline_ms = 16.0;
-  int rt_priority = 0;
+  // --domain-id, --deadline-ms over the config's `dds` section; --rt-priority, --cpu,
+  // --mlock as every service (services/svc_common/runtime.hpp).
+  kite::svc::RuntimeOptions rt;
   std::string timing_csv;
   int spin_us = 100;
-  bool mlock = false;
 };
 
 uint64_t mono_ns() {
@@ -113,14 +110,6 @@ struct TimingRow {
   uint16_t channel = 0;
 };
 
-void lock_memory_impl(spdlog::logger& log) {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    log.warn("mlockall refused: {} (memory not locked)", std::strerror(errno));
-  } else {
-    log.info("memory locked");
-  }
-}
-
 struct Input {
   const kite::dds::TopicSpec* spec = nullptr;
   std::string topic;  // published name (after --remap)
@@ -142,7 +131,7 @@ class ReplayNode : public kite::service::Node {
   ReplayNode(const kite::service::ServiceContext& ctx, const ReplayOptions& o)
       : ctx_(ctx), opt_(o) {}
 
-  std::string configure(const kite::config::SystemConfig&) override {
+  std::string configure(const kite::config::SystemConfig& config) override {
     if (!(opt_.rate > 0.0) || !std::isfinite(opt_.rate)) return "--rate must be > 0";
     if (opt_.start_s < 0.0) return "--start must be >= 0";
     if (opt_.end_s >= 0.0 && opt_.end_s <= opt_.start_s) return "--end must be > --start";
@@ -186,13 +175,13 @@ class ReplayNode : public kite::service::Node {
       }
     }
 
-    if (opt_.rt_priority > 0) {
-      if (auto e = kite::dds::set_realtime_priority(opt_.rt_priority); !e.empty()) {
-        ctx_.logger->warn("{}", e);
-      }
-    }
-    settings_.domain_id = opt_.domain;
-    settings_.deadline_s = opt_.deadline_ms * 1e-3;
+    // Before the participant: its threads inherit priority and affinity (mlockall with
+    // MCL_FUTURE also covers the messages decoded before t0).
+    kite::svc::apply_realtime(opt_.rt, *ctx_.logger);
+    // The participant as every service builds it: the config's `dds` section (allowed
+    // addresses, peers, discovery server, shared memory, data-sharing, lease), with
+    // --domain-id / --deadline-ms over it.
+    settings_ = kite::svc::dds_settings(config, opt_.rt);
     if (auto e = settings_.validate(); !e.empty()) return e;
     auto p = kite::dds::Participant::create(settings_, ctx_.name);
     if (!p) return p.error();
@@ -391,7 +380,6 @@ class ReplayNode : public kite::service::Node {
     if (!opt_.lockstep && failure.empty()) {
       errors_ns.reserve(timed.size());
       if (!opt_.timing_csv.empty()) timing.reserve(timed.size());
-      if (opt_.mlock) lock_memory();
       if (!timed.empty() && !start_now()) {
         ctx_.logger->error("{}", failure);
         return StepResult::kFailed;
@@ -482,8 +470,6 @@ class ReplayNode : public kite::service::Node {
       }
     }
   }
-
-  void lock_memory() { lock_memory_impl(*ctx_.logger); }
 
   void report_timing(std::vector<int64_t>& e) {
     if (e.empty()) return;
@@ -687,18 +673,11 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
-    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")
-        ->capture_default_str();
-    app.add_option("--deadline-ms", opt->deadline_ms,
-                   "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
-        ->capture_default_str();
-    app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
-        ->capture_default_str();
+    kite::svc::add_runtime_options(app, &opt->rt);
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
     app.add_option("--spin-us", opt->spin_us,
                    "[us] timed mode: sleep until this long before a write, then spin")
         ->capture_default_str();
-    app.add_flag("--mlock", opt->mlock, "timed mode: lock memory (mlockall) before t0");
   };
   spec.factory = [opt](const kite::service::ServiceContext& ctx) {
     return std::make_unique<ReplayNode>(ctx, *opt);

@@ -294,6 +294,52 @@ TEST(Replay, BadInputNamesTheCulprit) {
   EXPECT_NE(text(c).find("no/such"), std::string::npos) << text(c);
 }
 
+// Both build their participant from the config's `dds` section as every service does
+// (svc::dds_settings): a bad key is refused with exit code 2 naming it, before any DDS
+// entity; dds.domain_id from the config (no --domain-id) decides where they record and
+// publish (before they took only --domain-id and ignored the section).
+TEST(RecorderReplay, DdsSectionOfTheConfig) {
+  const std::string bad_file = tmp("dds_bad.mcap");
+  for (const std::string& bad :
+       {std::string("dds.lease_duration_s=1000"), std::string("dds.allowed_addresses=[0.0.0.0]"),
+        std::string("dds.no_such_key=1")}) {
+    const std::string key = bad.substr(0, bad.find('='));
+    Child r = spawn(kBin + "kite-recorder", {"--out", bad_file, "--set", bad}, "dds_bad_rec");
+    EXPECT_EQ(wait_exit(r), 2) << text(r);
+    EXPECT_NE(text(r).find(key), std::string::npos) << text(r);
+    Child p = spawn(kBin + "kite-replay", {"/dev/null", "--set", bad}, "dds_bad_replay");
+    EXPECT_EQ(wait_exit(p), 2) << text(p);
+    EXPECT_NE(text(p).find(key), std::string::npos) << text(p);
+  }
+
+  const int domain = 150 + static_cast<int>(getpid() % 60);
+  const std::string set_domain = "dds.domain_id=" + std::to_string(domain);
+  const std::string file = tmp("dds_domain.mcap");
+  Child rec = spawn(
+      kBin + "kite-recorder",
+      {"--out", file, "--flush-s", "0.2", "--topics", "kite/measurement", "--set", set_domain},
+      "dds_domain_rec");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  Child pub = spawn(kTests + "replay_test_publisher",
+                    {"--count", "100", "--domain", std::to_string(domain)}, "dds_domain_pub");
+  EXPECT_EQ(wait_exit(pub), 0) << text(pub);
+  EXPECT_EQ(stop(rec), 0) << text(rec);
+  auto msgs = read_all(file);
+  EXPECT_EQ(msgs["kite/measurement"].size(), 100u) << text(rec);
+
+  kite::dds::DdsSettings settings;
+  settings.domain_id = static_cast<uint32_t>(domain);
+  auto p = kite::dds::Participant::create(settings, "replay_test_dds_sink");
+  ASSERT_TRUE(static_cast<bool>(p)) << p.error();
+  auto sink = subscribe(**p, kite::dds::kMeasurement, "kite/measurement");
+  Child rp =
+      spawn(kBin + "kite-replay", {file, "--rate", "4", "--set", set_domain}, "dds_domain_replay");
+  ASSERT_EQ(wait_exit(rp), 0) << text(rp);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard<std::mutex> l(sink->m);
+  EXPECT_EQ(sink->data.size(), 100u) << text(rp);
+}
+
 TEST(Replay, LockstepReproducesAndDetectsAChange) {
   const std::string file = make_recording("lockstep", 300, true);
   auto rec = read_all(file);

@@ -5,6 +5,7 @@
 // Prints "published=N".
 //
 //   replay_test_publisher --count 300 [--period-ms 10] [--linger-ms 500] [--readers 1]
+//                         [--domain 0]
 //   (--readers: matched kite/measurement readers to wait for, up to --wait-ms)
 #include "dds/messages.hpp"
 #include "dds/participant.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   int linger_ms = 500;
   int wait_ms = 5000;
   int readers = 1;
+  int domain = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
@@ -36,8 +38,11 @@ int main(int argc, char** argv) {
       wait_ms = v;
     else if (k == "--readers")
       readers = v;
+    else if (k == "--domain")
+      domain = v;
   }
   kite::dds::DdsSettings s;
+  s.domain_id = static_cast<uint32_t>(domain);
   auto p = kite::dds::Participant::create(s, "replay_test_publisher");
   if (!p) {
     std::fprintf(stderr, "%s\n", p.error().c_str());
