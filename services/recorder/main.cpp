@@ -64,8 +64,9 @@ class RecorderNode : public kite::service::Node {
     } else {
       for (const auto& name : opt_.topics) {
         const auto* t = kite::dds::find_topic(name.c_str());
-        if (t == nullptr)
+        if (t == nullptr) {
           return "--topics: '" + name + "' is not a project topic (common/dds/topics.hpp)";
+        }
         specs.push_back(t);
       }
     }
@@ -78,8 +79,9 @@ class RecorderNode : public kite::service::Node {
     if (auto e = settings_.validate(); !e.empty()) return e;
 
     std::string topic_list;
-    for (const auto* t : specs)
+    for (const auto* t : specs) {
       topic_list += (topic_list.empty() ? "" : ",") + std::string(t->name);
+    }
     mc::KeyValueMap run{{"recorder", ctx_.name + " " + ctx_.version},
                         {"config", ctx_.config_path},
                         {"topics", topic_list},

@@ -161,8 +161,9 @@ class ReplayNode : public kite::service::Node {
     const std::set<std::string> outputs(opt_.outputs.begin(), opt_.outputs.end());
     std::set<std::string> wanted(opt_.topics.begin(), opt_.topics.end());
     for (const auto& t : wanted) {
-      if (reader_.channel_by_topic(t) == nullptr)
+      if (reader_.channel_by_topic(t) == nullptr) {
         return "--topics: '" + t + "' is not in " + opt_.file;
+      }
     }
     for (const auto& t : opt_.triggers) {
       if (opt_.topics.empty() ? reader_.channel_by_topic(t) == nullptr : wanted.count(t) == 0) {
@@ -219,8 +220,9 @@ class ReplayNode : public kite::service::Node {
     }
     for (const auto& [from, to] : remap) {
       const auto* ch = reader_.channel_by_topic(from);
-      if (ch == nullptr || inputs_.count(ch->id) == 0)
+      if (ch == nullptr || inputs_.count(ch->id) == 0) {
         return "--remap: '" + from + "' is not replayed";
+      }
     }
     if (inputs_.empty()) return "nothing to replay: no selected project topic in " + opt_.file;
     if (opt_.lockstep) {
@@ -231,7 +233,7 @@ class ReplayNode : public kite::service::Node {
 
     for (const auto& t : outputs) {
       const auto* spec = kite::dds::find_topic(t.c_str());
-      const std::string name = t;
+      const std::string& name = t;
       auto r =
           kite::replay::find_type_ops(spec->type_name)
               ->make_reader(*participant_, *spec, [this, name](const kite::replay::SampleView& v) {
@@ -271,8 +273,9 @@ class ReplayNode : public kite::service::Node {
     if (!missing.empty()) {
       std::string all;
       for (const auto& m : missing) all += (all.empty() ? "" : "; ") + m;
-      if (opt_.lockstep)
+      if (opt_.lockstep) {
         return "lockstep after " + std::to_string(opt_.wait_match_s) + " s: " + all;
+      }
       ctx_.logger->warn("after {} s: {} (replaying anyway)", opt_.wait_match_s, all);
     }
     // Let the readers' first matched heartbeats settle so the first sample is not lost.
@@ -317,8 +320,9 @@ class ReplayNode : public kite::service::Node {
       t0 = mono_ns();
       for (auto& [id, bytes] : pending_config) {
         if (!publish(inputs_[id], bytes.data(), bytes.size())) return false;
-        if (opt_.lockstep)
+        if (opt_.lockstep) {
           inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+        }
       }
       // An acknowledged sample is in the reader's history, but a listener-mode reader
       // (latest value) hands it to the service loop a moment later: settle before the
@@ -423,8 +427,9 @@ class ReplayNode : public kite::service::Node {
         in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
       }
     }
-    if (!opt_.outputs.empty() && !opt_.lockstep)
+    if (!opt_.outputs.empty() && !opt_.lockstep) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
 
     report_timing(errors_ns);
     if (!opt_.timing_csv.empty()) {

@@ -122,7 +122,7 @@ uint64_t seq_of(const std::vector<uint8_t>& d) {
 // Records N measurements (+ model/parameters) of the test publisher; with_echo also
 // runs the echo service so kite/state is in the recording.
 std::string make_recording(const std::string& tag, int count, bool with_echo) {
-  const std::string file = tmp(tag + ".mcap");
+  std::string file = tmp(tag + ".mcap");
   Child echo;
   if (with_echo) echo = spawn(kTests + "replay_test_echo", {}, tag + "_echo");
   Child rec = spawn(kBin + "kite-recorder", {"--out", file, "--flush-s", "0.2"}, tag + "_rec");

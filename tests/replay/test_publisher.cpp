@@ -28,18 +28,19 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
-    if (k == "--count")
+    if (k == "--count") {
       count = v;
-    else if (k == "--period-ms")
+    } else if (k == "--period-ms") {
       period_ms = v;
-    else if (k == "--linger-ms")
+    } else if (k == "--linger-ms") {
       linger_ms = v;
-    else if (k == "--wait-ms")
+    } else if (k == "--wait-ms") {
       wait_ms = v;
-    else if (k == "--readers")
+    } else if (k == "--readers") {
       readers = v;
-    else if (k == "--domain")
+    } else if (k == "--domain") {
       domain = v;
+    }
   }
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(domain);
