@@ -10,6 +10,9 @@
 # A VARIANT is NAME=KITE_REPLAY_ARGS[;SUB_PRIO], e.g.
 #   rt48='--rt-priority 48 --mlock --spin-us 100'   sub at normal priority
 #   rt48_subrt='--rt-priority 48 --mlock --spin-us 100;30'   sub at SCHED_FIFO 30
+# KITE_TIMING_PROBE=1 runs kite-bench-wakeup (SCHED_FIFO 47, just below a replay at 48;
+# 1 ms wake-ups on each CPU) for the length of each replay: how long the machine kept a
+# real-time thread off each CPU during that very run (docs/latency.md).
 set -eu
 BUILD=$(readlink -f "${1:?BUILD_DIR}")
 ROUNDS=${2:?ROUNDS}
@@ -42,12 +45,22 @@ while [ $r -lt "$ROUNDS" ]; do
     S=$!
     sleep 1
     la=$(cut -d' ' -f1-3 /proc/loadavg)
+    # Another session's kite system (SCHED_FIFO 40-45 on both CPUs) changes the picture.
+    others=$(cat /proc/[0-9]*/comm 2>/dev/null | grep -c '^kite-tracking' || true)
+    if [ "${KITE_TIMING_PROBE:-0}" = "1" ]; then
+      "$BIN/kite-bench-wakeup" --seconds "$SECS" --priority 47 > "$T/probe_${name}_$r.out" 2>&1 &
+    fi
     # shellcheck disable=SC2086
     "$BIN/kite-replay" "$T/all.mcap" --log-level warn --timing-csv "$T/timing_${name}_$r.csv" $args \
       > "$T/replay_${name}_$r.out" 2>&1 || echo "kite-replay $name: exit $?"
     wait $S || true
-    echo "-- $name round $r (load $la): $(grep timing_ "$T/replay_${name}_$r.out" | tr '\n' ' ')"
-    python3 "$HERE/timing_report.py" "$T/timing_${name}_$r.csv" | sed 's/^/   /' | head -12
+    echo "-- $name round $r (load $la, other kite systems at start: $others): $(grep timing_ "$T/replay_${name}_$r.out" | tr '\n' ' ')"
+    python3 "$HERE/timing_report.py" "$T/timing_${name}_$r.csv" > "$T/report_${name}_$r.txt"
+    sed -n '1,2p;$p' "$T/report_${name}_$r.txt" | sed 's/^/   /'
+    if [ "${KITE_TIMING_PROBE:-0}" = "1" ]; then
+      wait
+      grep -E '^cpu|whole-machine stalls' "$T/probe_${name}_$r.out" | sed 's/^/   probe: /'
+    fi
   done
   r=$((r + 1))
 done
