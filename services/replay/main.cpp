@@ -17,7 +17,6 @@
 //   same topic in the recording, matched by header.seq, equal except
 //   header.publish_stamp_ns. Exit 1 if any differs or is missing.
 #include "dds/participant.hpp"
-#include "dds/realtime.hpp"
 #include "dds/stamp.hpp"
 #include "dds/topics.hpp"
 #include "mcap/cdr.hpp"
@@ -25,15 +24,14 @@
 #include "recorder/recording_file.hpp"
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
+#include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <condition_variable>
@@ -69,12 +67,11 @@ struct ReplayOptions {
   bool compare = false;
   std::vector<std::string> compare_ignore;  // dotted member paths, e.g. solver.solve_time_us
   double wait_match_s = -1.0;               // <0: 2 s timed, 10 s lockstep
-  uint32_t domain = 0;
-  double deadline_ms = 16.0;
-  int rt_priority = 0;
+  // --domain-id, --deadline-ms over the config's `dds` section; --rt-priority, --cpu,
+  // --mlock as every service (services/svc_common/runtime.hpp).
+  kite::svc::RuntimeOptions rt;
   std::string timing_csv;
   int spin_us = 100;
-  bool mlock = false;
 };
 
 uint64_t mono_ns() {
@@ -113,14 +110,6 @@ struct TimingRow {
   uint16_t channel = 0;
 };
 
-void lock_memory_impl(spdlog::logger& log) {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    log.warn("mlockall refused: {} (memory not locked)", std::strerror(errno));
-  } else {
-    log.info("memory locked");
-  }
-}
-
 struct Input {
   const kite::dds::TopicSpec* spec = nullptr;
   std::string topic;  // published name (after --remap)
@@ -142,7 +131,7 @@ class ReplayNode : public kite::service::Node {
   ReplayNode(const kite::service::ServiceContext& ctx, const ReplayOptions& o)
       : ctx_(ctx), opt_(o) {}
 
-  std::string configure(const kite::config::SystemConfig&) override {
+  std::string configure(const kite::config::SystemConfig& config) override {
     if (!(opt_.rate > 0.0) || !std::isfinite(opt_.rate)) return "--rate must be > 0";
     if (opt_.start_s < 0.0) return "--start must be >= 0";
     if (opt_.end_s >= 0.0 && opt_.end_s <= opt_.start_s) return "--end must be > --start";
@@ -172,8 +161,9 @@ class ReplayNode : public kite::service::Node {
     const std::set<std::string> outputs(opt_.outputs.begin(), opt_.outputs.end());
     std::set<std::string> wanted(opt_.topics.begin(), opt_.topics.end());
     for (const auto& t : wanted) {
-      if (reader_.channel_by_topic(t) == nullptr)
+      if (reader_.channel_by_topic(t) == nullptr) {
         return "--topics: '" + t + "' is not in " + opt_.file;
+      }
     }
     for (const auto& t : opt_.triggers) {
       if (opt_.topics.empty() ? reader_.channel_by_topic(t) == nullptr : wanted.count(t) == 0) {
@@ -186,13 +176,13 @@ class ReplayNode : public kite::service::Node {
       }
     }
 
-    if (opt_.rt_priority > 0) {
-      if (auto e = kite::dds::set_realtime_priority(opt_.rt_priority); !e.empty()) {
-        ctx_.logger->warn("{}", e);
-      }
-    }
-    settings_.domain_id = opt_.domain;
-    settings_.deadline_s = opt_.deadline_ms * 1e-3;
+    // Before the participant: its threads inherit priority and affinity (mlockall with
+    // MCL_FUTURE also covers the messages decoded before t0).
+    kite::svc::apply_realtime(opt_.rt, *ctx_.logger);
+    // The participant as every service builds it: the config's `dds` section (allowed
+    // addresses, peers, discovery server, shared memory, data-sharing, lease), with
+    // --domain-id / --deadline-ms over it.
+    settings_ = kite::svc::dds_settings(config, opt_.rt);
     if (auto e = settings_.validate(); !e.empty()) return e;
     auto p = kite::dds::Participant::create(settings_, ctx_.name);
     if (!p) return p.error();
@@ -230,8 +220,9 @@ class ReplayNode : public kite::service::Node {
     }
     for (const auto& [from, to] : remap) {
       const auto* ch = reader_.channel_by_topic(from);
-      if (ch == nullptr || inputs_.count(ch->id) == 0)
+      if (ch == nullptr || inputs_.count(ch->id) == 0) {
         return "--remap: '" + from + "' is not replayed";
+      }
     }
     if (inputs_.empty()) return "nothing to replay: no selected project topic in " + opt_.file;
     if (opt_.lockstep) {
@@ -242,7 +233,7 @@ class ReplayNode : public kite::service::Node {
 
     for (const auto& t : outputs) {
       const auto* spec = kite::dds::find_topic(t.c_str());
-      const std::string name = t;
+      const std::string& name = t;
       auto r =
           kite::replay::find_type_ops(spec->type_name)
               ->make_reader(*participant_, *spec, [this, name](const kite::replay::SampleView& v) {
@@ -282,8 +273,9 @@ class ReplayNode : public kite::service::Node {
     if (!missing.empty()) {
       std::string all;
       for (const auto& m : missing) all += (all.empty() ? "" : "; ") + m;
-      if (opt_.lockstep)
+      if (opt_.lockstep) {
         return "lockstep after " + std::to_string(opt_.wait_match_s) + " s: " + all;
+      }
       ctx_.logger->warn("after {} s: {} (replaying anyway)", opt_.wait_match_s, all);
     }
     // Let the readers' first matched heartbeats settle so the first sample is not lost.
@@ -328,8 +320,9 @@ class ReplayNode : public kite::service::Node {
       t0 = mono_ns();
       for (auto& [id, bytes] : pending_config) {
         if (!publish(inputs_[id], bytes.data(), bytes.size())) return false;
-        if (opt_.lockstep)
+        if (opt_.lockstep) {
           inputs_[id].writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+        }
       }
       // An acknowledged sample is in the reader's history, but a listener-mode reader
       // (latest value) hands it to the service loop a moment later: settle before the
@@ -391,7 +384,6 @@ class ReplayNode : public kite::service::Node {
     if (!opt_.lockstep && failure.empty()) {
       errors_ns.reserve(timed.size());
       if (!opt_.timing_csv.empty()) timing.reserve(timed.size());
-      if (opt_.mlock) lock_memory();
       if (!timed.empty() && !start_now()) {
         ctx_.logger->error("{}", failure);
         return StepResult::kFailed;
@@ -435,8 +427,9 @@ class ReplayNode : public kite::service::Node {
         in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
       }
     }
-    if (!opt_.outputs.empty() && !opt_.lockstep)
+    if (!opt_.outputs.empty() && !opt_.lockstep) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
 
     report_timing(errors_ns);
     if (!opt_.timing_csv.empty()) {
@@ -482,8 +475,6 @@ class ReplayNode : public kite::service::Node {
       }
     }
   }
-
-  void lock_memory() { lock_memory_impl(*ctx_.logger); }
 
   void report_timing(std::vector<int64_t>& e) {
     if (e.empty()) return;
@@ -687,18 +678,11 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
-    app.add_option("--domain-id", opt->domain, "DDS domain id (kite-run: one per run)")
-        ->capture_default_str();
-    app.add_option("--deadline-ms", opt->deadline_ms,
-                   "[ms] deadline of the 100 Hz topics (as the services' --deadline-ms)")
-        ->capture_default_str();
-    app.add_option("--rt-priority", opt->rt_priority, "SCHED_FIFO priority 1..99 (0: none)")
-        ->capture_default_str();
+    kite::svc::add_runtime_options(app, &opt->rt);
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
     app.add_option("--spin-us", opt->spin_us,
                    "[us] timed mode: sleep until this long before a write, then spin")
         ->capture_default_str();
-    app.add_flag("--mlock", opt->mlock, "timed mode: lock memory (mlockall) before t0");
   };
   spec.factory = [opt](const kite::service::ServiceContext& ctx) {
     return std::make_unique<ReplayNode>(ctx, *opt);
