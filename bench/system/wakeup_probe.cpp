@@ -92,8 +92,13 @@ int main(int argc, char** argv) {
   int priority = 46;
   std::int64_t period_us = 1000;
   std::string log_path;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
+    if (i + 1 >= argc) {  // a lone flag (--help, a missing value): the usage, no probe
+      std::fprintf(stderr, "usage: %s [--seconds S] [--priority P] [--period-us U] [--log FILE]\n",
+                   argv[0]);
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
     if (a == "--seconds") {
       seconds = std::atof(argv[i + 1]);
     } else if (a == "--priority") {
