@@ -14,7 +14,11 @@
 #  - the deadlines of the cross-host 100 Hz topics held: kite/state and steering/command
 #    read by mpc_guidance (A -> B), guidance/heading_command read by tracking_loop
 #    (B -> A); a reader's miss counts as explained only when its writer (or the clock,
-#    kite/measurement) missed too within the same health period: the network adds none;
+#    kite/measurement) missed too within the same health period, or the machine itself
+#    stalled then (kite-bench-wakeup --log beside the run: a SCHED_FIFO 46 thread per CPU
+#    held off for over 5 ms: the reader's process could not run either), and no UDP
+#    datagram was dropped in either namespace (InErrors, RcvbufErrors): the network adds
+#    none;
 #  - the samples crossed the veth (B's UDP InDatagrams; /dev/shm is shared by the
 #    namespaces, so SHM alone would not prove the network path);
 #  - every UDP socket of each namespace is on its host's address or its own loopback.
@@ -81,6 +85,17 @@ start() {  # start HOST SERVICE EXTRA...
   PID_OF[$s]=$!
   PIDS="$PIDS $!"
 }
+# The machine's own stalls, beside the run (not in a namespace: it only sleeps and wakes).
+PROBE_PID=""
+if [ -x "$BIN/kite-bench-wakeup" ]; then
+  "$BIN/kite-bench-wakeup" --seconds $((SECS + 6)) --log "$OUT/probe.log" > "$OUT/probe.txt" 2>&1 &
+  PROBE_PID=$!
+fi
+udp_errors() {  # InErrors + RcvbufErrors of a namespace
+  awk '/^Udp: [0-9]/ { print $4 + $6 }' "/proc/$1/net/snmp"
+}
+udp_err_a0=$(udp_errors "$NS_A")
+udp_err_b0=$(udp_errors "$NS_B")
 start B monitor --duration $((SECS + 2)) --settle 8 --summary "$OUT/monitor.json" \
   --events "$OUT/events.log"
 start B path_planner
@@ -108,12 +123,21 @@ for s in $SERVICES_A $SERVICES_B; do
   [ $rc -eq 0 ] || die "$s exit $rc: $(tail -3 "$OUT/$s.log")"
 done
 udp_in_b=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
+udp_err=$(( $(udp_errors "$NS_A") - udp_err_a0 + $(udp_errors "$NS_B") - udp_err_b0 ))
+[ -n "$PROBE_PID" ] && wait "$PROBE_PID"  # it ends by itself (it writes its log then)
 [ -s "$OUT/monitor.json" ] || { die "no monitor summary"; exit 1; }
 grep -h "warn" "$OUT"/*.log | grep -i "refused" | sort -u | head -3
-python3 - "$OUT/monitor.json" "$SECS" "$((udp_in_b - udp_in_b0))" "$OUT/events.log" <<'PY' || fail=1
-import json, math, sys
+python3 - "$OUT/monitor.json" "$SECS" "$((udp_in_b - udp_in_b0))" "$OUT/events.log" "$udp_err" \
+  "$OUT/probe.log" <<'PY' || fail=1
+import json, math, os, sys
 m = json.load(open(sys.argv[1]))
-secs, udp_in = float(sys.argv[2]), int(sys.argv[3])
+secs, udp_in, udp_err = float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[5])
+stalls = []  # ends of the probe's gaps over 5 ms (CLOCK_REALTIME ns), any CPU
+if os.path.exists(sys.argv[6]):
+    for line in open(sys.argv[6]):
+        t, _cpu, us = line.split()
+        if float(us) > 5000.0:
+            stalls.append(int(t))
 print("monitor:", json.dumps({k: m.get(k) for k in ("crashed", "path_error_rms_rad", "min_elevation_rad",
       "azimuth_crossings", "latency_us", "deadline_missed", "steering_modes")}))
 bad = []
@@ -157,13 +181,19 @@ for reader, topic, writer in cross:
         bad.append(f"{reader} never reported its deadline counter for {topic} on system/health")
         continue
     own = grew(writer, topic) + grew("sensor_acquisition", "kite/measurement")
-    unexplained = [t for t in grew(reader, topic) if not any(abs(t - o) <= 1.2e9 for o in own)]
+    late = [t for t in grew(reader, topic) if not any(abs(t - o) <= 1.2e9 for o in own)]
+    # The counter grew within a health period (0.5 s) after the miss: a stall of the
+    # machine in the 1.2 s before the report explains it.
+    unexplained = [t for t in late if not any(0 <= t - s <= 1.2e9 for s in stalls)]
     seen[f"{reader}<-{writer}:{topic}"] = {"reader": d[topic], "writer_or_clock": len(own),
+                                           "machine_stall": len(late) - len(unexplained),
                                            "unexplained": len(unexplained)}
     if unexplained:
         bad.append(f"{reader}: {len(unexplained)} missed deadline(s) on cross-host topic {topic} "
                    "without a late writer or clock: the network path lost or delayed samples")
 print("cross-host deadline misses:", json.dumps(seen))
+print(f"probe stalls over 5 ms: {len(stalls)}; UDP datagrams dropped (InErrors + RcvbufErrors, A and B): {udp_err}")
+if udp_err != 0: bad.append(f"{udp_err} UDP datagrams dropped in the namespaces: the network path lost samples")
 # kite/state, steering/command to B and heading commands from B: >= 2 samples per cycle
 # crossed into B's namespace by UDP.
 print(f"host B UDP datagrams received during the flight: {udp_in}")
