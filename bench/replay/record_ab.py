@@ -28,6 +28,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "bench", "system"))
+import kite_events  # noqa: E402
 
 
 def loadavg():
@@ -70,19 +72,10 @@ def alone_misses(events_path, log, settle_s=5.0):
     """Missed deadlines (counter increments from events.log) and seconds of flight, both
     counted only while no other kite system ran (0.5 s samples, +-1 s margin) and after
     the first settle_s of the flight. Returns (misses, clock misses, seconds)."""
-    incs, last = [], {}
-    t_first = None
     try:
-        with open(events_path) as f:
-            for line in f:
-                w = line.split()
-                if len(w) >= 5 and w[1] == "deadline":
-                    key = (w[2], w[3])
-                    n = int(w[4])
-                    incs.append((int(w[0]), w[2] == "sensor_acquisition", n - last.get(key, 0)))
-                    last[key] = n
-                elif len(w) >= 3 and w[1] == "mode" and t_first is None:
-                    t_first = int(w[0])
+        incs = [(t, svc == "sensor_acquisition", n)
+                for t, svc, _, n, _ in kite_events.deadline_increments(events_path)]
+        t_first = kite_events.first_event(events_path, "mode")
     except OSError:
         return None
     if t_first is None or not log:

@@ -24,6 +24,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "bench", "system"))
+import kite_events  # noqa: E402
 VARIANTS = {
     "none": [],
     "chain": ["--rt", "--rt-plan", "chain"],
@@ -35,19 +37,11 @@ VARIANTS = {
 
 def misses_after(events, startup_s):
     """Missed deadlines (all services, all topics) counted after sim time startup_s."""
-    last, late = {}, 0
     try:
-        lines = open(events).read().splitlines()
+        incs = kite_events.deadline_increments(events)
     except OSError:
         return None
-    for line in lines:
-        w = line.split()
-        if len(w) >= 7 and w[1] == "deadline":
-            key, n, t = (w[2], w[3]), int(w[4]), float(w[6])
-            if t > startup_s:
-                late += n - last.get(key, 0)
-            last[key] = n
-    return late
+    return sum(n for _, _, _, n, sim in incs if sim is not None and sim > startup_s)
 
 
 def main():

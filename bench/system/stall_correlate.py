@@ -17,6 +17,9 @@ import bisect
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import kite_events  # noqa: E402
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -25,23 +28,12 @@ def main():
     ap.add_argument("--window-s", type=float, default=0.7)
     ap.add_argument("--over-ms", type=float, default=5.0)
     a = ap.parse_args()
-    events = []
-    with open(os.path.join(a.run_dir, "events.log")) as f:
-        for line in f:
-            w = line.split()
-            if len(w) >= 5 and w[1] == "deadline":
-                events.append((int(w[0]), w[2], w[3]))
-    gaps = {}
-    with open(a.probe_log) as f:
-        for line in f:
-            t, cpu, us = line.split()
-            if float(us) > a.over_ms * 1000.0:
-                gaps.setdefault(int(cpu), []).append((int(t), float(us)))
+    events = [(t, svc, topic)
+              for t, svc, topic, _, _ in kite_events.deadline_counts(os.path.join(a.run_dir, "events.log"))]
+    gaps = kite_events.probe_gaps(a.probe_log, a.over_ms * 1000.0)
     if not events:
         print("no missed deadlines in the run")
         return 0
-    for g in gaps.values():
-        g.sort()
     win = int(a.window_s * 1e9)
     episodes = []
     for t, svc, topic in sorted(events):
