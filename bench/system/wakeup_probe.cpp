@@ -20,11 +20,14 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,30 +95,22 @@ int main(int argc, char** argv) {
   int priority = 46;
   std::int64_t period_us = 1000;
   std::string log_path;
-  for (int i = 1; i < argc; i += 2) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {  // a lone flag (--help, a missing value): the usage, no probe
-      std::fprintf(stderr, "usage: %s [--seconds S] [--priority P] [--period-us U] [--log FILE]\n",
-                   argv[0]);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-    if (a == "--seconds") {
-      seconds = std::atof(argv[i + 1]);
-    } else if (a == "--priority") {
-      priority = std::atoi(argv[i + 1]);
-    } else if (a == "--period-us") {
-      period_us = std::atoll(argv[i + 1]);
-    } else if (a == "--log") {
-      log_path = argv[i + 1];
-    } else {
-      std::fprintf(stderr, "usage: %s [--seconds S] [--priority P] [--period-us U] [--log FILE]\n",
-                   argv[0]);
-      return 2;
-    }
-  }
-  if (seconds <= 0.0 || priority < 1 || priority > 99 || period_us < 100) {
-    std::fprintf(stderr, "seconds > 0, priority 1..99, period >= 100 us\n");
-    return 2;
+  CLI::App app{"How long can this machine keep a SCHED_FIFO thread from running?"};
+  app.add_option("--seconds", seconds, "[s] how long to probe")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--priority", priority, "SCHED_FIFO priority of the probe threads")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+  app.add_option("--period-us", period_us, "[us] wake-up period")
+      ->check(CLI::Range(std::int64_t{100}, std::numeric_limits<std::int64_t>::max()))
+      ->capture_default_str();
+  app.add_option("--log", log_path, "write every gap over 2 ms: <realtime ns> <cpu> <gap us>");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help or the error
+    return rc == 0 ? 0 : 2;
   }
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) std::fprintf(stderr, "mlockall refused\n");
   const int ncpu = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
