@@ -56,9 +56,13 @@ struct MpcSettings {
   // Warm start on one complementarity level warm_mu = 1e-3 (rows active at the last
   // solution keep lam, inactive ones keep t, the other variable is warm_mu / it) with
   // floor 3e-3, instead of flooring t and lam at 1e-2: guidance-bench mean iterations
-  // 5.70 -> 5.37, p99 11 -> 8. warm_mu = 1e-5 gave 4.12 there, but in the closed loop
-  // (kite-fly, 3 scenarios x 2 seeds) its warm starts failed when a bound became active
-  // (max 28-34 iterations, warm attempt + cold restart; 1e-3: max 10-14). Cold starts
+  // 5.70 -> 5.37, p99 11 -> 8. Then warm_mu = 1e-5 with the stall test warm_min_step =
+  // 0.05: without the stall test, 1e-5 failed in the closed loop when a bound became
+  // active (the attempt crept at steps of 1e-3 to its cap, then the cold restart: max
+  // 28-34 iterations over kite-fly's 3 scenarios x 2 seeds); with it the attempt ends
+  // after 1-3 iterations. kite-fly, 3 scenarios x 2 seeds, mean / p99 / max iterations:
+  // warm_mu 1e-3 4.96 / 7 / 14, 1e-5 with the stall test 4.10 / 6 / 20 (31 of 180 000
+  // solves above 15); guidance-bench 5.37 -> 4.10 (docs/qp-solver.md, "Fourth round"). Cold starts
   // on one complementarity level too (init_centred, init_slack 0.03): --cold-start mean
   // iterations 7.22 -> 6.46, p99 11 -> 9 (seeds 2, 3: 7.17 -> 6.39, 7.13 -> 6.40).
   qp::IpmSettings ipm = default_ipm();
@@ -67,7 +71,8 @@ struct MpcSettings {
     s.tol_gap = 1e-10;
     s.warm_start = true;
     s.init_dual = 0.01;
-    s.warm_mu = 1e-3;
+    s.warm_mu = 1e-5;
+    s.warm_min_step = 0.05;
     s.warm_floor = 3e-3;
     s.init_centred = true;
     s.init_slack = 0.03;

@@ -34,6 +34,7 @@ std::string IpmSettings::validate() const {
   if (warm_max_iterations < 1 || warm_max_iterations > 1000) {
     return "warm_max_iterations must be in [1, 1000]";
   }
+  if (!(warm_min_step >= 0.0 && warm_min_step < 1.0)) return "warm_min_step must be in [0, 1)";
   return "";
 }
 

@@ -71,6 +71,14 @@ struct IpmSettings {
   // Iteration limit of the warm-started attempt before the cold restart, [1, 1000]. Kite
   // sequences converge warm in 3-15 iterations (12 already cut off useful attempts).
   int warm_max_iterations = 20;
+  // Stall test of the warm-started attempt, [0, 1); 0 (default): off. A warm-started
+  // iteration whose step length is below warm_min_step ends the attempt there, and the
+  // same call restarts cold. A shifted iterate on a small complementarity level (warm_mu
+  // 1e-5) that a bound of the new problem cuts off (a bound that became active, a jump of
+  // the state) otherwise creeps on at steps of 1e-3..1e-2 up to warm_max_iterations;
+  // attempts that converge take no step below 0.05 in the kite's closed loop
+  // (docs/qp-solver.md, "Fourth round").
+  double warm_min_step = 0.0;
 
   // Empty when fine, else names the field and its allowed range.
   std::string validate() const;
@@ -135,7 +143,9 @@ class RiccatiIpm {
   void stage_rhs(int i, const double* beta);  // reduced gradients of stage i from beta
   void vector_stage(const Qp& qp, int i);     // affine part p_i, k_i of the value function
   double objective(const Qp& qp) const;
-  void iterate(const Qp& qp, int max_iterations, QpStats* st);  // Mehrotra loop from here
+  // Mehrotra loop from the current iterate; a step shorter than min_step (0: never) ends
+  // it with kMaxIterations.
+  void iterate(const Qp& qp, int max_iterations, double min_step, QpStats* st);
   void save_best();
   void restore_best();
   void write_solution(Solution* sol) const;

@@ -924,17 +924,19 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
   } else {
     cold_start(qp);
   }
-  iterate(qp,
-          warm ? std::min(settings_.max_iterations, settings_.warm_max_iterations)
-               : settings_.max_iterations,
-          &st);
+  if (warm) {
+    iterate(qp, std::min(settings_.max_iterations, settings_.warm_max_iterations),
+            settings_.warm_min_step, &st);
+  } else {
+    iterate(qp, settings_.max_iterations, 0.0, &st);
+  }
   if (warm && st.status != QpStatus::kSolved) {
     // An interior-point warm start can fail when the problem changed a lot since the
-    // last cycle: fall back to a cold start (bounded cost: warm_max_iterations +
-    // max_iterations).
+    // last cycle (it stalls or reaches its cap): fall back to a cold start (bounded cost:
+    // warm_max_iterations + max_iterations).
     const int warm_its = st.iterations;
     cold_start(qp);
-    iterate(qp, settings_.max_iterations, &st);
+    iterate(qp, settings_.max_iterations, 0.0, &st);
     st.iterations += warm_its;
   }
   st.objective = objective(qp);
@@ -944,7 +946,8 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
 }
 
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, QpStats* stp) {
+void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_step,
+                                 QpStats* stp) {
   QpStats& st = *stp;
   st.message = "";
 
@@ -1010,6 +1013,11 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, QpStats* stp)
     // Corrector-centring step on the same factorisation.
     correct(qp, sigma * mu_);
     const double a = std::min(1.0, settings_.step_fraction * forward<false>(qp, &s1, &s2));
+    if (a < min_step) {
+      ++it;  // this iteration's work is done; its step is not taken
+      st.message = "step below warm_min_step (stalled warm start)";
+      break;
+    }
     evaluate<true>(qp, a);  // the step, then the residuals at the new point
   }
   if (st.status != QpStatus::kSolved && best_merit < std::numeric_limits<double>::infinity()) {

@@ -529,5 +529,62 @@ TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
       static_cast<double>(it_warm_c) / n, n);
 }
 
+// A warm start on a small complementarity level (warm_mu 1e-5, the MPC's) after a jump of
+// the state (a gust: the shifted plan now violates bounds whose multipliers are tiny)
+// creeps at short steps; warm_min_step ends such an attempt after a few iterations and
+// the same call restarts cold. Same answers as a cold start either way, and fewer
+// iterations with the stall test, on the jump cycles and over all cycles (a smooth cycle
+// of these tight test families can also stall and then costs a cold start).
+TEST(RiccatiIpm, StalledWarmStartFallsBackEarly) {
+  std::mt19937_64 rng(33);
+  IpmSettings creep;
+  creep.warm_start = true;
+  creep.warm_mu = 1e-5;
+  creep.warm_floor = 3e-3;
+  IpmSettings stall = creep;
+  stall.warm_min_step = 0.05;
+  Solver cold(kH), warm_creep(kH, creep), warm_stall(kH, stall);
+  Sol sc(kH), s1(kH), s2(kH);
+  long jump_creep = 0, jump_stall = 0, smooth_creep = 0, smooth_stall = 0, jumps = 0;
+  for (int seq = 0; seq < 24; ++seq) {
+    Qp qp = testing::make_kite_instance(rng, static_cast<InstanceKind>(seq % 4), kH);
+    warm_creep.reset_warm_start();
+    warm_stall.reset_warm_start();
+    for (int step = 0; step < 8; ++step) {
+      const bool jump = step == 4;
+      const QpStats a = cold.solve(qp, &sc);
+      const QpStats b = warm_creep.solve(qp, &s1);
+      const QpStats c = warm_stall.solve(qp, &s2);
+      ASSERT_EQ(a.status, QpStatus::kSolved);
+      ASSERT_EQ(b.status, QpStatus::kSolved);
+      ASSERT_EQ(c.status, QpStatus::kSolved);
+      EXPECT_NEAR(a.objective, c.objective, 1e-6 * (1.0 + std::abs(a.objective)));
+      EXPECT_NEAR(sc.u[0][0], s2.u[0][0], 1e-3);
+      EXPECT_LE(kkt_violation(qp, s2), 1e-6);
+      if (jump) {
+        jump_creep += b.iterations;
+        jump_stall += c.iterations;
+        ++jumps;
+      } else if (step > 0) {
+        smooth_creep += b.iterations;
+        smooth_stall += c.iterations;
+      }
+      const Qp::VecX x1 = sc.x[1];
+      testing::shift_instance(&qp);
+      qp.x0 = x1;
+      qp.u_prev = sc.u[0];
+      // The cycle after next starts from a state pushed off the plan.
+      if (step == 3) qp.x0 += Qp::VecX(0.12, -0.2);
+    }
+  }
+  std::printf(
+      "jump cycles (%ld): mean iterations warm_mu 1e-5 %.2f, with warm_min_step 0.05 %.2f; "
+      "smooth cycles %.2f / %.2f\n",
+      jumps, static_cast<double>(jump_creep) / jumps, static_cast<double>(jump_stall) / jumps,
+      static_cast<double>(smooth_creep) / (jumps * 6), static_cast<double>(smooth_stall) / (jumps * 6));
+  EXPECT_LT(jump_stall, jump_creep);
+  EXPECT_LT(jump_stall + smooth_stall, jump_creep + smooth_creep);
+}
+
 }  // namespace
 }  // namespace kite::qp
