@@ -183,6 +183,11 @@ TEST(RiccatiIpm, SettingsValidate) {
   IpmSettings s;
   s.max_iterations = 0;
   EXPECT_NE(s.validate().find("max_iterations"), std::string::npos);
+  for (const double v : {-0.1, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    s = IpmSettings();
+    s.warm_min_step = v;
+    EXPECT_NE(s.validate().find("warm_min_step"), std::string::npos) << v;
+  }
   s = IpmSettings();
   s.tol_gap = -1.0;
   EXPECT_NE(s.validate().find("tol_gap"), std::string::npos);
