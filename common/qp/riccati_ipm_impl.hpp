@@ -757,37 +757,43 @@ template <int NX, int NU>
 template <bool kAffine>
 double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
   const int H = horizon_;
-  // Stage recursion: dz_0 = 0 because x_0 and u_{-1} are data. dd_ gets D dv per row.
+  // Stage recursion: dz_0 = [dx_0; du_{-1}] = 0 because x_0 and u_{-1} are data. dd_ gets
+  // D dv per row. The affine pass only needs the row directions: it keeps the primal
+  // direction in dz and leaves du_, dx_, de_, dpi_ (the step's) to the corrector pass.
   VecZ dz = VecZ::Zero();
-  dx_[0].setZero();
   for (int i = 0; i < H; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const VecU du = K_[k] * dz + k_[k];
-    du_[k] = du;
     double* ddu = dd_.data() + k * NB;
     for (int j = 0; j < NU; ++j) {
       const double d = du[j];
-      const double dd = d - (i == 0 ? 0.0 : du_[k - 1][j]);
+      const double dd = d - dz[NX + j];
       ddu[kUmin + j] = d;
       ddu[kUmax + j] = -d;
       ddu[kDumin + j] = dd;
       ddu[kDumax + j] = -dd;
     }
-    const VecX dx = qp.A[k] * dx_[k] + qp.B[k] * du + rdyn_[k];
-    dx_[k + 1] = dx;
+    const VecX dx = qp.A[k] * dz.template head<NX>() + qp.B[k] * du + rdyn_[k];
     dz.template head<NX>() = dx;
     dz.template tail<NU>() = du;
-    dpi_[k + 1] = P_[k + 1].template topRows<NX>() * dz + p_[k + 1].template head<NX>();
+    if constexpr (!kAffine) {
+      du_[k] = du;
+      dx_[k + 1] = dx;
+      dpi_[k + 1] = P_[k + 1].template topRows<NX>() * dz + p_[k + 1].template head<NX>();
+    }
     double* ddx = dd_.data() + (k + 1) * NB;
     for (int j = 0; j < NX; ++j) {
       const double de = -(rte_[k + 1][j] + hxe_[k + 1][j] * dx[j]) * hee_inv_[k + 1][j];
-      de_[k + 1][j] = de;
+      if constexpr (!kAffine) de_[k + 1][j] = de;
       ddx[kXmin + j] = dx[j] + de;
       ddx[kXmax + j] = -dx[j] + de;
       ddx[kEsl + j] = de;
     }
   }
-  du_[static_cast<std::size_t>(H)].setZero();
+  if constexpr (!kAffine) {
+    dx_[0].setZero();
+    du_[static_cast<std::size_t>(H)].setZero();
+  }
   // Rows, two per step in 128-bit vectors (the row arrays have even length): dt = D dv +
   // rp, dlam = -(rc + lam dt)/t = -lam - sig dt (- w in the corrector). Ratio test without
   // a division or a branch per row: t + a dt >= 0 and lam + a dlam >= 0 for all rows iff
@@ -995,11 +1001,11 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_st
       break;
     }
     if (m_ == 0) {
-      // No rows: one Newton step. forward<true> writes only the affine row directions,
-      // so the (inert) row directions the step uses are cleared here.
-      forward<true>(qp, &s1, &s2);
-      std::fill(dt_.begin(), dt_.end(), 0.0);
-      std::fill(dlam_.begin(), dlam_.end(), 0.0);
+      // No rows: one Newton step, the pass of the step's direction with no corrector term
+      // (w = 0: an earlier solve may have left values in the rows that are off now; with
+      // w = 0 their directions are 0).
+      std::fill(w_.begin(), w_.end(), 0.0);
+      forward<false>(qp, &s1, &s2);
       evaluate<true>(qp, 1.0);
       continue;
     }
