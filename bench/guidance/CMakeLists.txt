@@ -6,6 +6,7 @@ if(NOT KITE_BUILD_BENCH)
 endif()
 add_library(kite_guidance_bench_common STATIC bench_common.cpp)
 target_link_libraries(kite_guidance_bench_common PUBLIC kite_mpc kite_planner kite_qp PRIVATE kite_warnings)
+target_include_directories(kite_guidance_bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(guidance-bench guidance_bench.cpp)
 target_link_libraries(guidance-bench PRIVATE kite_guidance_bench_common nlohmann_json::nlohmann_json
@@ -14,3 +15,6 @@ target_link_libraries(guidance-bench PRIVATE kite_guidance_bench_common nlohmann
 add_executable(guidance_benchmark guidance_benchmark.cpp)
 target_link_libraries(guidance_benchmark PRIVATE kite_guidance_bench_common benchmark::benchmark
                       kite_warnings)
+
+kite_test(NAME guidance_bench_common_test SOURCES test/bench_common_test.cpp
+          DEPS kite_guidance_bench_common LABELS unit)

@@ -3,9 +3,84 @@
 #include "planner/figure_eight.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
 
 namespace kite::bench {
+
+Interference probe_interference(double seconds) {
+  using Clock = std::chrono::steady_clock;
+  Interference r;
+  const auto t0 = Clock::now();
+  const auto end = t0 + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(std::max(0.0, seconds)));
+  std::vector<double> gaps;
+  gaps.reserve(1 << 16);
+  double lost = 0.0;
+  auto prev = t0;
+  for (;;) {
+    const auto t = Clock::now();
+    const double d = std::chrono::duration<double, std::micro>(t - prev).count();
+    prev = t;
+    if (d > 2.0) {
+      lost += d;
+      if (gaps.size() < gaps.capacity()) gaps.push_back(d);
+    }
+    if (t >= end) break;
+  }
+  r.seconds = std::chrono::duration<double>(prev - t0).count();
+  if (r.seconds <= 0.0) return r;
+  r.gaps_per_s = static_cast<double>(gaps.size()) / r.seconds;
+  r.lost_fraction = lost / (1e6 * r.seconds);
+  if (!gaps.empty()) {
+    std::sort(gaps.begin(), gaps.end());
+    auto at = [&](double q) {
+      return gaps[static_cast<std::size_t>(q * static_cast<double>(gaps.size() - 1))];
+    };
+    r.gap_p50_us = at(0.5);
+    r.gap_p90_us = at(0.9);
+    r.gap_max_us = gaps.back();
+  }
+  return r;
+}
+
+CostModel fit_cost_model(const std::vector<double>& iterations, const std::vector<double>& us,
+                         std::size_t min_count) {
+  std::map<int, std::vector<double>> by;
+  const std::size_t n = std::min(iterations.size(), us.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::isfinite(iterations[k]) && std::isfinite(us[k])) {
+      by[static_cast<int>(iterations[k])].push_back(us[k]);
+    }
+  }
+  std::vector<double> xs, ys;
+  for (auto& [it, v] : by) {
+    if (v.size() < std::max<std::size_t>(min_count, 1)) continue;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    xs.push_back(it);
+    ys.push_back(*mid);
+  }
+  CostModel m;
+  if (xs.size() < 2) return m;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    mx += xs[k];
+    my += ys[k];
+  }
+  mx /= static_cast<double>(xs.size());
+  my /= static_cast<double>(xs.size());
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    sxy += (xs[k] - mx) * (ys[k] - my);
+    sxx += (xs[k] - mx) * (xs[k] - mx);
+  }
+  m.us_per_iteration = sxy / sxx;
+  m.us_fixed = my - m.us_per_iteration * mx;
+  m.points = static_cast<int>(xs.size());
+  return m;
+}
 
 BenchSetup make_setup() {
   BenchSetup s;

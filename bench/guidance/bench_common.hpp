@@ -48,6 +48,33 @@ class TimedSolver final : public mpc::QpSolverInterface {
   double last_cpu_us_ = 0.0;
 };
 
+// What the machine takes from a thread that never blocks: the thread reads the monotonic
+// clock in a tight loop for `seconds` and every step between two reads above 2 us is a
+// gap (the thread was interrupted or its vCPU descheduled). On this VM: about 1300 gaps
+// per second of 10-30 us on an idle machine, invisible to the guest's interrupt counts
+// (docs/qp-solver.md, "Fourth round"). A solve of T us is hit with probability about
+// gaps_per_s * T, which sets the single-run p99 of short solves.
+struct Interference {
+  double seconds = 0.0;
+  double gaps_per_s = 0.0;
+  double gap_p50_us = 0.0;
+  double gap_p90_us = 0.0;
+  double gap_max_us = 0.0;
+  double lost_fraction = 0.0;  // time in gaps / probe time
+};
+Interference probe_interference(double seconds);
+
+// Least-squares line through the median QP time per iteration count (counts seen at least
+// min_count times): the solver's cost per iteration and per solve at that moment. Fewer
+// than two such counts: points = 0 and both figures 0.
+struct CostModel {
+  double us_per_iteration = 0.0;
+  double us_fixed = 0.0;
+  int points = 0;
+};
+CostModel fit_cost_model(const std::vector<double>& iterations, const std::vector<double>& us,
+                         std::size_t min_count = 50);
+
 struct BenchSetup {
   planner::ReferencePath path;
   model::ModelParams params;

@@ -102,6 +102,9 @@ int main(int argc, char** argv) {
       kite::mpc::make_default_solver(setup.settings.horizon, setup.settings.ipm));
   mpc.set_solver(&solver);
 
+  // The machine's interference just before and after the timed run (the VM's speed and
+  // interruptions change over minutes; docs/qp-solver.md, "Fourth round").
+  const kite::bench::Interference before = kite::bench::probe_interference(0.3);
   kite::bench::Sampler sampler(setup, seed);
   std::vector<double> qp_us, step_us, qp_cpu, step_cpu, iters, gammas;
   // The same split by the kind of step: the first step of each segment (global search,
@@ -156,6 +159,9 @@ int main(int argc, char** argv) {
     max_distance = std::max(max_distance, out.ref_distance);
     xi = sampler.advance(xi, out.gamma_cmd);
   }
+
+  const kite::bench::Interference after = kite::bench::probe_interference(0.3);
+  const kite::bench::CostModel cost = kite::bench::fit_cost_model(iters_cont, qp_cpu_cont);
 
   // Repetitions 2..N re-run the same sequence (fresh MPC, solver and sampler: the same
   // states and commands when the guidance is deterministic) and keep the per-step minimum
@@ -297,6 +303,20 @@ int main(int argc, char** argv) {
         {"continued_steps",
          {{"qp_solve_cpu_us", fig(qp_min_cont)}, {"guidance_step_cpu_us", fig(step_min_cont)}}}};
   }
+  // The solver's cost at the moment of this run (continued steps: median QP CPU time per
+  // iteration count, fitted line) and the interference the run sat in.
+  j["qp_cost_model"] = {{"us_per_iteration", cost.us_per_iteration},
+                        {"us_fixed", cost.us_fixed},
+                        {"iteration_counts_fitted", cost.points}};
+  auto interference = [](const kite::bench::Interference& r) {
+    return nlohmann::json{{"probe_s", r.seconds},
+                          {"gaps_over_2us_per_s", r.gaps_per_s},
+                          {"gap_p50_us", r.gap_p50_us},
+                          {"gap_p90_us", r.gap_p90_us},
+                          {"gap_max_us", r.gap_max_us},
+                          {"lost_fraction", r.lost_fraction}};
+  };
+  j["machine_interference"] = {{"before", interference(before)}, {"after", interference(after)}};
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -311,6 +331,11 @@ int main(int argc, char** argv) {
               << "\n"
               << "iterations        p50 " << j["iterations"]["p50"] << "  max "
               << j["iterations"]["max"] << "\n"
+              << "qp cost model     " << cost.us_per_iteration << " us/iteration + "
+              << cost.us_fixed << " us\n"
+              << "interference      " << before.gaps_per_s << " gaps/s (p50 " << before.gap_p50_us
+              << " us) before, " << after.gaps_per_s << " gaps/s (p50 " << after.gap_p50_us
+              << " us) after\n"
               << "samples " << samples << ", not solved " << not_solved << ", fallbacks "
               << fallbacks << "\n";
   }
