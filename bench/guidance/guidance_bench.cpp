@@ -309,12 +309,9 @@ int main(int argc, char** argv) {
                         {"us_fixed", cost.us_fixed},
                         {"iteration_counts_fitted", cost.points}};
   auto interference = [](const kite::bench::Interference& r) {
-    return nlohmann::json{{"probe_s", r.seconds},
-                          {"gaps_over_2us_per_s", r.gaps_per_s},
-                          {"gap_p50_us", r.gap_p50_us},
-                          {"gap_p90_us", r.gap_p90_us},
-                          {"gap_max_us", r.gap_max_us},
-                          {"lost_fraction", r.lost_fraction}};
+    return nlohmann::json{{"probe_s", r.seconds},       {"gaps_over_2us_per_s", r.gaps_per_s},
+                          {"gap_p50_us", r.gap_p50_us}, {"gap_p90_us", r.gap_p90_us},
+                          {"gap_max_us", r.gap_max_us}, {"lost_fraction", r.lost_fraction}};
   };
   j["machine_interference"] = {{"before", interference(before)}, {"after", interference(after)}};
   if (json) {

@@ -952,8 +952,7 @@ QpStats RiccatiIpm<NX, NU>::solve(const Qp& qp, Solution* sol) noexcept {
 }
 
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_step,
-                                 QpStats* stp) {
+void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_step, QpStats* stp) {
   QpStats& st = *stp;
   st.message = "";
 

@@ -586,7 +586,8 @@ TEST(RiccatiIpm, StalledWarmStartFallsBackEarly) {
       "jump cycles (%ld): mean iterations warm_mu 1e-5 %.2f, with warm_min_step 0.05 %.2f; "
       "smooth cycles %.2f / %.2f\n",
       jumps, static_cast<double>(jump_creep) / jumps, static_cast<double>(jump_stall) / jumps,
-      static_cast<double>(smooth_creep) / (jumps * 6), static_cast<double>(smooth_stall) / (jumps * 6));
+      static_cast<double>(smooth_creep) / (jumps * 6),
+      static_cast<double>(smooth_stall) / (jumps * 6));
   EXPECT_LT(jump_stall, jump_creep);
   EXPECT_LT(jump_stall + smooth_stall, jump_creep + smooth_creep);
 }
