@@ -485,6 +485,14 @@ TEST(RiccatiIpm, CentredColdStartGivesTheSameSolution) {
               static_cast<double>(it_plain) / n, static_cast<double>(it_centred) / n, n);
 }
 
+// The next MPC cycle along the same data: u_0 of the solution s applied, one stage on.
+void next_cycle(Qp* qp, const Sol& s) {
+  const Qp::VecX x1 = s.x[1];
+  testing::shift_instance(qp);
+  qp->x0 = x1;
+  qp->u_prev = s.u[0];
+}
+
 // Warm start from the shifted previous iterate: same answers as a cold start; the
 // iteration counts of both are printed (docs/qp-solver.md quotes them).
 TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
@@ -520,11 +528,7 @@ TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
         it_warm_c += c.iterations;
         ++n;
       }
-      // Next cycle: apply u_0, move one stage along the same data.
-      const Qp::VecX x1 = sc.x[1];
-      testing::shift_instance(&qp);
-      qp.x0 = x1;
-      qp.u_prev = sc.u[0];
+      next_cycle(&qp, sc);
     }
   }
   std::printf(
@@ -574,10 +578,7 @@ TEST(RiccatiIpm, StalledWarmStartFallsBackEarly) {
         smooth_creep += b.iterations;
         smooth_stall += c.iterations;
       }
-      const Qp::VecX x1 = sc.x[1];
-      testing::shift_instance(&qp);
-      qp.x0 = x1;
-      qp.u_prev = sc.u[0];
+      next_cycle(&qp, sc);
       // The cycle after next starts from a state pushed off the plan.
       if (step == 3) qp.x0 += Qp::VecX(0.12, -0.2);
     }
