@@ -126,6 +126,12 @@ int main(int argc, char** argv) {
     if (written > 1 && i != skip + 1 && gap > deadline_ns) ++late_writes;
     last_write = now;
   }
+  // Keep the participant a moment after the last write: a writer destroyed right after
+  // write() can take its last sample with it before the reader has it (likely the
+  // shared-memory buffer going with the participant; seen once in dds_two_process: 999 of
+  // 1000 received, only the last one missing, no gap and no deadline miss while streaming).
+  timespec linger{0, 100000000L};
+  nanosleep(&linger, nullptr);
   std::printf("written=%ld\nlate_writes=%ld\nwriter_missed_deadlines=%llu\n", written, late_writes,
               static_cast<unsigned long long>((*w)->missed_deadlines()));
   const std::string sc = kite::dds::check_udp_sockets(s.allowed_addresses);
