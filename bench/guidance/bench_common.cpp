@@ -99,6 +99,13 @@ BenchSetup make_setup() {
   return s;
 }
 
+std::string configure_mpc(mpc::PathFollowingMpc* mpc, const BenchSetup& setup) {
+  std::string e = mpc->configure(setup.settings, mpc::kMaxDelaySteps);
+  if (e.empty()) e = mpc->set_params(setup.params);
+  if (e.empty()) e = mpc->set_reference(setup.path, 1);
+  return e;
+}
+
 model::Vec2 Sampler::start_segment(mpc::PathFollowingMpc* mpc) {
   const planner::ReferencePath& path = setup_.path;
   const int n = path.size();

@@ -85,6 +85,10 @@ struct BenchSetup {
 // Paper example: K = -2, t_d = 0.6 s, v = 25 m/s, r = 150 m, l_r = 0.99 rad/s, H = 30.
 BenchSetup make_setup();
 
+// Configures mpc for the set-up (settings, model parameters, path as path id 1). Empty when
+// fine, else the first error.
+std::string configure_mpc(mpc::PathFollowingMpc* mpc, const BenchSetup& setup);
+
 // One sample: a state, the command history of that step (oldest first) and whether the
 // reference index is continued from the previous sample (false: a new segment).
 struct Sample {

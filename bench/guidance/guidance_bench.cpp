@@ -91,10 +91,7 @@ int main(int argc, char** argv) {
   if (init_dual > 0.0) setup.settings.ipm.init_dual = init_dual;
   if (step_fraction > 0.0) setup.settings.ipm.step_fraction = step_fraction;
   kite::mpc::PathFollowingMpc mpc;
-  std::string e = mpc.configure(setup.settings, kite::mpc::kMaxDelaySteps);
-  if (e.empty()) e = mpc.set_params(setup.params);
-  if (e.empty()) e = mpc.set_reference(setup.path, 1);
-  if (!e.empty()) {
+  if (const std::string e = kite::bench::configure_mpc(&mpc, setup); !e.empty()) {
     std::cerr << "guidance-bench: " << e << "\n";
     return 1;
   }
@@ -170,10 +167,7 @@ int main(int argc, char** argv) {
   bool repeat_identical = true;
   for (int rep = 1; rep < repeat; ++rep) {
     kite::mpc::PathFollowingMpc mpc_r;
-    std::string err = mpc_r.configure(setup.settings, kite::mpc::kMaxDelaySteps);
-    if (err.empty()) err = mpc_r.set_params(setup.params);
-    if (err.empty()) err = mpc_r.set_reference(setup.path, 1);
-    if (!err.empty()) {
+    if (const std::string err = kite::bench::configure_mpc(&mpc_r, setup); !err.empty()) {
       std::cerr << "guidance-bench: " << err << "\n";
       return 1;
     }

@@ -12,9 +12,7 @@ struct Fixture {
   std::vector<kite::model::Vec2> states;
   std::vector<std::vector<double>> histories;
   Fixture() {
-    mpc.configure(setup.settings, kite::mpc::kMaxDelaySteps);
-    mpc.set_params(setup.params);
-    mpc.set_reference(setup.path, 1);
+    if (setup.error.empty()) setup.error = kite::bench::configure_mpc(&mpc, setup);
   }
 };
 
