@@ -205,8 +205,10 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
   # every host's address, the same list on every host (Fast DDS binds the local ones).
   allowed_addresses: [127.0.0.1]
   initial_peers: []               # unicast discovery peers, a subset of allowed_addresses; [] = all
-  shared_memory: true             # also the SHM transport (same host only)
-  data_sharing: true              # 100 Hz topics by data-sharing within a host (Fast DDS AUTO); false: off
+  # Shared memory between processes, both off: in Fast DDS 2.9 a killed or crashed process can
+  # leave an interprocess mutex of either locked and stall or abort its peers (docs/dds.md).
+  shared_memory: false            # true: also the SHM transport (same host only)
+  data_sharing: false             # true: 100 Hz topics by data-sharing within a host (Fast DDS AUTO)
   max_initial_peers_range: 32     # participants per address reachable by unicast discovery, 1..120
   lease_duration_s: 3.0           # a silent participant is dropped after this, 0.5..60 s
   announcement_period_s: 1.0      # participant announcements, < lease_duration_s

@@ -26,11 +26,14 @@ struct DdsSettings {
   // Unicast discovery peers (simple discovery): a subset of allowed_addresses; empty means
   // all of them. E.g. a host that should only announce itself to the hosts it talks to.
   std::vector<std::string> initial_peers;
-  bool shared_memory = true;  // also add the SHM transport (same host only)
-  // Data-sharing delivery (Fast DDS AUTO: used between endpoints of one host when the type
-  // is bounded and unkeyed, as all 100 Hz types are) for the periodic topics; false turns
-  // it off, so that samples go through the transports (SHM / UDP). A lever to measure.
-  bool data_sharing = true;
+  // Shared memory between processes: the SHM transport, and data-sharing delivery (Fast DDS
+  // AUTO: between endpoints of one host when the type is bounded and unkeyed, as all 100 Hz
+  // types are) for the periodic topics. Both off by default: in Fast DDS 2.9 either one lets
+  // a SIGKILLed or crashed process leave an interprocess mutex locked, and the processes it
+  // talked to then stall or abort ("Interprocess mutex timeout when locking"; measured with
+  // tests/dds/kill_survival_test.sh, docs/dds.md). UDP on loopback shares nothing.
+  bool shared_memory = false;  // add the SHM transport (same host only)
+  bool data_sharing = false;   // data-sharing for the periodic topics
   uint32_t max_initial_peers_range =
       32;  // [-] participants per host reachable by unicast discovery, 1..120
   double lease_duration_s =

@@ -60,7 +60,7 @@ fdds::TopicQos topic_qos(const TopicSpec& spec) {
 fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_kind(q, spec, s);
-  if (spec.kind == TopicKind::kPeriodic && !s.data_sharing) q.data_sharing().off();
+  if (!s.data_sharing) q.data_sharing().off();
   // Let the (unbounded-size) sequences of generated types reuse their memory.
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
@@ -70,7 +70,7 @@ fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
 fdds::DataReaderQos reader_qos(const TopicSpec& spec, const DdsSettings& s) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_kind(q, spec, s);
-  if (spec.kind == TopicKind::kPeriodic && !s.data_sharing) q.data_sharing().off();
+  if (!s.data_sharing) q.data_sharing().off();
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;

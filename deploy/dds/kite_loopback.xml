@@ -4,7 +4,8 @@
   Fast DDS based viewers):
     SKIP_DEFAULT_XML_FILE=1 FASTRTPS_DEFAULT_PROFILES_FILE=deploy/dds/kite_loopback.xml <tool>
   It is the same profile that common/dds/participant.cpp builds in code (the services never
-  read this file): builtin transports off, SHM + UDPv4 whitelisted to 127.0.0.1, unicast
+  read this file): builtin transports off, UDPv4 whitelisted to 127.0.0.1 (no SHM: a killed
+  process can leave its mutexes locked, docs/dds.md), unicast
   metatraffic and initial peers on 127.0.0.1 only (hence no multicast locator),
   maxInitialPeersRange 32, participant lease 3 s / announcement 1 s.
   Checked by common/dds/test/qos_check_test.cpp (loaded with the library, QoS checked in
@@ -15,10 +16,6 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>kite_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>kite_udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -34,7 +31,6 @@
         <name>kite_tool</name>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>kite_shm</transport_id>
           <transport_id>kite_udp_loopback</transport_id>
         </userTransports>
         <builtin>

@@ -38,3 +38,12 @@ if(KITE_BUILD_TESTS AND FASTDDS_CLI)
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(dds_discovery_server PROPERTIES LABELS integration TIMEOUT 60)
 endif()
+
+# A SIGKILLed participant must not take the others down (kill_survival_test.sh): a victim
+# writer killed 100 times beside a reader and a steady writer, default DDS settings.
+if(KITE_BUILD_TESTS)
+  add_test(NAME dds_kill_survival
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/kill_survival_test.sh ${CMAKE_BINARY_DIR}/bin 100)
+  set_tests_properties(dds_kill_survival PROPERTIES LABELS integration TIMEOUT 120)
+endif()

@@ -40,9 +40,14 @@ inline std::vector<std::string> arg_list(int argc, char** argv, const char* name
   return out;
 }
 
-// Applies --allowed LIST and --discovery-server ADDRESS:PORT to the settings.
+// Applies --allowed LIST, --discovery-server ADDRESS:PORT and the flags --shm (add the SHM
+// transport) and --data-sharing (both off by default, DdsSettings) to the settings.
 inline void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
   if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--shm") == 0) s.shared_memory = true;
+    if (std::strcmp(argv[i], "--data-sharing") == 0) s.data_sharing = true;
+  }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
     const std::string v = argv[i + 1];

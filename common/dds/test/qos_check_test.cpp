@@ -139,7 +139,9 @@ TEST(QosCheck, ProfileIsLeanOnTimersAndPeers) {
   EXPECT_EQ(b.discovery_config.leaseDuration_announcementperiod.seconds, 1);
   EXPECT_EQ(udp_transport(q).maxInitialPeersRange, 32u);
   EXPECT_FALSE(q.transport().use_builtin_transports);
-  EXPECT_EQ(q.transport().user_transports.size(), 2u);  // SHM + UDPv4
+  EXPECT_EQ(q.transport().user_transports.size(), 1u);  // UDPv4 only: no SHM by default
+  s.shared_memory = true;
+  EXPECT_EQ(build_participant_qos(s, "name").transport().user_transports.size(), 2u);
 }
 
 TEST(QosCheck, InitialPeersSubsetOfTheAllowedAddresses) {
@@ -161,14 +163,14 @@ TEST(QosCheck, InitialPeersSubsetOfTheAllowedAddresses) {
   EXPECT_NE(s.validate().find("dds.initial_peers"), std::string::npos);
 }
 
-TEST(TopicQos, DataSharingAutoOnPeriodicTopicsUnlessOff) {
-  DdsSettings s;
-  EXPECT_EQ(writer_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
-  EXPECT_EQ(reader_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
-  s.data_sharing = false;
+TEST(TopicQos, DataSharingOffUnlessAskedFor) {
+  DdsSettings s;  // default: off on every topic (a killed process must not stall its peers)
   EXPECT_EQ(writer_qos(kKiteState, s).data_sharing().kind(), fdds::OFF);
   EXPECT_EQ(reader_qos(kMeasurement, s).data_sharing().kind(), fdds::OFF);
-  EXPECT_EQ(writer_qos(kReferencePath, s).data_sharing().kind(), fdds::AUTO);  // slow topics
+  EXPECT_EQ(writer_qos(kReferencePath, s).data_sharing().kind(), fdds::OFF);
+  s.data_sharing = true;
+  EXPECT_EQ(writer_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
+  EXPECT_EQ(reader_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
 }
 
 // The shipped XML profile for external tools is the same profile: load it with the
@@ -183,6 +185,7 @@ TEST(QosCheck, ShippedXmlProfilePassesTheCheck) {
   const auto& b = q.wire_protocol().builtin;
   EXPECT_EQ(b.discovery_config.leaseDuration.seconds, 3);
   EXPECT_EQ(udp_transport(q).maxInitialPeersRange, 32u);
+  EXPECT_EQ(q.transport().user_transports.size(), 1u);  // as the code's default: no SHM
 }
 
 TEST(CreateParticipant, RefusesInvalidSettingsBeforeCreatingAnything) {
