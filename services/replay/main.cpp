@@ -422,13 +422,22 @@ class ReplayNode : public kite::service::Node {
       return StepResult::kFailed;
     }
     // Reliable inputs: make sure the last samples arrived before the writers go away.
+    // Best-effort (periodic) inputs have no acknowledgment: linger 100 ms, or a reader can
+    // lose the last sample. Over UDP the participant's removal and the last datagram reach
+    // the reader on different sockets and threads, and a reader unmatched from the writer
+    // first drops the sample (1 in 3 runs of replay_process before this).
+    bool periodic = false;
     for (auto& [id, in] : inputs_) {
       if (in.spec->kind != kite::dds::TopicKind::kPeriodic) {
         in.writer->wait_for_acknowledgments(std::chrono::milliseconds(1000));
+      } else {
+        periodic = true;
       }
     }
     if (!opt_.outputs.empty() && !opt_.lockstep) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    } else if (periodic) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
 
     report_timing(errors_ns);

@@ -126,10 +126,11 @@ int main(int argc, char** argv) {
     if (written > 1 && i != skip + 1 && gap > deadline_ns) ++late_writes;
     last_write = now;
   }
-  // Keep the participant a moment after the last write: a writer destroyed right after
-  // write() can take its last sample with it before the reader has it (likely the
-  // shared-memory buffer going with the participant; seen once in dds_two_process: 999 of
-  // 1000 received, only the last one missing, no gap and no deadline miss while streaming).
+  // Keep the participant a moment after the last write: a best-effort writer destroyed
+  // right after write() can take its last sample with it (seen in dds_two_process: 999 of
+  // 1000 received, only the last one missing). Over UDP the participant's removal and the
+  // last datagram reach the reader on different sockets and threads; unmatched first, the
+  // reader drops the sample (the same in kite-replay, docs/replay.md).
   timespec linger{0, 100000000L};
   nanosleep(&linger, nullptr);
   std::printf("written=%ld\nlate_writes=%ld\nwriter_missed_deadlines=%llu\n", written, late_writes,

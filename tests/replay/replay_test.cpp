@@ -200,6 +200,16 @@ TEST(Recorder, KilledRecorderIsRecoverableToItsLastChunk) {
   EXPECT_EQ(recovered["kite/measurement"].size(), 200u);
 }
 
+// Which recorded sample a sink missed first (for the failure message).
+template <class Recorded>
+std::string first_difference(const std::vector<std::vector<uint8_t>>& got,
+                             const std::vector<Recorded>& recorded) {
+  size_t i = 0;
+  while (i < got.size() && i < recorded.size() && got[i] == recorded[i].data) ++i;
+  return "received " + std::to_string(got.size()) + " of " + std::to_string(recorded.size()) +
+         ", the first difference at recorded sample " + std::to_string(i) + "\n";
+}
+
 // Receives a topic in this process.
 struct Sink {
   std::mutex m;
@@ -246,7 +256,7 @@ TEST(Replay, TimedRemappedStartEnd) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   {
     std::lock_guard<std::mutex> l(sink->m);
-    ASSERT_EQ(sink->data.size(), meas.size());
+    ASSERT_EQ(sink->data.size(), meas.size()) << first_difference(sink->data, meas);
     for (size_t i = 0; i < meas.size(); ++i) EXPECT_EQ(sink->data[i], meas[i].data) << i;
     sink->data.clear();
   }
@@ -337,7 +347,8 @@ TEST(RecorderReplay, DdsSectionOfTheConfig) {
   ASSERT_EQ(wait_exit(rp), 0) << text(rp);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::lock_guard<std::mutex> l(sink->m);
-  EXPECT_EQ(sink->data.size(), 100u) << text(rp);
+  EXPECT_EQ(sink->data.size(), 100u) << first_difference(sink->data, msgs["kite/measurement"])
+                                      << text(rp);
 }
 
 TEST(Replay, LockstepReproducesAndDetectsAChange) {
