@@ -146,8 +146,13 @@ class RiccatiIpm {
   // Mehrotra loop from the current iterate; a step shorter than min_step (0: never) ends
   // it with kMaxIterations.
   void iterate(const Qp& qp, int max_iterations, double min_step, QpStats* st);
-  void save_best();
-  void restore_best();
+  // Where the best iterate by the merit is (the safeguard of iterate()): the current point,
+  // the point before the last step (still in the *_old_ buffers until the next step), or
+  // copied into the *_best_ buffers (only once the merit has risen after it).
+  enum class Best { kNone, kCurrent, kOld, kSaved };
+  void step(const Qp& qp, double alpha, Best* best);  // evaluate<true>, then kCurrent -> kOld
+  void save_old_as_best();
+  void restore(Best best);
   void write_solution(Solution* sol) const;
 
   int horizon_;
@@ -159,13 +164,15 @@ class RiccatiIpm {
   // Iterate. x_[0] = x0, u_[i] for i < H, e_[i] and pi_[i] for i >= 1.
   std::vector<VecX> x_, e_, pi_;
   std::vector<VecU> u_;
-  std::vector<VecX> x_best_, e_best_, pi_best_;  // best iterate so far (safeguard)
-  std::vector<VecU> u_best_;
+  // The point before the last step (a step writes the new point there and swaps: no copy
+  // per iteration) and the best iterate once it had to be kept (safeguard).
+  std::vector<VecX> x_old_, e_old_, pi_old_, x_best_, e_best_, pi_best_;
+  std::vector<VecU> u_old_, u_best_;
   // Per row: 1/0 (row exists), bound value (0 when off), g(v), slack, multiplier,
   // residual g - t, 1/t, sig = lam/t, predictor beta = sig g, corrector term
   // w = (dt_aff dlam_aff - sigma mu)/t, corrector beta + w, D dv, directions.
   std::vector<double> on_, bnd_, g_, t_, lam_, rp_, inv_t_, sig_, beta_, w_, beta_c_, dd_;
-  std::vector<double> dt_, dlam_, dt_aff_, dlam_aff_, t_best_, lam_best_;
+  std::vector<double> dt_, dlam_, dt_aff_, dlam_aff_, t_old_, lam_old_, t_best_, lam_best_;
   // 1/lam (1 on off rows) for the ratio test, and 1 - on.
   std::vector<double> inv_lam_, off_;
 

@@ -62,11 +62,11 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
     return;
   }
   const auto n = static_cast<std::size_t>(horizon_ + 1);
-  for (auto* v : {&x_, &e_, &pi_, &x_best_, &e_best_, &pi_best_, &rdx_, &rde_, &rdyn_, &qxx_, &hxe_,
-                  &hee_inv_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
+  for (auto* v : {&x_, &e_, &pi_, &x_old_, &e_old_, &pi_old_, &x_best_, &e_best_, &pi_best_, &rdx_,
+                  &rde_, &rdyn_, &qxx_, &hxe_, &hee_inv_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
     v->assign(n, VecX::Zero());
   }
-  for (auto* v : {&u_, &u_best_, &rdu_, &rtu_, &rtw_, &du_, &k_}) {
+  for (auto* v : {&u_, &u_old_, &u_best_, &rdu_, &rtu_, &rtw_, &du_, &k_}) {
     v->assign(n, VecU::Zero());
   }
   // Row arrays padded to an even length (two rows per 128-bit vector in forward); the pad
@@ -74,10 +74,10 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
   const auto nr0 = n * static_cast<std::size_t>(NB);
   const auto nr = nr0 + (nr0 & 1U);
   for (auto* v : {&on_, &bnd_, &g_, &lam_, &rp_, &sig_, &beta_, &w_, &beta_c_, &dd_, &dt_, &dlam_,
-                  &dt_aff_, &dlam_aff_, &lam_best_}) {
+                  &dt_aff_, &dlam_aff_, &lam_old_, &lam_best_}) {
     v->assign(nr, 0.0);
   }
-  for (auto* v : {&t_, &inv_t_, &inv_lam_, &off_, &t_best_}) v->assign(nr, 1.0);
+  for (auto* v : {&t_, &inv_t_, &inv_lam_, &off_, &t_old_, &t_best_}) v->assign(nr, 1.0);
   P_.assign(n, MatZ::Zero());
   p_.assign(n, VecZ::Zero());
   K_.assign(n, MatUZ::Zero());
@@ -436,15 +436,25 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
   using detail::inf_norm;
   const int H = horizon_;
   if constexpr (kStep) {
+    // The new point goes into the *_old_ buffers, which are then swapped with the current
+    // ones: the point before the step stays available to the safeguard without a copy.
     for (int i = 0; i <= H; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      if (i < H) u_[k] += alpha * du_[k];
+      u_old_[k] = i < H ? VecU(u_[k] + alpha * du_[k]) : u_[k];
       if (i >= 1) {
-        x_[k] += alpha * dx_[k];
-        e_[k] += alpha * de_[k];
-        pi_[k] += alpha * dpi_[k];
+        x_old_[k] = x_[k] + alpha * dx_[k];
+        e_old_[k] = e_[k] + alpha * de_[k];
+        pi_old_[k] = pi_[k] + alpha * dpi_[k];
+      } else {
+        x_old_[k] = x_[k];
+        e_old_[k] = e_[k];
+        pi_old_[k] = pi_[k];
       }
     }
+    std::swap(x_, x_old_);
+    std::swap(u_, u_old_);
+    std::swap(e_, e_old_);
+    std::swap(pi_, pi_old_);
   }
   double rp = 0.0, rd = 0.0, scale = data_scale_, comp = 0.0, lam_max = 0.0;
   detail::V2 rp2 = {0.0, 0.0}, comp2 = {0.0, 0.0}, lmax2 = {0.0, 0.0};
@@ -453,8 +463,12 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
     const std::size_t o = k * NB;
     const double* on = on_.data() + o;
     const double* b = bnd_.data() + o;
-    double* t = t_.data() + o;
-    double* lam = lam_.data() + o;
+    // With kStep the rows' new slack and multiplier are written to the *_old_ buffers
+    // (swapped in at the end); t and lam point to where the current values are.
+    const double* t_now = t_.data() + o;
+    const double* lam_now = lam_.data() + o;
+    double* t = (kStep ? t_old_ : t_).data() + o;
+    double* lam = (kStep ? lam_old_ : lam_).data() + o;
     double g[NB] = {};
     if (i < H) {
       const VecU& w = i == 0 ? qp.u_prev : u_[k - 1];
@@ -492,7 +506,7 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
       double* beta = beta_.data() + o;
       int r = 0;
       for (; r + 1 < NB; r += 2) {
-        V2 tr = detail::load2(t + r), lr = detail::load2(lam + r);
+        V2 tr = detail::load2(t_now + r), lr = detail::load2(lam_now + r);
         if constexpr (kStep) {
           tr += alpha * detail::load2(dt + r);
           lr += alpha * detail::load2(dl + r);
@@ -512,7 +526,7 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
         lmax2 = detail::vmax(lmax2, lr);
       }
       for (; r < NB; ++r) {
-        double tr = t[r], lr = lam[r];
+        double tr = t_now[r], lr = lam_now[r];
         if constexpr (kStep) {
           tr += alpha * dt[r];
           lr += alpha * dl[r];
@@ -567,6 +581,10 @@ void RiccatiIpm<NX, NU>::evaluate(const Qp& qp, double alpha) {
         scale = amax(scale, std::abs(he));
       }
     }
+  }
+  if constexpr (kStep) {
+    std::swap(t_, t_old_);
+    std::swap(lam_, lam_old_);
   }
   // The multipliers of all rows enter the scale of the dual test (off rows are 0).
   res_primal_ = amax(rp, amax(rp2[0], rp2[1]));
@@ -838,25 +856,41 @@ double RiccatiIpm<NX, NU>::forward(const Qp& qp, double* s1, double* s2) {
   return m > 1.0 ? 1.0 / m : 1.0;
 }
 
-// Copies between vectors of equal size reuse their storage: no allocation.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::save_best() {
-  x_best_ = x_;
-  u_best_ = u_;
-  e_best_ = e_;
-  pi_best_ = pi_;
-  t_best_ = t_;
-  lam_best_ = lam_;
+void RiccatiIpm<NX, NU>::step(const Qp& qp, double alpha, Best* best) {
+  evaluate<true>(qp, alpha);
+  if (*best == Best::kCurrent) *best = Best::kOld;
 }
 
+// Copies between vectors of equal size reuse their storage: no allocation.
 template <int NX, int NU>
-void RiccatiIpm<NX, NU>::restore_best() {
-  x_ = x_best_;
-  u_ = u_best_;
-  e_ = e_best_;
-  pi_ = pi_best_;
-  t_ = t_best_;
-  lam_ = lam_best_;
+void RiccatiIpm<NX, NU>::save_old_as_best() {
+  x_best_ = x_old_;
+  u_best_ = u_old_;
+  e_best_ = e_old_;
+  pi_best_ = pi_old_;
+  t_best_ = t_old_;
+  lam_best_ = lam_old_;
+}
+
+// Makes the best iterate the current one (swaps, no copy; kCurrent: nothing to do).
+template <int NX, int NU>
+void RiccatiIpm<NX, NU>::restore(Best best) {
+  if (best == Best::kOld) {
+    std::swap(x_, x_old_);
+    std::swap(u_, u_old_);
+    std::swap(e_, e_old_);
+    std::swap(pi_, pi_old_);
+    std::swap(t_, t_old_);
+    std::swap(lam_, lam_old_);
+  } else if (best == Best::kSaved) {
+    std::swap(x_, x_best_);
+    std::swap(u_, u_best_);
+    std::swap(e_, e_best_);
+    std::swap(pi_, pi_best_);
+    std::swap(t_, t_best_);
+    std::swap(lam_, lam_best_);
+  }
 }
 
 template <int NX, int NU>
@@ -962,6 +996,7 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_st
   st.status = QpStatus::kMaxIterations;
   int it = 0;
   double best_merit = std::numeric_limits<double>::infinity();
+  Best best = Best::kNone;
   auto merit = [&]() {
     return std::max({res_primal_ / settings_.tol_primal,
                      res_dual_ / (settings_.tol_dual * dual_scale_), mu_ / settings_.tol_gap});
@@ -983,7 +1018,10 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_st
     }
     if (mrt < best_merit) {
       best_merit = mrt;
-      save_best();
+      best = Best::kCurrent;
+    } else if (best == Best::kOld) {
+      save_old_as_best();  // the merit rose: keep the point before the step
+      best = Best::kSaved;
     }
     if (mrt > 1e6 * best_merit) {
       st.status = QpStatus::kNumericalError;
@@ -1005,7 +1043,7 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_st
       // w = 0 their directions are 0).
       std::fill(w_.begin(), w_.end(), 0.0);
       forward<false>(qp, &s1, &s2);
-      evaluate<true>(qp, 1.0);
+      step(qp, 1.0, &best);
       continue;
     }
     // Predictor (affine scaling) step. Its complementarity sum(t + a dt)(lam + a dlam)
@@ -1023,11 +1061,13 @@ void RiccatiIpm<NX, NU>::iterate(const Qp& qp, int max_iterations, double min_st
       st.message = "step below warm_min_step (stalled warm start)";
       break;
     }
-    evaluate<true>(qp, a);  // the step, then the residuals at the new point
+    step(qp, a, &best);  // the step, then the residuals at the new point
   }
-  if (st.status != QpStatus::kSolved && best_merit < std::numeric_limits<double>::infinity()) {
-    restore_best();
-    evaluate<false>(qp, 0.0);
+  if (st.status != QpStatus::kSolved && best != Best::kNone) {
+    if (best != Best::kCurrent) {
+      restore(best);
+      evaluate<false>(qp, 0.0);
+    }
     if (best_merit <= 1.0) st.status = QpStatus::kSolved;
   }
   st.primal_residual = res_primal_;
