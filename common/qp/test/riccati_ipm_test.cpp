@@ -395,6 +395,49 @@ TEST(RiccatiIpm, IterationCountsAtDefaults) {
   EXPECT_LE(its_stress.back(), 30);
 }
 
+// The safeguard: a run capped at k iterations returns the best of its iterates by the merit
+// max(rp / tol_primal, rd / (tol_dual scale), mu / tol_gap), and a cold start makes the same
+// iterates in every run. So the merit of the returned point never rises with the cap, and
+// where it stays, the returned point is the earlier one, bit for bit (the restore from the
+// buffers of the point before the step, or from the saved copy). tol_dual 0.5 keeps the dual
+// term (at most 2 rd) below the others, so the merit is known from the stats.
+TEST(RiccatiIpm, IterationLimitReturnsTheBestIterate) {
+  std::mt19937_64 rng(7);
+  IpmSettings s = tight_settings();
+  s.tol_dual = 0.5;
+  int kept = 0, compared = 0;
+  for (int rep = 0; rep < 80; ++rep)
+    for (int kind = 0; kind < 6; ++kind) {
+      const Qp qp = testing::make_kite_instance(rng, static_cast<InstanceKind>(kind), kH);
+      double prev_merit = std::numeric_limits<double>::infinity();
+      std::vector<double> prev_u;
+      for (int cap = 1; cap <= 40; ++cap) {
+        s.max_iterations = cap;
+        Solver solver(kH, s);
+        Sol sol(kH);
+        const QpStats st = solver.solve(qp, &sol);
+        if (st.status == QpStatus::kSolved) break;
+        ASSERT_EQ(st.status, QpStatus::kMaxIterations) << kind << " " << rep << " " << cap;
+        const double merit = std::max(st.primal_residual / s.tol_primal, st.duality_gap / s.tol_gap);
+        std::vector<double> u;
+        for (int i = 0; i < kH; ++i) u.push_back(sol.u[static_cast<std::size_t>(i)][0]);
+        if (2.0 * st.dual_residual < merit && prev_u.size() == u.size()) {
+          ++compared;
+          EXPECT_LE(merit, prev_merit) << kind << " " << rep << " cap " << cap;
+          if (merit == prev_merit) {
+            EXPECT_EQ(u, prev_u) << kind << " " << rep << " cap " << cap;
+            ++kept;
+          }
+        }
+        prev_merit = merit;
+        prev_u = u;
+      }
+    }
+  std::printf("capped runs compared %d, of which kept an earlier iterate %d\n", compared, kept);
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(kept, 0) << "no capped run kept an earlier iterate: the restore was not reached";
+}
+
 // Only some bounds finite, and none at all (then it is one Newton step).
 TEST(RiccatiIpm, NoBoundsIsOneNewtonStep) {
   std::mt19937_64 rng(5);
