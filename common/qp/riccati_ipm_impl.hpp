@@ -62,8 +62,9 @@ RiccatiIpm<NX, NU>::RiccatiIpm(int horizon, IpmSettings settings)
     return;
   }
   const auto n = static_cast<std::size_t>(horizon_ + 1);
-  for (auto* v : {&x_, &e_, &pi_, &x_old_, &e_old_, &pi_old_, &x_best_, &e_best_, &pi_best_, &rdx_,
-                  &rde_, &rdyn_, &qxx_, &hxe_, &hee_inv_, &rte_, &rtx_, &dx_, &de_, &dpi_}) {
+  for (auto* v :
+       {&x_,   &e_,    &pi_,  &x_old_, &e_old_,   &pi_old_, &x_best_, &e_best_, &pi_best_, &rdx_,
+        &rde_, &rdyn_, &qxx_, &hxe_,   &hee_inv_, &rte_,    &rtx_,    &dx_,     &de_,      &dpi_}) {
     v->assign(n, VecX::Zero());
   }
   for (auto* v : {&u_, &u_old_, &u_best_, &rdu_, &rtu_, &rtw_, &du_, &k_}) {

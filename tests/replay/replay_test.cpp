@@ -347,8 +347,8 @@ TEST(RecorderReplay, DdsSectionOfTheConfig) {
   ASSERT_EQ(wait_exit(rp), 0) << text(rp);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::lock_guard<std::mutex> l(sink->m);
-  EXPECT_EQ(sink->data.size(), 100u) << first_difference(sink->data, msgs["kite/measurement"])
-                                      << text(rp);
+  EXPECT_EQ(sink->data.size(), 100u)
+      << first_difference(sink->data, msgs["kite/measurement"]) << text(rp);
 }
 
 TEST(Replay, LockstepReproducesAndDetectsAChange) {

@@ -418,7 +418,8 @@ TEST(RiccatiIpm, IterationLimitReturnsTheBestIterate) {
         const QpStats st = solver.solve(qp, &sol);
         if (st.status == QpStatus::kSolved) break;
         ASSERT_EQ(st.status, QpStatus::kMaxIterations) << kind << " " << rep << " " << cap;
-        const double merit = std::max(st.primal_residual / s.tol_primal, st.duality_gap / s.tol_gap);
+        const double merit =
+            std::max(st.primal_residual / s.tol_primal, st.duality_gap / s.tol_gap);
         std::vector<double> u;
         for (int i = 0; i < kH; ++i) u.push_back(sol.u[static_cast<std::size_t>(i)][0]);
         if (2.0 * st.dual_residual < merit && prev_u.size() == u.size()) {
