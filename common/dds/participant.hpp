@@ -2,11 +2,12 @@
 // code from DdsSettings, and checked after creation (DESIGN.md "DDS stays on loopback").
 //
 // Profile: builtin transports off; UDPv4 with interfaceWhiteList = allowed addresses (plus
-// SHM only when DdsSettings::shared_memory is set: off by default, docs/dds.md); metatraffic unicast locators and initial peers on those addresses (port 0:
-// Fast DDS fills the standard RTPS ports per domain and participant id, initial peers
-// for participant ids 0..max_initial_peers_range-1), hence no multicast locator at all;
-// optional discovery-server client; participant lease 3 s / announcement 1 s.
-// deploy/dds/kite_loopback.xml is the same profile as XML, for external tools.
+// SHM only when DdsSettings::shared_memory is set: off by default, docs/dds.md); metatraffic
+// unicast locators and initial peers on those addresses (port 0: Fast DDS fills the standard RTPS
+// ports per domain and participant id, initial peers for participant ids
+// 0..max_initial_peers_range-1), hence no multicast locator at all; optional discovery-server
+// client; participant lease 3 s / announcement 1 s. deploy/dds/kite_loopback.xml is the same
+// profile as XML, for external tools.
 //
 // Example (a service shell):
 //
