@@ -877,21 +877,17 @@ void RiccatiIpm<NX, NU>::save_old_as_best() {
 // Makes the best iterate the current one (swaps, no copy; kCurrent: nothing to do).
 template <int NX, int NU>
 void RiccatiIpm<NX, NU>::restore(Best best) {
-  if (best == Best::kOld) {
-    std::swap(x_, x_old_);
-    std::swap(u_, u_old_);
-    std::swap(e_, e_old_);
-    std::swap(pi_, pi_old_);
-    std::swap(t_, t_old_);
-    std::swap(lam_, lam_old_);
-  } else if (best == Best::kSaved) {
-    std::swap(x_, x_best_);
-    std::swap(u_, u_best_);
-    std::swap(e_, e_best_);
-    std::swap(pi_, pi_best_);
-    std::swap(t_, t_best_);
-    std::swap(lam_, lam_best_);
-  }
+  auto swap_in = [this](std::vector<VecX>& x, std::vector<VecU>& u, std::vector<VecX>& e,
+                        std::vector<VecX>& pi, std::vector<double>& t, std::vector<double>& lam) {
+    std::swap(x_, x);
+    std::swap(u_, u);
+    std::swap(e_, e);
+    std::swap(pi_, pi);
+    std::swap(t_, t);
+    std::swap(lam_, lam);
+  };
+  if (best == Best::kOld) swap_in(x_old_, u_old_, e_old_, pi_old_, t_old_, lam_old_);
+  if (best == Best::kSaved) swap_in(x_best_, u_best_, e_best_, pi_best_, t_best_, lam_best_);
 }
 
 template <int NX, int NU>
