@@ -425,7 +425,7 @@ class ReplayNode : public kite::service::Node {
     // Best-effort (periodic) inputs have no acknowledgment: linger 100 ms, or a reader can
     // lose the last sample. Over UDP the participant's removal and the last datagram reach
     // the reader on different sockets and threads, and a reader unmatched from the writer
-    // first drops the sample (1 in 3 runs of replay_process before this).
+    // first drops the sample (3 of 8 runs of replay_process before this).
     bool periodic = false;
     for (auto& [id, in] : inputs_) {
       if (in.spec->kind != kite::dds::TopicKind::kPeriodic) {

@@ -175,8 +175,9 @@ TEST(System, EstimatorKilled) {
   // A 1 s outage. With no state the kite is unsteered for the outage plus the restart
   // (process start and DDS discovery about 0.4 s, filter convergence 0.5 s), and gravity
   // turns an unsteered kite towards the ground. At the bottom of the eight (elevation about
-  // 0.2 rad here) 2.9 s of that are not survivable by any steering that follows: with a 2 s
-  // outage 2 of 24 runs crashed (docs/services.md, "Estimator outage"); with 1 s, none did.
+  // 0.2 rad here) 2.9 s of that can leave the kite too low and nose-down for the steering's
+  // rate bound and dead time: with a 2 s outage 2 of 24 runs crashed (docs/services.md,
+  // "Estimator outage"); with 1 s, none of 14 did.
   ASSERT_EQ(kite_run(out, 20, "--rt --fault estimator:12:13"), 0) << "see " << out;
   const uint64_t kill = fault_time(out, "kill");
   const uint64_t restart = fault_time(out, "restart");
