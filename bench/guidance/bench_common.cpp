@@ -9,6 +9,13 @@
 
 namespace kite::bench {
 
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1.0);
+  return v[std::min(k, v.size() - 1)];
+}
+
 Interference probe_interference(double seconds) {
   using Clock = std::chrono::steady_clock;
   Interference r;
@@ -33,15 +40,9 @@ Interference probe_interference(double seconds) {
   if (r.seconds <= 0.0) return r;
   r.gaps_per_s = static_cast<double>(gaps.size()) / r.seconds;
   r.lost_fraction = lost / (1e6 * r.seconds);
-  if (!gaps.empty()) {
-    std::sort(gaps.begin(), gaps.end());
-    auto at = [&](double q) {
-      return gaps[static_cast<std::size_t>(q * static_cast<double>(gaps.size() - 1))];
-    };
-    r.gap_p50_us = at(0.5);
-    r.gap_p90_us = at(0.9);
-    r.gap_max_us = gaps.back();
-  }
+  r.gap_p50_us = percentile(gaps, 0.5);
+  r.gap_p90_us = percentile(gaps, 0.9);
+  r.gap_max_us = percentile(gaps, 1.0);
   return r;
 }
 

@@ -48,6 +48,9 @@ class TimedSolver final : public mpc::QpSolverInterface {
   double last_cpu_us_ = 0.0;
 };
 
+// Nearest-rank percentile, p in (0, 1] (1: the maximum); 0 for an empty vector.
+double percentile(std::vector<double> v, double p);
+
 // What the machine takes from a thread that never blocks: the thread reads the monotonic
 // clock in a tight loop for `seconds` and every step between two reads above 2 us is a
 // gap (the thread was interrupted or its vCPU descheduled). On this VM: about 1300 gaps

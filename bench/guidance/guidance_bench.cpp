@@ -21,12 +21,7 @@
 
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1.0);
-  return v[std::min(k, v.size() - 1)];
-}
+using kite::bench::percentile;
 
 double mean(const std::vector<double>& v) {
   double s = 0.0;
