@@ -537,6 +537,15 @@ void next_cycle(Qp* qp, const Sol& s) {
   qp->u_prev = s.u[0];
 }
 
+// A warm-started solve `st`, `sol` of the cycle's qp gives the cold start's answer.
+void expect_cold_answer(const Qp& qp, const QpStats& cold, const Sol& cold_sol, const QpStats& st,
+                        const Sol& sol) {
+  ASSERT_EQ(st.status, QpStatus::kSolved);
+  EXPECT_NEAR(cold.objective, st.objective, 1e-6 * (1.0 + std::abs(cold.objective)));
+  EXPECT_NEAR(cold_sol.u[0][0], sol.u[0][0], 1e-3);
+  EXPECT_LE(kkt_violation(qp, sol), 1e-6);
+}
+
 // Warm start from the shifted previous iterate: same answers as a cold start; the
 // iteration counts of both are printed (docs/qp-solver.md quotes them).
 TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
@@ -559,13 +568,8 @@ TEST(RiccatiIpm, WarmStartGivesTheSameSolution) {
       const QpStats b = warm.solve(qp, &sw);
       const QpStats c = warm_c.solve(qp, &swc);
       ASSERT_EQ(a.status, QpStatus::kSolved);
-      ASSERT_EQ(b.status, QpStatus::kSolved);
-      ASSERT_EQ(c.status, QpStatus::kSolved);
-      EXPECT_NEAR(a.objective, b.objective, 1e-6 * (1.0 + std::abs(a.objective)));
-      EXPECT_NEAR(sc.u[0][0], sw.u[0][0], 1e-3);
-      EXPECT_NEAR(a.objective, c.objective, 1e-6 * (1.0 + std::abs(a.objective)));
-      EXPECT_NEAR(sc.u[0][0], swc.u[0][0], 1e-3);
-      EXPECT_LE(kkt_violation(qp, swc), 1e-6);
+      ASSERT_NO_FATAL_FAILURE(expect_cold_answer(qp, a, sc, b, sw));
+      ASSERT_NO_FATAL_FAILURE(expect_cold_answer(qp, a, sc, c, swc));
       if (step > 0) {
         it_cold += a.iterations;
         it_warm += b.iterations;
@@ -610,10 +614,7 @@ TEST(RiccatiIpm, StalledWarmStartFallsBackEarly) {
       const QpStats c = warm_stall.solve(qp, &s2);
       ASSERT_EQ(a.status, QpStatus::kSolved);
       ASSERT_EQ(b.status, QpStatus::kSolved);
-      ASSERT_EQ(c.status, QpStatus::kSolved);
-      EXPECT_NEAR(a.objective, c.objective, 1e-6 * (1.0 + std::abs(a.objective)));
-      EXPECT_NEAR(sc.u[0][0], s2.u[0][0], 1e-3);
-      EXPECT_LE(kkt_violation(qp, s2), 1e-6);
+      ASSERT_NO_FATAL_FAILURE(expect_cold_answer(qp, a, sc, c, s2));
       if (jump) {
         jump_creep += b.iterations;
         jump_stall += c.iterations;
