@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs. Idempotent; run as root on a fresh
-# Debian 12 machine. Node packages for the MCAP ecosystem check go into tests/node/
-# (project-local) when npm is present.
+# Debian 12 machine. Node packages for the ecosystem checks go into tests/node/
+# (project-local, from package-lock.json).
 set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
@@ -25,8 +25,14 @@ else
   echo "setup: all Debian packages present"
 fi
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ -f "$here/tests/node/package.json" ] && command -v npm >/dev/null 2>&1; then
-  if [ ! -d "$here/tests/node/node_modules" ]; then
-    (cd "$here/tests/node" && npm install --no-audit --no-fund --silent) || echo "setup: npm install failed; the MCAP ecosystem test will be skipped" >&2
-  fi
+# Node and npm (Debian's, unless the machine already has them) for the ecosystem checks in
+# tests/node: they are part of the suite, so a missing Node is an install step, not a skip.
+if ! command -v npm >/dev/null 2>&1; then
+  echo "setup: installing nodejs npm"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+if [ -f "$here/tests/node/package.json" ] && { [ ! -f "$here/tests/node/node_modules/.package-lock.json" ] || [ "$here/tests/node/package-lock.json" -nt "$here/tests/node/node_modules/.package-lock.json" ]; }; then
+  (cd "$here/tests/node" && npm install --no-audit --no-fund --silent)
 fi
