@@ -1,13 +1,21 @@
 #include "config/config_reader.hpp"
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
+
+#include <cerrno>
+#include <cstring>
+#include <map>
 #include <sstream>
 
 namespace kite::config {
@@ -39,28 +47,43 @@ bool valid_segment(const std::string& s) {
   });
 }
 
-std::string format_node(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "null";
-  std::string out;
-  if (n.IsScalar()) {
-    out = n.Scalar();
+// Appends n to *out as flow YAML, stopping as soon as *out holds more than `limit`
+// characters: the cost is bounded by the limit whatever the node (a shared alias expanded a
+// million times, a deep nesting), as every visited node adds at least one character.
+void append_node(const YAML::Node& n, std::size_t limit, std::string* out) {
+  if (out->size() > limit) return;
+  if (!n.IsDefined() || n.IsNull()) {
+    *out += "null";
+  } else if (n.IsScalar()) {
+    out->append(n.Scalar(), 0, limit + 1 - out->size());  // size() <= limit here
   } else if (n.IsSequence()) {
-    out = "[";
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      if (i > 0) out += ", ";
-      out += format_node(n[i]);
+    *out += "[";
+    bool first = true;
+    for (const auto& e : n) {
+      if (out->size() > limit) return;
+      if (!first) *out += ", ";
+      first = false;
+      append_node(e, limit, out);
     }
-    out += "]";
+    *out += "]";
   } else if (n.IsMap()) {
-    out = "{";
+    *out += "{";
     bool first = true;
     for (const auto& kv : n) {
-      if (!first) out += ", ";
+      if (out->size() > limit) return;
+      if (!first) *out += ", ";
       first = false;
-      out += format_node(kv.first) + ": " + format_node(kv.second);
+      append_node(kv.first, limit, out);
+      *out += ": ";
+      append_node(kv.second, limit, out);
     }
-    out += "}";
+    *out += "}";
   }
+}
+
+std::string format_node(const YAML::Node& n) {
+  std::string out;
+  append_node(n, kMaxShownValue, &out);
   if (out.size() > kMaxShownValue) out = out.substr(0, kMaxShownValue - 3) + "...";
   return out;
 }
@@ -186,6 +209,15 @@ std::string format_list(const std::vector<T>& v) {
 
 struct ConfigReader::Impl {
   YAML::Node root{YAML::NodeType::Map};
+  // Full path of every leaf of root -> the file that set it, or "--set".
+  std::map<std::string, std::string> sources;
+  std::vector<std::string> source_order;  // the files in the order merged, then "--set"
+
+  void note_source(const std::string& source) {
+    if (std::find(source_order.begin(), source_order.end(), source) == source_order.end()) {
+      source_order.push_back(source);
+    }
+  }
 
   enum class Found { kMissing, kYes, kBadParent };
 
@@ -303,7 +335,13 @@ std::string ConfigError::to_string() const {
   } else if (!value.empty()) {
     s = value + ": ";
   }
-  return s + message;
+  s += message;
+  if (source == "--set") {
+    s += " (from --set)";
+  } else if (!source.empty()) {
+    s += " (in " + source + ")";
+  }
+  return s;
 }
 
 std::string format_errors(const std::vector<ConfigError>& errors) {
@@ -357,38 +395,265 @@ ConfigReader& ConfigReader::operator=(ConfigReader&&) noexcept = default;
 
 namespace {
 
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+std::string not_regular(mode_t mode) {
+  return std::string("is ") + file_kind(mode) + ", expected a regular YAML file";
+}
+
+ConfigError file_error(const std::string& option, const std::string& path,
+                       const std::string& message) {
+  return ConfigError{option, path, message, ""};
+}
+
+std::string too_large() {
+  return "larger than " + std::to_string(kMaxFileBytes) + " bytes (" +
+         std::to_string(kMaxFileBytes >> 20) + " MiB), the limit of a config file";
+}
+
 // Reads a whole file, or says why not (as a ConfigError naming the command-line option).
+// Only a regular file of at most kMaxFileBytes: stat() first, then open with O_NONBLOCK
+// (a FIFO that appeared in between never blocks the open) and fstat() the descriptor, so
+// that what is read is what was checked; reading stops one byte past the limit (a file
+// that grows meanwhile, /proc files that report size 0).
 bool read_file(const std::string& path, const std::string& option, std::string* text,
                ConfigError* err) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    *err = ConfigError{option, path, "config file not found"};
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    *err = file_error(option, path,
+                      e == ENOENT ? std::string("config file not found")
+                                  : std::string("cannot open config file: ") + std::strerror(e));
     return false;
   }
-  if (fs::is_directory(path, ec)) {
-    *err = ConfigError{option, path, "is a directory, expected a YAML file"};
+  if (!S_ISREG(st.st_mode)) {
+    *err = file_error(option, path, not_regular(st.st_mode));
     return false;
   }
-  std::ifstream in(path);
-  if (!in) {
-    *err = ConfigError{option, path, "cannot open config file"};
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxFileBytes) {
+    *err = file_error(option, path, too_large());
     return false;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    *err =
+        file_error(option, path, std::string("cannot open config file: ") + std::strerror(errno));
+    return false;
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    *err = file_error(option, path, not_regular(st.st_mode));
+    return false;
+  }
+  text->clear();
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      *err =
+          file_error(option, path, std::string("cannot read config file: ") + std::strerror(errno));
+      return false;
+    }
+    if (n == 0) break;
+    text->append(buf, static_cast<std::size_t>(n));
+    if (text->size() > kMaxFileBytes) {
+      *err = file_error(option, path, too_large());
+      return false;
+    }
+  }
   return true;
+}
+
+// Thrown by BoundsCheck to stop the parser at the first violation.
+struct BoundsExceeded {
+  std::string message;
+};
+
+// A first pass over the document's events, before yaml-cpp builds any node: depth, alias
+// cycles and the expanded size are checked while parsing, and parsing stops at the first
+// violation. Sizes and heights of every closed anchor are kept, so an alias costs O(1)
+// however large its expansion (the "billion laughs" file: 9 anchors of 9 aliases each).
+class BoundsCheck : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                const std::string&) override {
+    leaf(m, a);
+  }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
+    if (a < open_.size() && open_[a]) {
+      throw BoundsExceeded{at(m) + "alias inside its own anchor (a recursive structure)"};
+    }
+    const Closed c = a < closed_.size() ? closed_[a] : Closed{1, 1};
+    add(m, c.size, c.height);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
+    start(m, a);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                  YAML::EmitterStyle::value) override {
+    start(m, a);
+  }
+  void OnMapEnd() override { end(); }
+
+ private:
+  struct Closed {
+    std::uint64_t size;  // nodes, aliases expanded
+    int height;          // levels, 1 for a scalar
+  };
+  struct Frame {
+    YAML::anchor_t anchor;
+    std::uint64_t size;
+    int height;
+  };
+
+  static std::string at(const YAML::Mark& m) {
+    return "line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1) + ": ";
+  }
+  void leaf(const YAML::Mark& m, YAML::anchor_t a) {
+    add(m, 1, 1);
+    close_anchor(a, Closed{1, 1});
+  }
+  void start(const YAML::Mark& m, YAML::anchor_t a) {
+    if (static_cast<int>(stack_.size()) >= kMaxDepth) {
+      throw BoundsExceeded{at(m) + "nested deeper than " + std::to_string(kMaxDepth) + " levels"};
+    }
+    if (a != 0) {
+      if (open_.size() <= a) open_.resize(a + 1, false);
+      open_[a] = true;
+    }
+    count(m, 1);
+    stack_.push_back(Frame{a, 1, 1});
+  }
+  void end() {
+    const Frame f = stack_.back();
+    stack_.pop_back();
+    if (f.anchor != 0) open_[f.anchor] = false;
+    close_anchor(f.anchor, Closed{f.size, f.height});
+    add_to_parent(f.size, f.height);  // counted into total_ as they came
+  }
+  void close_anchor(YAML::anchor_t a, const Closed& c) {
+    if (a == 0) return;
+    if (closed_.size() <= a) closed_.resize(a + 1, Closed{1, 1});
+    closed_[a] = c;
+  }
+  // A node (or an expanded alias) of `size` nodes and `height` levels below the open
+  // frames.
+  void add(const YAML::Mark& m, std::uint64_t size, int height) {
+    if (static_cast<int>(stack_.size()) + height > kMaxDepth + 1) {
+      throw BoundsExceeded{at(m) + "nested deeper than " + std::to_string(kMaxDepth) +
+                           " levels (aliases expanded)"};
+    }
+    count(m, size);
+    add_to_parent(size, height);
+  }
+  void count(const YAML::Mark& m, std::uint64_t size) {
+    total_ += size;  // size <= kMaxNodes + 1: no overflow
+    if (total_ > kMaxNodes) {
+      throw BoundsExceeded{at(m) + "more than " + std::to_string(kMaxNodes) +
+                           " nodes with every alias expanded"};
+    }
+  }
+  void add_to_parent(std::uint64_t size, int height) {
+    if (stack_.empty()) return;
+    Frame& p = stack_.back();
+    p.size = std::min<std::uint64_t>(p.size + size, kMaxNodes + 1);
+    p.height = std::max(p.height, height + 1);
+  }
+
+  std::vector<Frame> stack_;
+  std::vector<bool> open_;
+  std::vector<Closed> closed_;
+  std::uint64_t total_ = 0;
+};
+
+// yaml-cpp's scanner reads a whole run of flow openings ("[[[[...") before the parser sees
+// the first one (each may start a simple key), holding a token per bracket: 2 s and 250 MB
+// for 1 MiB of '['. So the flow nesting is bounded on the raw text first: brackets outside
+// quotes and comments. Brackets inside plain scalars ("a[1]") are counted too, which can
+// only refuse a document that nests 32 of them.
+std::string check_flow_depth(const std::string& yaml) {
+  int depth = 0;
+  int line = 1;
+  int column = 0;
+  char quote = 0;  // ' or " while inside a quoted scalar
+  bool comment = false;
+  char prev = '\n';
+  for (std::size_t i = 0; i < yaml.size(); ++i) {
+    const char c = yaml[i];
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+    } else if (comment) {
+    } else if (quote != 0) {
+      if (c == '\\' && quote == '"') {
+        ++i;  // an escaped character (a newline there is a line too, rare enough to ignore)
+        ++column;
+      } else if (c == quote) {
+        quote = 0;
+      }
+    } else if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
+      comment = true;
+    } else if ((c == '\'' || c == '"') && std::strchr(" \t\n[{,:-?", prev) != nullptr) {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth) {
+        return "line " + std::to_string(line) + ", column " + std::to_string(column) +
+               ": nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+    prev = c;
+  }
+  return "";
+}
+
+// YAML::Load within the bounds above; "" or the error.
+std::string load_bounded(const std::string& yaml, YAML::Node* out) {
+  if (std::string e = check_flow_depth(yaml); !e.empty()) return e;
+  try {
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    BoundsCheck check;
+    parser.HandleNextDocument(check);
+  } catch (const BoundsExceeded& e) {
+    return e.message;
+  } catch (const YAML::Exception& e) {
+    return std::string("malformed YAML: ") + e.what();
+  }
+  try {
+    *out = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    return std::string("malformed YAML: ") + e.what();
+  }
+  return "";
 }
 
 // Parses a document whose top level must be a map (or empty).
 bool parse_document(const std::string& yaml, const std::string& origin, YAML::Node* out,
                     ConfigError* err) {
+  const std::string name = origin.empty() ? "<string>" : origin;
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    *err = ConfigError{"", origin, std::string("malformed YAML: ") + e.what()};
+  if (const std::string e = load_bounded(yaml, &root); !e.empty()) {
+    *err = ConfigError{"", name, e, ""};
     return false;
   }
   if (!root.IsDefined() || root.IsNull()) {
@@ -396,8 +661,8 @@ bool parse_document(const std::string& yaml, const std::string& origin, YAML::No
     return true;
   }
   if (!root.IsMap()) {
-    *err =
-        ConfigError{"", origin, "the top level must be a map of sections, found " + kind_of(root)};
+    *err = ConfigError{"", name, "the top level must be a map of sections, found " + kind_of(root),
+                       ""};
     return false;
   }
   *out = root;
@@ -405,32 +670,53 @@ bool parse_document(const std::string& yaml, const std::string& origin, YAML::No
 }
 
 // yaml-cpp keeps both entries of a repeated key and lookups see the first: a likely slip,
-// so every repeated key is an error (found before merging, which would hide it).
+// so every repeated key is an error (found before merging, which would hide it). The tree
+// is acyclic and at most kMaxDepth deep (load_bounded).
 void find_duplicates(const YAML::Node& map, const std::string& path,
                      std::vector<ConfigError>* out) {
   std::set<std::string> seen;
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) {
-      out->push_back(ConfigError{path, format_node(kv.first), "keys must be plain names"});
+      out->push_back(ConfigError{path, format_node(kv.first), "keys must be plain names", ""});
       continue;
     }
     const std::string full = join_key(path, kv.first.Scalar());
     if (!seen.insert(kv.first.Scalar()).second) {
-      out->push_back(ConfigError{full, "", "duplicate key"});
+      out->push_back(ConfigError{full, "", "duplicate key", ""});
     } else if (kv.second.IsMap()) {
       find_duplicates(kv.second, full, out);
     }
   }
 }
 
-void merge_into(YAML::Node dst, const YAML::Node& src) {
+// Every leaf (a scalar, a list, an empty section) under `path` came from `source`.
+void note_sources(const YAML::Node& n, const std::string& path, const std::string& source,
+                  std::map<std::string, std::string>* sources) {
+  if (n.IsMap() && n.size() > 0) {
+    for (const auto& kv : n)
+      note_sources(kv.second, join_key(path, kv.first.Scalar()), source, sources);
+    return;
+  }
+  // A value replacing a section replaces its leaves' sources too.
+  const std::string p = path + ".";
+  for (auto it = sources->lower_bound(p);
+       it != sources->end() && it->first.compare(0, p.size(), p) == 0;) {
+    it = sources->erase(it);
+  }
+  (*sources)[path] = source;
+}
+
+void merge_into(YAML::Node dst, const YAML::Node& src, const std::string& path,
+                const std::string& source, std::map<std::string, std::string>* sources) {
   for (const auto& kv : src) {
     const std::string key = kv.first.Scalar();
+    const std::string full = join_key(path, key);
     YAML::Node d = dst[key];
     if (d.IsDefined() && d.IsMap() && kv.second.IsMap()) {
-      merge_into(d, kv.second);
+      merge_into(d, kv.second, full, source, sources);
     } else {
       dst[key] = YAML::Clone(kv.second);
+      note_sources(kv.second, full, source, sources);
     }
   }
 }
@@ -441,12 +727,16 @@ void merge_into(YAML::Node dst, const YAML::Node& src) {
 bool ConfigReader::load_file(const std::string& path) {
   origin_ = path;
   impl_->root = YAML::Node(YAML::NodeType::Map);
+  impl_->sources.clear();
+  impl_->source_order.clear();
   return merge_file_as(path, "--config");
 }
 
 bool ConfigReader::load_string(const std::string& yaml, const std::string& origin) {
   origin_ = origin;
   impl_->root = YAML::Node(YAML::NodeType::Map);
+  impl_->sources.clear();
+  impl_->source_order.clear();
   return merge_string(yaml, origin);
 }
 
@@ -456,7 +746,7 @@ bool ConfigReader::merge_file_as(const std::string& path, const std::string& opt
   std::string text;
   ConfigError err;
   if (!read_file(path, option, &text, &err)) {
-    add_error(err.key, err.value, err.message);
+    add_error_from(err.key, err.value, err.message, "");
     return false;
   }
   return merge_string(text, path);
@@ -471,16 +761,17 @@ bool ConfigReader::merge_string(const std::string& yaml, const std::string& orig
   }
   std::vector<ConfigError> dups;
   find_duplicates(root, "", &dups);
-  for (const auto& d : dups) add_error(d.key, d.value, d.message);
+  for (const auto& d : dups) add_error_from(d.key, d.value, d.message, origin);
   if (!dups.empty()) return false;
-  merge_into(impl_->root, root);
+  impl_->note_source(origin);
+  merge_into(impl_->root, root, "", origin, &impl_->sources);
   return true;
 }
 
 bool ConfigReader::apply_override(const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    add_error("--set", assignment, "expected key.path=value");
+    add_error_from("--set", assignment, "expected key.path=value", "");
     return false;
   }
   const std::string key = assignment.substr(0, eq);
@@ -488,23 +779,22 @@ bool ConfigReader::apply_override(const std::string& assignment) {
   const std::vector<std::string> segs = split_key(key);
   for (const auto& s : segs) {
     if (!valid_segment(s)) {
-      add_error(key, text, "--set: malformed key (segments of letters, digits, '_', '-')");
+      add_error_from(key, text, "malformed key (segments of letters, digits, '_', '-')", "--set");
       return false;
     }
   }
   YAML::Node value;
-  try {
-    value = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    add_error(key, text, std::string("--set: value is not valid YAML: ") + e.what());
+  if (const std::string e = load_bounded(text, &value); !e.empty()) {
+    add_error_from(key, text, "value is not valid: " + e, "--set");
     return false;
   }
   if (!value.IsDefined() || value.IsNull()) {
-    add_error(key, text, "--set: empty value");
+    add_error_from(key, text, "empty value", "--set");
     return false;
   }
   if (value.IsMap()) {
-    add_error(key, text, "--set: value must be a scalar or a [list]; set section keys one by one");
+    add_error_from(key, text, "value must be a scalar or a [list]; set section keys one by one",
+                   "--set");
     return false;
   }
   YAML::Node cur;
@@ -516,7 +806,7 @@ bool ConfigReader::apply_override(const std::string& assignment) {
     if (!child.IsDefined() || child.IsNull()) {
       child = YAML::Node(YAML::NodeType::Map);
     } else if (!child.IsMap()) {
-      add_error(key, text, "--set: '" + path + "' is not a section");
+      add_error_from(key, text, "'" + path + "' is not a section", "--set");
       return false;
     }
     cur.reset(child);
@@ -524,10 +814,12 @@ bool ConfigReader::apply_override(const std::string& assignment) {
   const YAML::Node& ccur = cur;
   const YAML::Node existing = ccur[segs.back()];
   if (existing.IsDefined() && existing.IsMap()) {
-    add_error(key, text, "--set: '" + key + "' is a section; set its keys one by one");
+    add_error_from(key, text, "'" + key + "' is a section; set its keys one by one", "--set");
     return false;
   }
   cur[segs.back()] = value;
+  impl_->note_source("--set");
+  note_sources(value, key, "--set", &impl_->sources);
   overridden_.insert(key);
   return true;
 }
@@ -539,11 +831,23 @@ bool ConfigReader::apply_overrides(const std::vector<std::string>& assignments) 
 }
 
 std::string ConfigReader::source_of(const std::string& key) const {
-  // An override of "a.b" also covers "a.b[1]"; overrides never target a section.
-  for (const auto& o : overridden_) {
-    if (key == o || key.rfind(o + "[", 0) == 0) return " (from --set)";
+  if (key.empty()) return "";
+  // "a.b[1]" is an element of the list a.b.
+  const std::string k = key.substr(0, key.find('['));
+  const auto& src = impl_->sources;
+  if (const auto it = src.find(k); it != src.end()) return it->second;
+  // A section: every source of a leaf below it, in the order merged.
+  std::set<std::string> found;
+  const std::string p = k + ".";
+  for (auto it = src.lower_bound(p); it != src.end() && it->first.compare(0, p.size(), p) == 0;
+       ++it) {
+    found.insert(it->second);
   }
-  return "";
+  std::string out;
+  for (const auto& f : impl_->source_order) {
+    if (found.count(f) != 0) out += (out.empty() ? "" : ", ") + f;
+  }
+  return out;
 }
 
 void ConfigReader::record(const std::string& key, const std::string& value, bool from_tree) {
@@ -554,11 +858,17 @@ void ConfigReader::record(const std::string& key, const std::string& value, bool
 
 void ConfigReader::add_error(const std::string& key, const std::string& value,
                              const std::string& message) {
-  const std::string full = message + source_of(key);
+  add_error_from(key, value, message, source_of(key));
+}
+
+void ConfigReader::add_error_from(const std::string& key, const std::string& value,
+                                  const std::string& message, const std::string& source) {
   for (const auto& e : errors_) {
-    if (e.key == key && e.value == value && e.message == full) return;  // once per problem
+    if (e.key == key && e.value == value && e.message == message && e.source == source) {
+      return;  // once per problem
+    }
   }
-  errors_.push_back(ConfigError{key, value, full});
+  errors_.push_back(ConfigError{key, value, message, source});
 }
 
 void ConfigReader::add_validation(const std::string& key, const std::string& message) {

@@ -9,9 +9,15 @@
 //   if (!r.ok()) { print format_errors(r.errors()); exit 2; }
 //
 // Nothing throws to the caller: every problem becomes a ConfigError naming the full key
-// path, the offending value and what is allowed (range with its unit, enum names, list
-// size), so that a user sees all of them at once. A key missing from the YAML leaves the
-// destination untouched, i.e. it keeps the default of its plain settings struct.
+// path, the offending value, what is allowed (range with its unit, enum names, list size)
+// and where the value came from (the file that set it, or --set), so that a user sees all
+// of them at once. A key missing from the YAML leaves the destination untouched, i.e. it
+// keeps the default of its plain settings struct.
+//
+// Input is bounded before yaml-cpp builds anything: only regular files (a FIFO or a device
+// is refused without blocking) of at most kMaxFileBytes, at most kMaxDepth levels of
+// nesting, no alias inside its own anchor (a cycle), at most kMaxNodes nodes with every
+// alias expanded (a "billion laughs" file is refused after reading it once).
 //
 // A bind function for a settings struct looks like
 //   void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
@@ -35,12 +41,23 @@ namespace kite::config {
 // One problem found in the configuration. `key` is the full dotted path ("mpc.horizon",
 // "mpc.q_diag[1]"); empty for problems of the file itself. `value` is the offending value
 // as written (empty when there is none).
+// `source` is where the value came from: the file that set it (the last one, for a key that
+// several files set; all of them for a section), "--set", or empty (a default, or a problem
+// of the file itself, which `value` names).
 struct ConfigError {
   std::string key;
   std::string value;
   std::string message;
-  std::string to_string() const;  // "mpc.horizon = 500: out of range, allowed [1, 128] steps"
+  std::string source;
+  // "mpc.horizon = 500: out of range, allowed [1, 128] steps (in scenario.yaml)",
+  // "... (from --set)".
+  std::string to_string() const;
 };
+
+// Bounds of the configuration input (a file, a string, a --set value).
+inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;  // [bytes] 1 MiB per file
+inline constexpr int kMaxDepth = 32;              // [levels] sections and lists, nested
+inline constexpr std::size_t kMaxNodes = 100000;  // [nodes] per document, aliases expanded
 
 // One error per line, in the order found.
 std::string format_errors(const std::vector<ConfigError>& errors);
@@ -113,12 +130,13 @@ class ConfigReader {
   // Replaces the tree by the file's content. Missing, unreadable or malformed file (or a
   // top level that is not a map) -> error, returns false. An empty file is an empty map.
   bool load_file(const std::string& path);
-  // Same from a string; `origin` names it in messages.
-  bool load_string(const std::string& yaml, const std::string& origin = "<string>");
+  // Same from a string; `origin` names it in messages (empty: "<string>", and the errors of
+  // its values name no source).
+  bool load_string(const std::string& yaml, const std::string& origin = "");
   // Overlays a file on the tree loaded so far (e.g. a scenario over default.yaml): sections
   // merge key by key, any other value replaces the earlier one. Same errors as load_file.
   bool merge_file(const std::string& path);
-  bool merge_string(const std::string& yaml, const std::string& origin = "<string>");
+  bool merge_string(const std::string& yaml, const std::string& origin = "");
 
   // "a.b.c=value": value parsed as a YAML scalar or flow sequence ("[1, 2]"), the path is
   // created if absent. A key that no binding consumes is later reported by
@@ -200,6 +218,8 @@ class ConfigReader {
   bool merge_file_as(const std::string& path, const std::string& option);
   void record(const std::string& key, const std::string& value, bool from_tree);
   std::string source_of(const std::string& key) const;
+  void add_error_from(const std::string& key, const std::string& value, const std::string& message,
+                      const std::string& source);
 
   std::unique_ptr<Impl> impl_;
   std::string origin_;

@@ -130,20 +130,21 @@ struct Loaded {
 
 // Loads `path`, applies the --set `overrides`, binds with bind(r, "", &config) (found by
 // argument-dependent lookup, so any struct with a bind function works) and rejects unknown
-// keys. Never throws; all problems are in .errors.
-// `overlays` are merged over `path` in order (ConfigReader::merge_file) before the overrides.
+// keys. Never throws; all problems are in .errors, each naming the file (or --set) that
+// holds the offending value. `overlays` are merged over `path` in order
+// (ConfigReader::merge_file) before the overrides.
 template <class Config>
 Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overlays,
                            const std::vector<std::string>& overrides) {
   Loaded<Config> out;
   ConfigReader r;
-  bool files_ok = r.load_file(path);
-  for (const auto& o : overlays) files_ok = files_ok && r.merge_file(o);
-  if (files_ok) {
-    r.apply_overrides(overrides);
-    bind(r, "", &out.config);
-    r.check_unknown_keys();
-  }
+  // Every file is read and every value checked even when one file cannot be read or
+  // parsed, so that one run reports every error of every file (each names its file).
+  r.load_file(path);
+  for (const auto& o : overlays) r.merge_file(o);
+  r.apply_overrides(overrides);
+  bind(r, "", &out.config);
+  r.check_unknown_keys();
   out.errors = r.errors();
   out.values = r.values();
   return out;

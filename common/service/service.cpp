@@ -116,7 +116,10 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   // Configuration first: nothing else exists until it is valid.
   const auto loaded = config::load_system_config(config_path, overlays, overrides);
   if (!loaded.ok()) {
-    logger->error("invalid configuration {} ({} error{}):", config_path, loaded.errors.size(),
+    // Each error names the file (or --set) that holds its value; the headline names them all.
+    std::string files = config_path;
+    for (const auto& o : overlays) files += " + " + o;
+    logger->error("invalid configuration {} ({} error{}):", files, loaded.errors.size(),
                   loaded.errors.size() == 1 ? "" : "s");
     for (const auto& e : loaded.errors) logger->error("  {}", e.to_string());
     return kExitConfigError;

@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -14,7 +20,7 @@ enum class Mode { kFixed, kAdaptive };
 
 ConfigReader from(const std::string& yaml) {
   ConfigReader r;
-  EXPECT_TRUE(r.load_string(yaml, "test"));
+  EXPECT_TRUE(r.load_string(yaml));  // no origin: messages name no source
   return r;
 }
 
@@ -194,8 +200,8 @@ TEST(ConfigReader, DuplicateKeyReported) {
   ConfigReader r;
   EXPECT_FALSE(r.load_string("a: 1\nb: {c: 1, c: 2}\na: 2\n", "dup.yaml"));
   ASSERT_EQ(r.errors().size(), 2u) << format_errors(r.errors());
-  EXPECT_EQ(r.errors()[0].to_string(), "b.c: duplicate key");
-  EXPECT_EQ(r.errors()[1].to_string(), "a: duplicate key");
+  EXPECT_EQ(r.errors()[0].to_string(), "b.c: duplicate key (in dup.yaml)");
+  EXPECT_EQ(r.errors()[1].to_string(), "a: duplicate key (in dup.yaml)");
 }
 
 TEST(ConfigReader, SectionExpectedWhereScalarFound) {
@@ -241,7 +247,8 @@ TEST(ConfigReader, OverrideOfUnknownKeyIsNamed) {
   const ConfigError e = only_error(r);
   EXPECT_EQ(e.key, "mpc.horizonn");
   EXPECT_NE(e.message.find("unknown key"), std::string::npos);
-  EXPECT_NE(e.message.find("--set"), std::string::npos);
+  EXPECT_EQ(e.source, "--set");
+  EXPECT_NE(e.to_string().find("(from --set)"), std::string::npos);
   EXPECT_EQ(h, 30);
 }
 
@@ -324,6 +331,202 @@ TEST(ConfigReader, NumberFormatting) {
   EXPECT_EQ(format_number(0.0), "0");
   EXPECT_EQ(format_number(2.5), "2.5");
   EXPECT_EQ(format_number(0.1 + 0.2), "0.30000000000000004");
+}
+
+// --- Bounded input (issue 12): each hostile document is refused quickly, naming the file. --
+
+// The one error of loading `yaml` as "hostile.yaml", and the time it took.
+ConfigError load_error(const std::string& yaml, double* seconds = nullptr) {
+  ConfigReader r;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(r.load_string(yaml, "hostile.yaml"));
+  const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+  if (seconds != nullptr) *seconds = dt.count();
+  return only_error(r);
+}
+
+// 9 anchors of 9 aliases each: 9^9 (387 million) leaves when expanded, in 480 bytes.
+std::string alias_bomb() {
+  std::string y = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    y += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int j = 0; j < 9; ++j) y += (j > 0 ? ", " : "") + prev;
+    y += "]\n";
+  }
+  return y + "mpc: {horizon: *a8}\n";
+}
+
+TEST(ConfigReaderBounds, SelfReferencingAnchorIsRefused) {
+  const ConfigError e = load_error("mpc: &m {horizon: 30, self: *m}\n");
+  EXPECT_EQ(e.value, "hostile.yaml");
+  EXPECT_NE(e.message.find("alias inside its own anchor"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("line 1"), std::string::npos) << e.message;
+  // Indirect: the alias sits two levels below its anchor.
+  EXPECT_NE(load_error("a: &x {b: {c: [1, *x]}}\n").message.find("own anchor"), std::string::npos);
+}
+
+TEST(ConfigReaderBounds, AliasBombIsRefusedBeforeExpanding) {
+  const std::string y = alias_bomb();
+  EXPECT_LT(y.size(), 500u);
+  double s = 0.0;
+  const ConfigError e = load_error(y, &s);
+  EXPECT_NE(e.message.find("more than 100000 nodes"), std::string::npos) << e.message;
+  EXPECT_LT(s, 1.0);  // a correctness bound (minutes without the check), not a speed target
+}
+
+TEST(ConfigReaderBounds, AliasesWithinTheBoundsAreFine) {
+  ConfigReader r = from("base: &b {horizon: 30}\nmpc: *b\nq: &q [1, 2]\nw: *q\n");
+  int h = 0;
+  std::array<double, 2> w{0, 0};
+  EXPECT_TRUE(r.get("mpc.horizon", &h));
+  EXPECT_TRUE(r.get("w", &w));
+  EXPECT_EQ(h, 30);
+  EXPECT_EQ(w[1], 2.0);
+}
+
+TEST(ConfigReaderBounds, DeepNestingIsRefused) {
+  const int n = 100000;
+  double s = 0.0;
+  const ConfigError e = load_error("mpc: " + std::string(n, '[') + std::string(n, ']') + "\n", &s);
+  EXPECT_NE(e.message.find("nested deeper than 32 levels"), std::string::npos) << e.message;
+  EXPECT_LT(s, 1.0);
+  // Block maps too, and through an alias: 20 + 20 levels.
+  std::string block;
+  for (int i = 0; i < 40; ++i) block += std::string(2 * i, ' ') + "k" + std::to_string(i) + ":\n";
+  EXPECT_NE(load_error(block + std::string(80, ' ') + "v\n").message.find("deeper"),
+            std::string::npos);
+  const std::string twenty_open(20, '[');
+  const std::string twenty_close(20, ']');
+  const std::string via_alias =
+      "a: &d " + twenty_open + twenty_close + "\nb: " + twenty_open + "*d" + twenty_close + "\n";
+  EXPECT_NE(load_error(via_alias).message.find("aliases expanded"), std::string::npos);
+  // 31 levels below the top-level map are fine.
+  ConfigReader ok;
+  EXPECT_TRUE(ok.load_string("a: " + std::string(31, '[') + std::string(31, ']') + "\n"))
+      << format_errors(ok.errors());
+}
+
+TEST(ConfigReaderBounds, FormattingAHugeValueIsCutWithoutExpandingIt) {
+  // 8^6 = 262144 leaves below `v`... over the node bound, so build a wide one just under it
+  // and check the message shows a cut value.
+  ConfigReader r = from(
+      "a: &a [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\nb: &b [*a, *a, *a, *a, *a, *a, *a]\n"
+      "c: &c [*b, *b, *b, *b, *b, *b, *b]\nv: [*c, *c, *c, *c, *c, *c, *c]\n");
+  std::string s;
+  EXPECT_FALSE(r.get("v", &s));
+  const ConfigError e = only_error(r);
+  EXPECT_LE(e.value.size(), 80u);
+  EXPECT_EQ(e.value.substr(e.value.size() - 3), "...");
+}
+
+TEST(ConfigReaderBounds, HostileOverrideValues) {
+  ConfigReader r = from("mpc: {horizon: 30}");
+  EXPECT_FALSE(r.apply_override("mpc.horizon=&a [1, *a]"));
+  EXPECT_FALSE(r.apply_override("mpc.horizon=" + std::string(1000, '[')));
+  ASSERT_EQ(r.errors().size(), 2u) << format_errors(r.errors());
+  EXPECT_EQ(r.errors()[0].source, "--set");
+  EXPECT_NE(r.errors()[0].message.find("own anchor"), std::string::npos);
+  EXPECT_NE(r.errors()[1].message.find("deeper"), std::string::npos);
+}
+
+// A scratch directory for file tests, removed at the end.
+class ConfigFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/kite_config_test.XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    for (const auto& f : files_) std::remove(f.c_str());
+    rmdir(dir_.c_str());
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    files_.push_back(path);
+    return path;
+  }
+  std::string dir_;
+  std::vector<std::string> files_;
+};
+
+TEST_F(ConfigFiles, OnlyRegularFilesUnderTheSizeLimit) {
+  const std::string fifo = dir_ + "/fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  files_.push_back(fifo);
+  const std::string big = write("big.yaml", "a: 1\n" + std::string(kMaxFileBytes, '#'));
+  const std::string fits =
+      write("fits.yaml", "a: 1\n" + std::string(kMaxFileBytes - 6, '#') + "\n");
+  struct Case {
+    std::string path;
+    const char* text;
+  };
+  const Case cases[] = {{"/dev/zero", "is a character device"},
+                        {fifo, "is a FIFO"},
+                        {dir_, "is a directory"},
+                        {big, "larger than 1048576 bytes (1 MiB)"}};
+  for (const Case& c : cases) {
+    ConfigReader r;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_FALSE(r.load_file(c.path)) << c.path;
+    const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+    EXPECT_LT(dt.count(), 1.0) << c.path;  // a FIFO must not block, /dev/zero not be read
+    const ConfigError e = only_error(r);
+    EXPECT_EQ(e.key, "--config");
+    EXPECT_EQ(e.value, c.path);
+    EXPECT_NE(e.message.find(c.text), std::string::npos) << e.message;
+  }
+  ConfigReader ok;
+  EXPECT_TRUE(ok.load_file(fits)) << format_errors(ok.errors());
+  ConfigReader overlay;
+  EXPECT_FALSE(overlay.merge_file("/dev/zero"));
+  EXPECT_EQ(only_error(overlay).key, "--overlay");
+}
+
+TEST_F(ConfigFiles, EveryErrorNamesTheFileThatHoldsIt) {
+  const std::string base =
+      write("base.yaml", "mpc: {horizon: 30, r: 1, lm_rad: 2}\nsim: {seed: 1}\n");
+  const std::string scen = write("scenario.yaml", "mpc: {horizon: 500, r: -1, horizn: 3}\n");
+  ConfigReader r;
+  EXPECT_TRUE(r.load_file(base));
+  EXPECT_TRUE(r.merge_file(scen));
+  EXPECT_TRUE(r.apply_override("sim.seed=-4"));
+  int h = 0;
+  int seed = 0;
+  double rr = 0.0;
+  double lm = 0.0;
+  r.get("mpc.horizon", &h, Range<int>{1, 128}, "steps");
+  r.get("mpc.r", &rr, Range<double>::greater_than(0.0));
+  r.get("mpc.lm_rad", &lm, Range<double>::closed(0.0, 1.0), "rad");
+  r.get("sim.seed", &seed, Range<int>::at_least(0));
+  r.add_validation("mpc", "a rule of the section");
+  r.check_unknown_keys();
+  ASSERT_EQ(r.errors().size(), 6u) << format_errors(r.errors());
+  EXPECT_EQ(r.errors()[0].key, "mpc.horizon");
+  EXPECT_EQ(r.errors()[0].source, scen);  // set in both files: the overlay's value counts
+  EXPECT_EQ(r.errors()[1].source, scen);
+  EXPECT_EQ(r.errors()[2].key, "mpc.lm_rad");
+  EXPECT_EQ(r.errors()[2].source, base);  // the overlay left it alone
+  EXPECT_EQ(r.errors()[3].source, "--set");
+  EXPECT_EQ(r.errors()[4].source, base + ", " + scen);  // a section: both files
+  EXPECT_EQ(r.errors()[5].key, "mpc.horizn");
+  EXPECT_EQ(r.errors()[5].to_string(),
+            "mpc.horizn = 3: unknown key (did you mean 'mpc.horizon'?) (in " + scen + ")");
+}
+
+TEST_F(ConfigFiles, ErrorsOfEveryFileAtOnce) {
+  const std::string a = write("a.yaml", "x: {y: 1, y: 2}\n");
+  const std::string b = write("b.yaml", "x: [1\n");
+  ConfigReader r;
+  EXPECT_FALSE(r.load_file(a));
+  EXPECT_FALSE(r.merge_file(b));
+  EXPECT_FALSE(r.merge_file("/dev/null"));
+  ASSERT_EQ(r.errors().size(), 3u) << format_errors(r.errors());
+  EXPECT_EQ(r.errors()[0].source, a);
+  EXPECT_EQ(r.errors()[1].value, b);
+  EXPECT_EQ(r.errors()[2].value, "/dev/null");
 }
 
 }  // namespace
