@@ -52,6 +52,49 @@ kite_cli_test(check_config 0 "^robust\\.be_rad: 0\\.8$" --check-config)
 kite_cli_test(help 0 "--set KEY=VALUE;Exit codes: 0 clean stop, 1 runtime failure, 2 bad" --help)
 kite_cli_test(version 0 "^kite-version [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 
+# Hostile input (issue 12): each is refused with exit 2 and the file named, at once.
+kite_cli_test(recursive_anchor 2 "recursive_anchor\\.yaml: line 2, column 29: alias inside its own anchor"
+              --config ${_data}/recursive_anchor.yaml)
+kite_cli_test(alias_bomb 2 "alias_bomb\\.yaml: line [0-9]+, column [0-9]+: more than 100000 nodes"
+              --overlay ${_data}/alias_bomb.yaml)
+kite_cli_test(set_recursive 2 "mpc\\.horizon = &a \\[\\*a\\]: value is not valid: .*own anchor.*\\(from --set\\)"
+              "--set" "mpc.horizon=&a [*a]")
+# A scenario with three errors: three lines, each naming the overlay (not default.yaml).
+kite_cli_test(overlay_three_errors 2
+              "invalid configuration .*default\\.yaml \\+ .*three_errors\\.yaml .3 errors.;mpc\\.horizon = 500: out of range.*.in .*/three_errors\\.yaml.;mpc\\.lm_rad = 9: out of range.*.in .*/three_errors\\.yaml.;robust\\.be_rad = -1: out of range.*.in .*/three_errors\\.yaml."
+              --overlay ${_data}/three_errors.yaml)
+# Errors of every file at once: a missing overlay does not hide the other overlay's error.
+kite_cli_test(errors_of_every_file 2
+              "--overlay = /nonexistent/a\\.yaml: config file not found;mpc\\.horizn = 31: unknown key.*.in .*unknown_key\\.yaml."
+              --overlay /nonexistent/a.yaml --overlay ${_data}/unknown_key.yaml)
+# kite_hostile_test(NAME KIND OPTION COMMAND...): hostile_input.sh makes the input.
+function(kite_hostile_test name kind option)
+  add_test(NAME config_hostile.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input.sh ${kind} ${option} -- ${ARGN})
+  set_tests_properties(config_hostile.${name} PROPERTIES LABELS integration TIMEOUT 30)
+endfunction()
+foreach(kind deep fifo big dir zero)
+  kite_hostile_test(${kind} ${kind} --config $<TARGET_FILE:kite-version>)
+endforeach()
+kite_hostile_test(overlay_fifo fifo --overlay $<TARGET_FILE:kite-version>)
+if(TARGET kite-fly)
+  foreach(kind deep fifo zero)
+    kite_hostile_test(kite_fly_${kind} ${kind} --scenario $<TARGET_FILE:kite-fly> --out
+                      ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  endforeach()
+  add_test(NAME config_hostile.kite_fly_alias_bomb
+           COMMAND bash ${_expect} 2 "alias_bomb\\.yaml: line [0-9]+, column [0-9]+: more than 100000 nodes"
+                   -- $<TARGET_FILE:kite-fly> --scenario ${_data}/alias_bomb.yaml --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  add_test(NAME config_hostile.kite_fly_three_errors
+           COMMAND bash ${_expect} 2 "mpc\\.horizon = 500.*three_errors\\.yaml"
+                   "mpc\\.lm_rad = 9.*three_errors\\.yaml" "robust\\.be_rad = -1.*three_errors\\.yaml"
+                   -- $<TARGET_FILE:kite-fly> --scenario ${_data}/three_errors.yaml --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  set_tests_properties(config_hostile.kite_fly_alias_bomb config_hostile.kite_fly_three_errors
+                       PROPERTIES LABELS integration TIMEOUT 30)
+endif()
+
 # Lifecycle of run_service through the probe node.
 function(kite_probe_test name rc regexes)
   add_test(NAME service_lifecycle.${name}
