@@ -349,6 +349,16 @@ Loaded<SystemConfig> load_system_config(const std::string& path,
   return load_config<SystemConfig>(path, overlays, overrides);
 }
 
+Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overlays,
+                                        const std::vector<std::string>& overrides,
+                                        const std::vector<InterfaceAddress>& host) {
+  return load_config<SystemConfig>(
+      path, overlays, overrides, [&host](ConfigReader& r, const SystemConfig& c) {
+        check_host_addresses(r, "dds.allowed_addresses", c.dds.allowed_addresses, host);
+      });
+}
+
 std::string format_values(const std::vector<BoundValue>& values) {
   std::string out;
   for (const auto& v : values) {

@@ -14,6 +14,7 @@
 
 #include "cascade/cascade_settings.hpp"
 #include "config/config_reader.hpp"
+#include "config/host_addresses.hpp"
 #include "dds/settings.hpp"
 #include "estimation/identifier.hpp"
 #include "estimation/state_estimator.hpp"
@@ -133,9 +134,10 @@ struct Loaded {
 // keys. Never throws; all problems are in .errors, each naming the file (or --set) that
 // holds the offending value. `overlays` are merged over `path` in order
 // (ConfigReader::merge_file) before the overrides.
-template <class Config>
+// `after_bind(r, config)` adds checks that need more than the files (e.g. this host).
+template <class Config, class AfterBind>
 Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overlays,
-                           const std::vector<std::string>& overrides) {
+                           const std::vector<std::string>& overrides, AfterBind after_bind) {
   Loaded<Config> out;
   ConfigReader r;
   // Every file is read and every value checked even when one file cannot be read or
@@ -144,10 +146,17 @@ Loaded<Config> load_config(const std::string& path, const std::vector<std::strin
   for (const auto& o : overlays) r.merge_file(o);
   r.apply_overrides(overrides);
   bind(r, "", &out.config);
+  after_bind(r, out.config);
   r.check_unknown_keys();
   out.errors = r.errors();
   out.values = r.values();
   return out;
+}
+
+template <class Config>
+Loaded<Config> load_config(const std::string& path, const std::vector<std::string>& overlays,
+                           const std::vector<std::string>& overrides) {
+  return load_config<Config>(path, overlays, overrides, [](ConfigReader&, const Config&) {});
 }
 
 Loaded<SystemConfig> load_system_config(const std::string& path,
@@ -155,6 +164,14 @@ Loaded<SystemConfig> load_system_config(const std::string& path,
 Loaded<SystemConfig> load_system_config(const std::string& path,
                                         const std::vector<std::string>& overlays,
                                         const std::vector<std::string>& overrides);
+// The same, plus the rule that ties the `dds` section to this host: dds.allowed_addresses
+// checked against `host` (check_host_addresses). A service about to create its participant
+// passes local_interface_addresses(); a tool that only reads the files (kite-version,
+// kite-fly, the render test of another host's map) uses the overloads above.
+Loaded<SystemConfig> load_system_config(const std::string& path,
+                                        const std::vector<std::string>& overlays,
+                                        const std::vector<std::string>& overrides,
+                                        const std::vector<InterfaceAddress>& host);
 
 // "key: value" per line, for logs and --version style summaries.
 std::string format_values(const std::vector<BoundValue>& values);

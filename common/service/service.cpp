@@ -114,7 +114,10 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   spdlog::set_default_logger(logger);
 
   // Configuration first: nothing else exists until it is valid.
-  const auto loaded = config::load_system_config(config_path, overlays, overrides);
+  const auto loaded = spec.uses_dds
+                          ? config::load_system_config(config_path, overlays, overrides,
+                                                       config::local_interface_addresses())
+                          : config::load_system_config(config_path, overlays, overrides);
   if (!loaded.ok()) {
     // Each error names the file (or --set) that holds its value; the headline names them all.
     std::string files = config_path;

@@ -14,9 +14,11 @@
 //   0  clean stop: SIGINT/SIGTERM, the node finished, --help, --version, --check-config
 //   1  runtime failure: configure/activate returned an error, step() failed, an exception
 //   2  bad input before start: a config error (missing file, wrong type, out of range,
-//      unknown key; also in an --overlay file) or a command-line error. Every config error is
-//      printed, one per line, with key path, value and allowed range, and no node (hence no DDS
-//      entity) is created.
+//      unknown key; also in an --overlay file; an unreadable, oversized or hostile file; a
+//      dds.allowed_addresses entry that is not on this host) or a command-line error (an
+//      unknown option, a number out of its range). Every config error is printed, one per
+//      line, with key path, value, allowed range and the file (or --set) that holds it, and
+//      no node (hence no DDS entity) is created.
 #pragma once
 
 #include "config/system_config.hpp"
@@ -78,6 +80,10 @@ struct ServiceSpec {
   // Optional: adds service-specific options to the parser; the values must be bound to
   // variables that outlive run_service (e.g. captured by the factory).
   std::function<void(CLI::App&)> add_options;
+  // Whether the node creates a DDS participant: then dds.allowed_addresses is also checked
+  // against this host's interfaces (config::check_host_addresses), a config error (exit 2)
+  // naming the address. False for tools that only read the configuration (kite-version).
+  bool uses_dds = true;
 };
 
 int run_service(int argc, char** argv, const ServiceSpec& spec);

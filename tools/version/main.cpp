@@ -37,5 +37,8 @@ int main(int argc, char** argv) {
   spec.factory = [](const kite::service::ServiceContext& ctx) {
     return std::make_unique<VersionNode>(ctx);
   };
+  // No participant: the configuration of another host can be checked here (the render
+  // test of the host maps does), so dds.allowed_addresses is not held against this host.
+  spec.uses_dds = false;
   return kite::service::run_service(argc, argv, spec);
 }
