@@ -1,4 +1,5 @@
 #include "config/config_reader.hpp"
+#include "config/yaml_file.hpp"
 
 #include <yaml-cpp/anchor.h>
 #include <yaml-cpp/eventhandler.h>
@@ -722,6 +723,17 @@ void merge_into(YAML::Node dst, const YAML::Node& src, const std::string& path,
 }
 
 }  // namespace
+
+bool load_yaml_file(const std::string& path, const std::string& option, YAML::Node* out,
+                    ConfigError* err) {
+  std::string text;
+  if (!read_file(path, option, &text, err)) return false;
+  if (const std::string e = load_bounded(text, out); !e.empty()) {
+    *err = ConfigError{"", path, e, ""};
+    return false;
+  }
+  return true;
+}
 
 // Loading is merging into an empty tree.
 bool ConfigReader::load_file(const std::string& path) {

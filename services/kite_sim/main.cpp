@@ -5,6 +5,7 @@
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
 #include "hwlink/frame.hpp"
+#include "service/cli_checks.hpp"
 #include "service/service.hpp"
 #include "sim/kite_plant.hpp"
 #include "svc_common/health.hpp"
@@ -249,11 +250,12 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1024, 65535))
         ->capture_default_str();
     app.add_option("--rate", g_opt.rate, "sim seconds per wall second")
-        ->check(CLI::Range(0.1, 20.0))
+        ->check(kite::cli::finite_range(0.1, 20.0))
         ->capture_default_str();
     app.add_option("--inject-faults-at", g_opt.inject_at_s,
                    "sim time [s] of a burst of corrupt frames (bad CRC, truncated, NaN, "
                    "out of range, duplicated, reordered), < 0: none")
+        ->check(kite::cli::finite_range(-1e6, 1e6, "s"))
         ->capture_default_str();
   };
   return kite::service::run_service(argc, argv, spec);

@@ -13,6 +13,7 @@
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
 #include "model/kinematics.hpp"
+#include "service/cli_checks.hpp"
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
 
@@ -395,9 +396,10 @@ int main(int argc, char** argv) {
   spec.add_options = [](CLI::App& app) {
     kite::svc::add_runtime_options(app, &g_opt.rt);
     app.add_option("--duration", g_opt.duration_s, "seconds to run, 0 = until SIGTERM")
-        ->check(CLI::Range(0.0, 1e6));
+        ->check(kite::cli::finite_range(0.0, 1e6, "s"));
     app.add_option("--settle", g_opt.settle_s,
-                   "path error counted from this sim time on [s] (as kite-fly)");
+                   "path error counted from this sim time on [s] (as kite-fly)")
+        ->check(kite::cli::finite_range(0.0, 1e6, "s"));
     app.add_option("--csv", g_opt.csv, "time series CSV");
     app.add_option("--events", g_opt.events, "event log");
     app.add_option("--summary", g_opt.summary, "summary JSON written at exit");

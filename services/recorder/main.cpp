@@ -16,6 +16,7 @@
 #include "dds/topics.hpp"
 #include "recorder/recording_file.hpp"
 #include "replay/topic_io.hpp"
+#include "service/cli_checks.hpp"
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
 
@@ -182,13 +183,18 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     app.add_option("--compression", opt->compression, "Chunk compression: none, lz4, zstd")
         ->capture_default_str();
+    // Bounds of kite::mcap::WriterOptions (common/mcap/writer.hpp).
     app.add_option("--chunk-size", opt->chunk_size, "[bytes] uncompressed chunk size")
+        ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
         ->capture_default_str();
     app.add_option("--chunk-duration-s", opt->chunk_duration_s, "[s] log-time span of a chunk")
+        ->check(kite::cli::finite_range(0.0, 3600.0, "s"))
         ->capture_default_str();
     app.add_option("--flush-s", opt->flush_s, "[s] close the open chunk at least this often")
+        ->check(kite::cli::finite_range(0.001, 3600.0, "s"))
         ->capture_default_str();
     app.add_option("--duration-s", opt->duration_s, "[s] stop after this long (0: on signal)")
+        ->check(kite::cli::finite_range(0.0, 1e6, "s"))
         ->capture_default_str();
     kite::svc::add_runtime_options(app, &opt->rt);
   };

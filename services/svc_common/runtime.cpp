@@ -1,4 +1,5 @@
 #include "svc_common/runtime.hpp"
+#include "service/cli_checks.hpp"
 
 #include "dds/realtime.hpp"
 
@@ -30,7 +31,7 @@ void add_runtime_options(CLI::App& app, RuntimeOptions* o) {
            o->deadline_given = true;
          },
          "DEADLINE of the 100 Hz topics [ms] (16 = 15 ms effective); default dds.deadline_s")
-      ->check(CLI::Range(11.5, 20.0));
+      ->check(kite::cli::finite_range(11.5, 20.0, "ms"));
   app.add_option("--rt-priority", o->rt_priority, "SCHED_FIFO priority, 0 = off")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();

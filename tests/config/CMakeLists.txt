@@ -116,3 +116,51 @@ foreach(sig TERM INT)
                    $<TARGET_FILE:kite-service-probe> ${sig})
   set_tests_properties(service_lifecycle.sig${sig} PROPERTIES LABELS integration TIMEOUT 60)
 endforeach()
+
+# Numeric command-line options (issue 12): out of range or not finite -> exit 2 naming the
+# option, before anything starts. kite_option_test(NAME REGEX TARGET ARGS...).
+function(kite_option_test name regex target)
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  add_test(NAME config_options.${name}
+           COMMAND bash ${_expect} 2 ${regex} -- $<TARGET_FILE:${target}> ${ARGN})
+  set_tests_properties(config_options.${name} PROPERTIES LABELS integration TIMEOUT 60)
+endfunction()
+set(_fly_out ${CMAKE_CURRENT_BINARY_DIR}/options_fly)
+kite_option_test(kite_fly_duration_negative "--duration: -5 is not a finite number in \\[0, 1e\\+06\\] s"
+                 kite-fly --duration -5 --out ${_fly_out})
+kite_option_test(kite_fly_duration_nan "--duration: nan is not a finite number" kite-fly --duration nan
+                 --out ${_fly_out})
+kite_option_test(kite_fly_snapshots "--snapshots: -1 is not a finite number" kite-fly --snapshots 20 -1
+                 --out ${_fly_out})
+kite_option_test(kite_analyze_plan_v "--v: nan is not a finite number > 0 m/s" kite-analyze plan --v nan)
+kite_option_test(kite_analyze_plan_width "--width: -1 is not a finite number >= 0 rad" kite-analyze plan
+                 --width -1)
+kite_option_test(kite_analyze_plan_lr "--lr: -2 is not a finite number > 0" kite-analyze plan --lr -2)
+kite_option_test(kite_analyze_mpc_dtheta "--dtheta: inf is not a finite number" kite-analyze mpc
+                 --dtheta inf)
+kite_option_test(kite_analyze_mpc_config_fifo "--config = /dev/zero: is a character device" kite-analyze
+                 mpc --config /dev/zero)
+kite_option_test(kite_analyze_robust_td "t_d = -1 is out of range" kite-analyze robust --td -1)
+# The common service options (svc_common/runtime.cpp), through one service each.
+kite_option_test(service_domain_id "--domain-id: Value 233 not in range" kite-estimator --domain-id 233)
+kite_option_test(service_domain_id_negative "--domain-id" kite-estimator --domain-id -1)
+kite_option_test(service_deadline_nan "--deadline-ms: nan is not a finite number in \\[11.5, 20\\] ms"
+                 kite-tracking_loop --deadline-ms nan)
+kite_option_test(service_rt_priority "--rt-priority: Value 100 not in range" kite-path_planner
+                 --rt-priority 100)
+kite_option_test(service_cpu "--cpu: Value -2 not in range" kite-mpc_guidance --cpu -2)
+kite_option_test(kite_sim_rate_nan "--rate: nan is not a finite number" kite-kite_sim --rate nan)
+kite_option_test(kite_sim_udp_port "--udp-port: Value 70000 not in range" kite-kite_sim --udp-port 70000)
+kite_option_test(kite_sim_faults_inf "--inject-faults-at: inf is not a finite number" kite-kite_sim
+                 --inject-faults-at inf)
+kite_option_test(sensor_acquisition_udp_port "--udp-port: Value 80 not in range" kite-sensor_acquisition
+                 --udp-port 80)
+kite_option_test(monitor_duration "--duration: -5 is not a finite number" kite-monitor --duration -5)
+kite_option_test(monitor_settle "--settle: nan is not a finite number" kite-monitor --settle nan)
+kite_option_test(recorder_flush "--flush-s: 0 is not a finite number in \\[0.001, 3600\\] s" kite-recorder
+                 -o /nonexistent/x.mcap --flush-s 0)
+kite_option_test(recorder_chunk_size "--chunk-size: Value 10 not in range" kite-recorder
+                 -o /nonexistent/x.mcap --chunk-size 10)
+kite_option_test(probe_steps "--steps: Value -1 not in range" kite-service-probe --steps -1)

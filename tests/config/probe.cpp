@@ -59,8 +59,10 @@ int main(int argc, char** argv) {
   spec.name = "kite-service-probe";
   spec.description = "test node of the service lifecycle";
   spec.add_options = [&options](CLI::App& app) {
-    app.add_option("--fail-at", options.fail_at, "none|configure|activate|step|throw");
-    app.add_option("--steps", options.steps, "finish after N steps (0: until stopped)");
+    app.add_option("--fail-at", options.fail_at, "none|configure|activate|step|throw")
+        ->check(CLI::IsMember({"none", "configure", "activate", "step", "throw"}));
+    app.add_option("--steps", options.steps, "finish after N steps (0: until stopped)")
+        ->check(CLI::Range(0, 1000000000));
   };
   spec.factory = [&options](const kite::service::ServiceContext& ctx) {
     return std::make_unique<ProbeNode>(ctx, options);

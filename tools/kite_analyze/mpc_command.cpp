@@ -4,8 +4,10 @@
 // predictions (Fig. 5) and the solver statistics; --dump-qp writes the QP data as JSON
 // (format in docs/mpc.md). Command-line values override the YAML file.
 #include "commands.hpp"
+#include "config/yaml_file.hpp"
 #include "mpc/path_following_mpc.hpp"
 #include "planner/figure_eight.hpp"
+#include "service/cli_checks.hpp"
 
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 namespace kite::analyze {
@@ -76,10 +79,9 @@ planner::ReferencePath read_path_csv(const std::string& file, const MpcOptions& 
 // delay_compensation, theta_min, theta_max, phi_min, phi_max}.
 void load_yaml(const std::string& file, MpcOptions* o) {
   YAML::Node y;
-  try {
-    y = YAML::LoadFile(file);
-  } catch (const std::exception& e) {
-    throw CommandError(kExitBadArguments, "--config: " + std::string(e.what()));
+  config::ConfigError err;
+  if (!config::load_yaml_file(file, "--config", &y, &err)) {
+    throw CommandError(kExitBadArguments, err.to_string());
   }
   const YAML::Node& cy = y;  // const access: operator[] must not insert keys
   auto get = [&](const char* sec, const char* key, auto* dst) {
@@ -263,6 +265,15 @@ void run(MpcOptions o) {
   }
 }
 
+// A number option must be finite (NaN or inf would reach the core as "not given" or as an
+// invalid state, exit 1); its range is the core's to check (MpcSettings, ModelParams).
+template <class T>
+void finite_if_floating(CLI::Option* opt, const T& /*value*/) {
+  if constexpr (std::is_floating_point_v<T> || std::is_same_v<T, std::vector<double>>) {
+    opt->check(kite::cli::finite());
+  }
+}
+
 }  // namespace
 
 void add_mpc_command(CLI::App& app) {
@@ -277,6 +288,7 @@ void add_mpc_command(CLI::App& app) {
   std::vector<std::pair<CLI::Option*, std::function<void(MpcOptions&)>>> overrides;
   auto num = [&](const char* name, auto member, const char* help) {
     CLI::Option* opt = cmd->add_option(name, (*cli).*member, help);
+    finite_if_floating(opt, (*cli).*member);
     overrides.emplace_back(opt, [cli, member](MpcOptions& dst) { dst.*member = (*cli).*member; });
   };
   num("--theta", &MpcOptions::theta,
@@ -293,6 +305,7 @@ void add_mpc_command(CLI::App& app) {
     using T = std::remove_reference_t<decltype(getter(*cli))>;
     auto holder = std::make_shared<T>();
     CLI::Option* opt = cmd->add_option(name, *holder, help);
+    finite_if_floating(opt, *holder);
     overrides.emplace_back(opt, [holder, getter](MpcOptions& dst) { getter(dst) = *holder; });
   };
   sub(

@@ -2,6 +2,7 @@
 // model parameters; prints its figures and optionally writes its points.
 #include "commands.hpp"
 #include "planner/figure_eight.hpp"
+#include "service/cli_checks.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -72,7 +73,8 @@ void add_plan_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan", "Closed figure-of-eight reference (section 2.1)");
   cmd->add_option("--omega", o->s.omega, "cycle frequency omega* [rad/s]")->capture_default_str();
   cmd->add_option("--width", o->width,
-                  "azimuth range [rad]: choose omega* for it (overrides --omega)");
+                  "azimuth range [rad]: choose omega* for it (overrides --omega)")
+      ->check(kite::cli::finite_at_least(0.0, "rad"));
   cmd->add_option("--theta-c", o->s.theta_c, "elevation of the crossing [rad]")
       ->capture_default_str();
   cmd->add_option("--phi-c", o->s.phi_c, "azimuth of the symmetry axis [rad]")
@@ -80,9 +82,16 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--b3", o->s.harmonic3, "third-harmonic shape b3")->capture_default_str();
   cmd->add_option("--ts", o->s.ts, "step Ts [s]")->capture_default_str();
   cmd->add_option("--lm", o->s.l_m, "bound on |gamma*| [rad]")->capture_default_str();
-  cmd->add_option("--lr", o->l_r, "bound on the heading rate [rad/s] (default: none)");
-  cmd->add_option("--v", o->p.v, "tangential speed v [m/s]")->capture_default_str();
-  cmd->add_option("--r", o->p.r, "line length r [m]")->capture_default_str();
+  // The ranges of the planner's settings are checked by PlannerSettings::validate (exit 2);
+  // these three are not planner settings: checked here.
+  cmd->add_option("--lr", o->l_r, "bound on the heading rate [rad/s] (default: none)")
+      ->check(kite::cli::positive("rad/s"));
+  cmd->add_option("--v", o->p.v, "tangential speed v [m/s]")
+      ->check(kite::cli::positive("m/s"))
+      ->capture_default_str();
+  cmd->add_option("--r", o->p.r, "line length r [m]")
+      ->check(kite::cli::positive("m"))
+      ->capture_default_str();
   cmd->add_flag("--adaptive", o->adaptive, "cap omega* at the largest flyable for --lr");
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--csv", o->csv, "write the points (i, theta, phi, gamma) to this CSV file");

@@ -11,6 +11,7 @@
 #include "output.hpp"
 
 #include "config/system_config.hpp"
+#include "service/cli_checks.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -39,8 +40,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario, "scenario overlay (config/scenarios/*.yaml)");
   app.add_option("--set", overrides, "key=value override (repeatable)");
   app.add_option("--out", out_dir, "output directory (required unless --print-config)");
-  app.add_option("--duration", duration, "flight duration [s] (default: sim.duration_s)");
-  app.add_option("--snapshots", snapshots, "times [s] of the MPC snapshots (Fig. 5/6)");
+  // The same bound as sim.duration_s (sim::SimSettings::validate); 0 = that key.
+  app.add_option("--duration", duration, "flight duration [s] (0, the default: sim.duration_s)")
+      ->check(kite::cli::finite_range(0.0, 1e6, "s"));
+  app.add_option("--snapshots", snapshots, "times [s] of the MPC snapshots (Fig. 5/6)")
+      ->check(kite::cli::finite_range(0.0, 1e6, "s"));
   app.add_flag("--ablation", ablation, "run the ablations (a)-(f) and print the table");
   app.add_flag("--quiet", quiet, "no progress line");
   bool print_config = false;
