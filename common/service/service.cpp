@@ -114,9 +114,15 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   spdlog::set_default_logger(logger);
 
   // Configuration first: nothing else exists until it is valid.
-  const auto loaded = config::load_system_config(config_path, overlays, overrides);
+  const auto loaded = spec.uses_dds
+                          ? config::load_system_config(config_path, overlays, overrides,
+                                                       config::local_interface_addresses())
+                          : config::load_system_config(config_path, overlays, overrides);
   if (!loaded.ok()) {
-    logger->error("invalid configuration {} ({} error{}):", config_path, loaded.errors.size(),
+    // Each error names the file (or --set) that holds its value; the headline names them all.
+    std::string files = config_path;
+    for (const auto& o : overlays) files += " + " + o;
+    logger->error("invalid configuration {} ({} error{}):", files, loaded.errors.size(),
                   loaded.errors.size() == 1 ? "" : "s");
     for (const auto& e : loaded.errors) logger->error("  {}", e.to_string());
     return kExitConfigError;

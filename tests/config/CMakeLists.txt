@@ -52,6 +52,49 @@ kite_cli_test(check_config 0 "^robust\\.be_rad: 0\\.8$" --check-config)
 kite_cli_test(help 0 "--set KEY=VALUE;Exit codes: 0 clean stop, 1 runtime failure, 2 bad" --help)
 kite_cli_test(version 0 "^kite-version [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 
+# Hostile input (issue 12): each is refused with exit 2 and the file named, at once.
+kite_cli_test(recursive_anchor 2 "recursive_anchor\\.yaml: line 2, column 29: alias inside its own anchor"
+              --config ${_data}/recursive_anchor.yaml)
+kite_cli_test(alias_bomb 2 "alias_bomb\\.yaml: line [0-9]+, column [0-9]+: more than 100000 nodes"
+              --overlay ${_data}/alias_bomb.yaml)
+kite_cli_test(set_recursive 2 "mpc\\.horizon = &a \\[\\*a\\]: value is not valid: .*own anchor.*\\(from --set\\)"
+              "--set" "mpc.horizon=&a [*a]")
+# A scenario with three errors: three lines, each naming the overlay (not default.yaml).
+kite_cli_test(overlay_three_errors 2
+              "invalid configuration .*default\\.yaml \\+ .*three_errors\\.yaml .3 errors.;mpc\\.horizon = 500: out of range.*.in .*/three_errors\\.yaml.;mpc\\.lm_rad = 9: out of range.*.in .*/three_errors\\.yaml.;robust\\.be_rad = -1: out of range.*.in .*/three_errors\\.yaml."
+              --overlay ${_data}/three_errors.yaml)
+# Errors of every file at once: a missing overlay does not hide the other overlay's error.
+kite_cli_test(errors_of_every_file 2
+              "--overlay = /nonexistent/a\\.yaml: config file not found;mpc\\.horizn = 31: unknown key.*.in .*unknown_key\\.yaml."
+              --overlay /nonexistent/a.yaml --overlay ${_data}/unknown_key.yaml)
+# kite_hostile_test(NAME KIND OPTION COMMAND...): hostile_input.sh makes the input.
+function(kite_hostile_test name kind option)
+  add_test(NAME config_hostile.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input.sh ${kind} ${option} -- ${ARGN})
+  set_tests_properties(config_hostile.${name} PROPERTIES LABELS integration TIMEOUT 30)
+endfunction()
+foreach(kind deep fifo big dir zero)
+  kite_hostile_test(${kind} ${kind} --config $<TARGET_FILE:kite-version>)
+endforeach()
+kite_hostile_test(overlay_fifo fifo --overlay $<TARGET_FILE:kite-version>)
+if(TARGET kite-fly)
+  foreach(kind deep fifo zero)
+    kite_hostile_test(kite_fly_${kind} ${kind} --scenario $<TARGET_FILE:kite-fly> --out
+                      ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  endforeach()
+  add_test(NAME config_hostile.kite_fly_alias_bomb
+           COMMAND bash ${_expect} 2 "alias_bomb\\.yaml: line [0-9]+, column [0-9]+: more than 100000 nodes"
+                   -- $<TARGET_FILE:kite-fly> --scenario ${_data}/alias_bomb.yaml --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  add_test(NAME config_hostile.kite_fly_three_errors
+           COMMAND bash ${_expect} 2 "mpc\\.horizon = 500.*three_errors\\.yaml"
+                   "mpc\\.lm_rad = 9.*three_errors\\.yaml" "robust\\.be_rad = -1.*three_errors\\.yaml"
+                   -- $<TARGET_FILE:kite-fly> --scenario ${_data}/three_errors.yaml --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_fly)
+  set_tests_properties(config_hostile.kite_fly_alias_bomb config_hostile.kite_fly_three_errors
+                       PROPERTIES LABELS integration TIMEOUT 30)
+endif()
+
 # Lifecycle of run_service through the probe node.
 function(kite_probe_test name rc regexes)
   add_test(NAME service_lifecycle.${name}
@@ -73,3 +116,51 @@ foreach(sig TERM INT)
                    $<TARGET_FILE:kite-service-probe> ${sig})
   set_tests_properties(service_lifecycle.sig${sig} PROPERTIES LABELS integration TIMEOUT 60)
 endforeach()
+
+# Numeric command-line options (issue 12): out of range or not finite -> exit 2 naming the
+# option, before anything starts. kite_option_test(NAME REGEX TARGET ARGS...).
+function(kite_option_test name regex target)
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  add_test(NAME config_options.${name}
+           COMMAND bash ${_expect} 2 ${regex} -- $<TARGET_FILE:${target}> ${ARGN})
+  set_tests_properties(config_options.${name} PROPERTIES LABELS integration TIMEOUT 60)
+endfunction()
+set(_fly_out ${CMAKE_CURRENT_BINARY_DIR}/options_fly)
+kite_option_test(kite_fly_duration_negative "--duration: -5 is not a finite number in \\[0, 1e\\+06\\] s"
+                 kite-fly --duration -5 --out ${_fly_out})
+kite_option_test(kite_fly_duration_nan "--duration: nan is not a finite number" kite-fly --duration nan
+                 --out ${_fly_out})
+kite_option_test(kite_fly_snapshots "--snapshots: -1 is not a finite number" kite-fly --snapshots 20 -1
+                 --out ${_fly_out})
+kite_option_test(kite_analyze_plan_v "--v: nan is not a finite number > 0 m/s" kite-analyze plan --v nan)
+kite_option_test(kite_analyze_plan_width "--width: -1 is not a finite number >= 0 rad" kite-analyze plan
+                 --width -1)
+kite_option_test(kite_analyze_plan_lr "--lr: -2 is not a finite number > 0" kite-analyze plan --lr -2)
+kite_option_test(kite_analyze_mpc_dtheta "--dtheta: inf is not a finite number" kite-analyze mpc
+                 --dtheta inf)
+kite_option_test(kite_analyze_mpc_config_fifo "--config = /dev/zero: is a character device" kite-analyze
+                 mpc --config /dev/zero)
+kite_option_test(kite_analyze_robust_td "t_d = -1 is out of range" kite-analyze robust --td -1)
+# The common service options (svc_common/runtime.cpp), through one service each.
+kite_option_test(service_domain_id "--domain-id: Value 233 not in range" kite-estimator --domain-id 233)
+kite_option_test(service_domain_id_negative "--domain-id" kite-estimator --domain-id -1)
+kite_option_test(service_deadline_nan "--deadline-ms: nan is not a finite number in \\[11.5, 20\\] ms"
+                 kite-tracking_loop --deadline-ms nan)
+kite_option_test(service_rt_priority "--rt-priority: Value 100 not in range" kite-path_planner
+                 --rt-priority 100)
+kite_option_test(service_cpu "--cpu: Value -2 not in range" kite-mpc_guidance --cpu -2)
+kite_option_test(kite_sim_rate_nan "--rate: nan is not a finite number" kite-kite_sim --rate nan)
+kite_option_test(kite_sim_udp_port "--udp-port: Value 70000 not in range" kite-kite_sim --udp-port 70000)
+kite_option_test(kite_sim_faults_inf "--inject-faults-at: inf is not a finite number" kite-kite_sim
+                 --inject-faults-at inf)
+kite_option_test(sensor_acquisition_udp_port "--udp-port: Value 80 not in range" kite-sensor_acquisition
+                 --udp-port 80)
+kite_option_test(monitor_duration "--duration: -5 is not a finite number" kite-monitor --duration -5)
+kite_option_test(monitor_settle "--settle: nan is not a finite number" kite-monitor --settle nan)
+kite_option_test(recorder_flush "--flush-s: 0 is not a finite number in \\[0.001, 3600\\] s" kite-recorder
+                 -o /nonexistent/x.mcap --flush-s 0)
+kite_option_test(recorder_chunk_size "--chunk-size: Value 10 not in range" kite-recorder
+                 -o /nonexistent/x.mcap --chunk-size 10)
+kite_option_test(probe_steps "--steps: Value -1 not in range" kite-service-probe --steps -1)
