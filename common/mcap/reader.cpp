@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "mcap/bytes.hpp"
+#include "mcap/cdr.hpp"
 #include "mcap/compression.hpp"
 
 namespace kite::mcap {
@@ -137,6 +138,20 @@ bool parse_chunk_index(Cursor& c, ChunkIndex& ci) {
 
 constexpr uint64_t kMessageHeaderSize = 2 + 4 + 8 + 8;
 constexpr uint64_t kFooterRecordSize = kRecordPrefixSize + 20;
+// Keys of McapReader::reported_: (chunk offset, kChunkKey) for a chunk, (chunk offset or 0,
+// record offset) for a message, (record offset, kRedefineKey - id) for a redefinition.
+constexpr uint64_t kChunkKey = UINT64_MAX;
+constexpr uint64_t kRedefineKey = UINT64_MAX - 1;
+
+// "offset 12: what" -> "what"
+std::string what_of(const Status& s) {
+  const size_t at = s.message.find(": ");
+  return at == std::string::npos ? s.message : s.message.substr(at + 2);
+}
+
+std::pair<uint64_t, uint64_t> message_key(const MessageView& m) {
+  return {m.chunk_offset, m.record_offset};
+}
 
 }  // namespace
 
@@ -157,6 +172,8 @@ void McapReader::reset() {
   scan_ = {};
   damage_ = {};
   problems_.clear();
+  report_ = {};
+  reported_.clear();
   data_end_offset_ = 0;
 }
 
@@ -182,12 +199,105 @@ Status McapReader::open_bytes(std::vector<uint8_t> b, const ReaderOptions& optio
   return start(options);
 }
 
-Status McapReader::problem(uint64_t offset, const std::string& what) {
+Status McapReader::problem(IssueKind kind, uint64_t offset, const std::string& record,
+                           const std::string& what, uint16_t channel_id) {
   Status s = Status::at(offset, what);
   problems_.push_back(s);
-  if (damage_.ok()) damage_ = s;
-  if (options_.allow_partial) return {};
-  return s;
+  if (damage_.ok() && issue_loses_data(kind)) damage_ = s;
+  report_.add(Issue{kind, offset, record, s.message, channel_id});
+  return damage_status();
+}
+
+// The one place that decides strict against lenient reading.
+Status McapReader::damage_status() const {
+  if (options_.allow_partial || damage_.ok()) return {};
+  return damage_;
+}
+
+bool McapReader::index_record_at(uint64_t off, uint64_t* record_size, uint16_t* channel_id,
+                                 uint64_t* entries) const {
+  std::vector<uint8_t> b;
+  if (!read_raw(off, kRecordPrefixSize + 6, b).ok()) return false;
+  if (b[0] != static_cast<uint8_t>(Opcode::kMessageIndex)) return false;
+  const uint64_t len = bytes::get_u64_at(b.data() + 1);
+  const uint32_t n = bytes::get_u32_at(b.data() + 11);
+  if (len < 6 || len > size_ - off - kRecordPrefixSize || n > len - 6 || n % 16 != 0) {
+    return false;
+  }
+  *record_size = kRecordPrefixSize + len;
+  *channel_id = bytes::get_u16_at(b.data() + 9);
+  *entries = n / 16;
+  return true;
+}
+
+void McapReader::count_skipped_chunk(uint64_t chunk_offset, uint64_t scan_next) {
+  ++report_.chunks_skipped;
+  bool indexed = false;
+  uint64_t size = 0, n = 0;
+  uint16_t ch = 0;
+  if (scan_next != 0) {  // scan: the MessageIndex records right after the chunk
+    uint64_t p = scan_next;
+    while (p < size_ && index_record_at(p, &size, &ch, &n)) {
+      report_.messages_skipped[ch] += n;
+      indexed = true;
+      p += size;
+    }
+  } else {  // summary: the chunk's ChunkIndex names its MessageIndex records
+    for (const ChunkIndex& ci : chunk_indexes_) {
+      if (ci.chunk_start_offset != chunk_offset) continue;
+      for (const auto& kv : ci.message_index_offsets) {
+        if (index_record_at(kv.second, &size, &ch, &n) && ch == kv.first) {
+          report_.messages_skipped[ch] += n;
+          indexed = true;
+        }
+      }
+      break;
+    }
+  }
+  if (!indexed) ++report_.chunks_unindexed;
+}
+
+Status McapReader::report_undecodable(const MessageView& m, const std::string& why) {
+  if (!reported_.insert(message_key(m)).second) return damage_status();
+  ++report_.messages_skipped[m.channel_id];
+  const std::string topic = m.channel != nullptr ? "'" + m.channel->topic + "'"
+                                                 : "channel " + std::to_string(m.channel_id);
+  return problem(
+      IssueKind::kUndecodable, m.chunk_offset != 0 ? m.chunk_offset : m.record_offset,
+      m.chunk_offset != 0 ? "Chunk" : "Message",
+      "message of " + topic + " (log_time " + std::to_string(m.log_time) +
+          (m.chunk_offset != 0 ? ", record " + std::to_string(m.record_offset) + " of the chunk"
+                               : std::string()) +
+          ") does not decode: " + why,
+      m.channel_id);
+}
+
+bool McapReader::flagged(const MessageView& m) const { return reported_.count(message_key(m)) > 0; }
+
+Status McapReader::verify(const VerifyOptions& vo) {
+  if (!src_) return Status::error("reader not open");
+  std::map<uint16_t, std::unique_ptr<ChannelDecoder>> decoders;
+  Status s = read_units(
+      [&](const MessageView& m) {
+        if (!vo.decode_payloads || m.channel == nullptr || m.schema == nullptr) return true;
+        auto it = decoders.find(m.channel_id);
+        if (it == decoders.end()) {
+          // A schema we cannot decode (another encoding) is a limit of the tools, not
+          // damage: its payloads are not checked.
+          auto d = std::make_unique<ChannelDecoder>();
+          if (!d->init(*m.schema, m.channel->message_encoding).ok()) d.reset();
+          it = decoders.emplace(m.channel_id, std::move(d)).first;
+        }
+        if (it->second) {
+          Json j;
+          Status ds = it->second->decode(m.data, static_cast<size_t>(m.size), j);
+          if (!ds.ok()) report_undecodable(m, ds.message);
+        }
+        return true;
+      },
+      ReadOrder::kFile, vo.channel_ids, /*stop_on_damage=*/false);
+  if (!s.ok()) return s;
+  return damage_status();
 }
 
 Status McapReader::read_raw(uint64_t offset, uint64_t n, std::vector<uint8_t>& out) const {
@@ -250,13 +360,13 @@ bool McapReader::read_summary() {
   const uint64_t footer_off = size_ - kMagicSize - kFooterRecordSize;
   if (!read_raw(footer_off, kFooterRecordSize + kMagicSize, b).ok()) return false;
   if (std::memcmp(b.data() + kFooterRecordSize, kMagic, kMagicSize) != 0) {
-    problems_.push_back(Status::at(size_ - kMagicSize,
-                                   "no trailing magic: file was not closed (writer killed?); "
-                                   "scanning the data section"));
+    note_summary(size_ - kMagicSize,
+                 "no trailing magic: file was not closed (writer killed?); "
+                 "scanning the data section");
     return false;
   }
   if (b[0] != static_cast<uint8_t>(Opcode::kFooter) || bytes::get_u64_at(b.data() + 1) != 20) {
-    problems_.push_back(Status::at(footer_off, "malformed Footer record; scanning"));
+    note_summary(footer_off, "malformed Footer record; scanning");
     return false;
   }
   footer_.summary_start = bytes::get_u64_at(b.data() + 9);
@@ -267,24 +377,22 @@ bool McapReader::read_summary() {
       footer_.summary_start > footer_off ||
       (footer_.summary_offset_start != 0 && (footer_.summary_offset_start < footer_.summary_start ||
                                              footer_.summary_offset_start > footer_off))) {
-    problems_.push_back(Status::at(footer_off, "Footer summary offsets out of range; scanning"));
+    note_summary(footer_off, "Footer summary offsets out of range; scanning");
     return false;
   }
   // Summary + summary offsets + footer fields before summary_crc.
   const uint64_t crc_len = footer_off + kRecordPrefixSize + 16 - footer_.summary_start;
   if (crc_len > options_.max_chunk_bytes) {
-    problems_.push_back(
-        Status::at(footer_.summary_start, "summary larger than the limit; scanning"));
+    note_summary(footer_.summary_start, "summary larger than the limit; scanning");
     return false;
   }
   if (!read_raw(footer_.summary_start, crc_len, b).ok()) return false;
   if (options_.verify_crcs && footer_.summary_crc != 0) {
     uint32_t crc = static_cast<uint32_t>(crc32(0L, b.data(), static_cast<uInt>(b.size())));
     if (crc != footer_.summary_crc) {
-      problems_.push_back(Status::at(footer_.summary_start,
-                                     "summary CRC mismatch (stored " +
-                                         std::to_string(footer_.summary_crc) + ", computed " +
-                                         std::to_string(crc) + "); scanning"));
+      note_summary(footer_.summary_start, "summary CRC mismatch (stored " +
+                                              std::to_string(footer_.summary_crc) + ", computed " +
+                                              std::to_string(crc) + "); scanning");
       return false;
     }
   }
@@ -301,7 +409,7 @@ bool McapReader::read_summary() {
     uint8_t op = 0;
     uint64_t len = 0;
     if (!c.u8(op) || !c.u64(len) || len > c.remaining()) {
-      problems_.push_back(Status::at(rec_off, "summary record runs past the summary; scanning"));
+      note_summary(rec_off, "summary record runs past the summary; scanning");
       return false;
     }
     Cursor rc(c.here(), len);
@@ -333,8 +441,7 @@ bool McapReader::read_summary() {
         break;  // indexes we do not use, unknown records: skipped as the spec asks
     }
     if (!ok) {
-      problems_.push_back(
-          Status::at(rec_off, "malformed " + opcode_name(op) + " record in summary; scanning"));
+      note_summary(rec_off, "malformed " + opcode_name(op) + " record in summary; scanning");
       return false;
     }
     c.skip(len);
@@ -343,8 +450,7 @@ bool McapReader::read_summary() {
   for (const ChunkIndex& ci : chunks) {
     if (ci.chunk_start_offset > footer_.summary_start ||
         ci.chunk_length > footer_.summary_start - ci.chunk_start_offset) {
-      problems_.push_back(Status::at(ci.chunk_start_offset,
-                                     "ChunkIndex points outside the data section; scanning"));
+      note_summary(ci.chunk_start_offset, "ChunkIndex points outside the data section; scanning");
       return false;
     }
   }
@@ -357,6 +463,16 @@ bool McapReader::read_summary() {
   std::sort(chunks.begin(), chunks.end(), [](const ChunkIndex& a, const ChunkIndex& x) {
     return a.chunk_start_offset < x.chunk_start_offset;
   });
+  for (size_t i = 1; i < chunks.size(); ++i) {
+    const ChunkIndex& prev = chunks[i - 1];
+    if (prev.chunk_start_offset + prev.chunk_length > chunks[i].chunk_start_offset) {
+      note_summary(chunks[i].chunk_start_offset, "ChunkIndex entries overlap (chunk at " +
+                                                     std::to_string(prev.chunk_start_offset) +
+                                                     " runs into this one); scanning");
+      stats_ = {};
+      return false;
+    }
+  }
   chunk_indexes_ = std::move(chunks);
   for (const ChunkIndex& ci : chunk_indexes_) {
     units_.push_back({ci.chunk_start_offset, ci.message_start_time, ci.message_end_time, true});
@@ -372,9 +488,9 @@ bool McapReader::add_schema(const Schema& s, uint64_t offset) {
   auto it = schemas_.find(s.id);
   if (it == schemas_.end()) {
     schemas_[s.id] = s;
-  } else if (!(it->second == s)) {
-    problems_.push_back(Status::at(
-        offset, "Schema " + std::to_string(s.id) + " redefined differently; keeping the first"));
+  } else if (!(it->second == s) && reported_.insert({offset, kRedefineKey - s.id}).second) {
+    problem(IssueKind::kInconsistent, offset, "Schema",
+            "Schema " + std::to_string(s.id) + " redefined differently; keeping the first");
   }
   return true;
 }
@@ -383,9 +499,10 @@ bool McapReader::add_channel(const Channel& c, uint64_t offset) {
   auto it = channels_.find(c.id);
   if (it == channels_.end()) {
     channels_[c.id] = c;
-  } else if (!(it->second == c)) {
-    problems_.push_back(Status::at(
-        offset, "Channel " + std::to_string(c.id) + " redefined differently; keeping the first"));
+  } else if (!(it->second == c) &&
+             reported_.insert({offset, kRedefineKey - 0x10000 - c.id}).second) {
+    problem(IssueKind::kInconsistent, offset, "Channel",
+            "Channel " + std::to_string(c.id) + " redefined differently; keeping the first");
   }
   return true;
 }
@@ -460,12 +577,19 @@ Status McapReader::parse_chunk_records(uint64_t chunk_offset, const std::vector<
 }
 
 Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records) const {
+  IssueKind kind;
+  return load_chunk(off, records, &kind);
+}
+
+Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records, IssueKind* kind) const {
   std::vector<uint8_t> b;
+  *kind = IssueKind::kBadLength;
   if (off > size_ || size_ - off < kRecordPrefixSize) {
     return Status::at(off, "Chunk record header runs past end of file");
   }
   read_raw(off, kRecordPrefixSize, b);
   if (b[0] != static_cast<uint8_t>(Opcode::kChunk)) {
+    *kind = IssueKind::kChunkCorrupt;
     return Status::at(off, "expected a Chunk record, found " + opcode_name(b[0]));
   }
   const uint64_t len = bytes::get_u64_at(b.data() + 1);
@@ -484,6 +608,7 @@ Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records) const
   uint32_t crc = 0;
   std::string comp;
   if (!c.u64(t0) || !c.u64(t1) || !c.u64(usize) || !c.u32(crc) || !c.string(comp) || !c.u64(rlen)) {
+    *kind = IssueKind::kChunkCorrupt;
     return Status::at(off, "malformed Chunk record header");
   }
   if (rlen != c.remaining()) {
@@ -497,11 +622,15 @@ Status McapReader::load_chunk(uint64_t off, std::vector<uint8_t>& records) const
                                " bytes");
   }
   std::string err = decompress(comp, c.here(), static_cast<size_t>(rlen), usize, records);
-  if (!err.empty()) return Status::at(off, "Chunk: " + err);
+  if (!err.empty()) {
+    *kind = IssueKind::kChunkCorrupt;
+    return Status::at(off, "Chunk: " + err);
+  }
   if (options_.verify_crcs && crc != 0) {
     uint32_t got =
         static_cast<uint32_t>(crc32(0L, records.data(), static_cast<uInt>(records.size())));
     if (got != crc) {
+      *kind = IssueKind::kChunkCrc;
       return Status::at(off, "Chunk CRC mismatch (stored " + std::to_string(crc) + ", computed " +
                                  std::to_string(got) + "): chunk corrupt");
     }
@@ -522,14 +651,13 @@ Status McapReader::scan() {
   bool after_chunk = false;  // MessageIndex records belong to the chunk just before them
   while (true) {
     if (off == size_) {
-      Status s = problem(off, "file ends without DataEnd or Footer (truncated: writer killed?)");
-      if (!s.ok()) return s;
+      problem(IssueKind::kTruncated, off, "DataEnd",
+              "file ends without DataEnd or Footer (truncated: writer killed?)");
       break;
     }
     if (size_ - off < kRecordPrefixSize) {
-      Status s =
-          problem(off, "truncated record header (" + std::to_string(size_ - off) + " bytes left)");
-      if (!s.ok()) return s;
+      problem(IssueKind::kTruncated, off, "record",
+              "truncated record header (" + std::to_string(size_ - off) + " bytes left)");
       break;
     }
     read_raw(off, kRecordPrefixSize, b);
@@ -537,10 +665,11 @@ Status McapReader::scan() {
     const uint64_t len = bytes::get_u64_at(b.data() + 1);
     const uint64_t content = off + kRecordPrefixSize;
     if (len > size_ - content) {
-      Status s = problem(off, opcode_name(op) + " record length " + std::to_string(len) +
-                                  " runs past end of file (" + std::to_string(size_) +
-                                  " bytes): file truncated");
-      if (!s.ok()) return s;
+      problem(IssueKind::kTruncated, off, opcode_name(op),
+              opcode_name(op) + " record length " + std::to_string(len) +
+                  " runs past end of file (" + std::to_string(size_) +
+                  " bytes): file truncated or length damaged");
+      if (op == static_cast<uint8_t>(Opcode::kChunk)) count_skipped_chunk(off, 0);
       break;
     }
     const uint64_t next = content + len;
@@ -549,9 +678,8 @@ Status McapReader::scan() {
                        op == static_cast<uint8_t>(Opcode::kMetadata) ||
                        op == static_cast<uint8_t>(Opcode::kMessageIndex);
     if (small && len > options_.max_record_bytes) {
-      Status s = problem(
-          off, opcode_name(op) + " record length " + std::to_string(len) + " exceeds the limit");
-      if (!s.ok()) return s;
+      problem(IssueKind::kBadLength, off, opcode_name(op),
+              opcode_name(op) + " record length " + std::to_string(len) + " exceeds the limit");
       off = next;
       continue;
     }
@@ -562,8 +690,7 @@ Status McapReader::scan() {
         Cursor c(b.data(), b.size());
         Schema sc;
         if (!parse_schema(c, sc)) {
-          Status s = problem(off, "malformed Schema record");
-          if (!s.ok()) return s;
+          problem(IssueKind::kMalformedRecord, off, "Schema", "malformed Schema record");
         } else {
           add_schema(sc, off);
         }
@@ -574,8 +701,7 @@ Status McapReader::scan() {
         Cursor c(b.data(), b.size());
         Channel ch;
         if (!parse_channel(c, ch)) {
-          Status s = problem(off, "malformed Channel record");
-          if (!s.ok()) return s;
+          problem(IssueKind::kMalformedRecord, off, "Channel", "malformed Channel record");
         } else {
           add_channel(ch, off);
         }
@@ -583,8 +709,8 @@ Status McapReader::scan() {
       }
       case Opcode::kMessage: {
         if (len < kMessageHeaderSize) {
-          Status s = problem(off, "Message record shorter than its fixed fields");
-          if (!s.ok()) return s;
+          problem(IssueKind::kMalformedRecord, off, "Message",
+                  "Message record shorter than its fixed fields");
           break;
         }
         read_raw(content, kMessageHeaderSize, b);
@@ -603,13 +729,18 @@ Status McapReader::scan() {
         break;
       }
       case Opcode::kChunk: {
-        Status s = load_chunk(off, records);
+        IssueKind kind = IssueKind::kChunkCorrupt;
+        Status s = load_chunk(off, records, &kind);
         Statistics chunk_stats;
-        if (s.ok()) s = parse_chunk_records(off, records, nullptr, &chunk_stats);
+        if (s.ok()) {
+          s = parse_chunk_records(off, records, nullptr, &chunk_stats);
+          kind = IssueKind::kChunkCorrupt;
+        }
         if (!s.ok()) {
           ++scan_.chunks_bad;
-          Status p = problem(s.offset, s.message.substr(s.message.find(": ") + 2));
-          if (!p.ok()) return p;
+          reported_.insert({off, kChunkKey});
+          count_skipped_chunk(off, next);
+          problem(kind, s.offset, "Chunk", what_of(s));
           break;
         }
         ++scan_.chunks_ok;
@@ -666,8 +797,7 @@ Status McapReader::scan() {
         Cursor c(b.data(), b.size());
         Metadata md;
         if (!c.string(md.name) || !c.string_map(md.metadata)) {
-          Status s = problem(off, "malformed Metadata record");
-          if (!s.ok()) return s;
+          problem(IssueKind::kMalformedRecord, off, "Metadata", "malformed Metadata record");
         } else {
           metadata_.push_back(std::move(md));
           ++stats_.metadata_count;
@@ -681,11 +811,9 @@ Status McapReader::scan() {
       case Opcode::kFooter:
         scan_.found_footer = true;
         break;
-      case Opcode::kHeader: {
-        Status s = problem(off, "second Header record");
-        if (!s.ok()) return s;
+      case Opcode::kHeader:
+        problem(IssueKind::kMalformedRecord, off, "Header", "second Header record");
         break;
-      }
       default:
         break;  // unknown or summary-only records: skipped
     }
@@ -698,7 +826,8 @@ Status McapReader::scan() {
   stats_.channel_count = static_cast<uint32_t>(channels_.size());
   stats_.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
   for (const auto& kv : channels_) stats_.channel_message_counts.emplace(kv.first, 0);
-  return {};
+  report_.bytes_unread = size_ - scan_.readable_end;
+  return damage_status();
 }
 
 const Channel* McapReader::channel_by_topic(const std::string& topic) const {
@@ -710,6 +839,11 @@ const Channel* McapReader::channel_by_topic(const std::string& topic) const {
 
 Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
                                  const std::set<uint16_t>* channel_ids) {
+  return read_units(cb, order, channel_ids, /*stop_on_damage=*/true);
+}
+
+Status McapReader::read_units(const MessageCallback& cb, ReadOrder order,
+                              const std::set<uint16_t>* channel_ids, bool stop_on_damage) {
   if (!src_) return Status::error("reader not open");
   auto resolve = [this](MessageView& m) {
     auto ch = channels_.find(m.channel_id);
@@ -722,6 +856,21 @@ Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
   };
   auto wanted = [channel_ids](uint16_t id) {
     return channel_ids == nullptr || channel_ids->count(id) > 0;
+  };
+  // A message on a channel the file never defines is damage: counted once, never handed out.
+  auto unknown = [this](const MessageView& m) {
+    if (channels_.count(m.channel_id) > 0) return false;
+    if (reported_.insert(message_key(m)).second) {
+      ++report_.messages_skipped[m.channel_id];
+      problem(IssueKind::kUnknownChannel, m.chunk_offset != 0 ? m.chunk_offset : m.record_offset,
+              m.chunk_offset != 0 ? "Chunk" : "Message",
+              "message on channel " + std::to_string(m.channel_id) +
+                  ", which the file never defines" +
+                  (m.chunk_offset != 0
+                       ? " (record " + std::to_string(m.record_offset) + " of the chunk)"
+                       : std::string()));
+    }
+    return true;
   };
 
   // Units grouped so that no message of a later group precedes one of an earlier group
@@ -750,17 +899,27 @@ Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
       const Unit& u = units_[idx[k]];
       std::vector<uint8_t>& buf = buffers[k - gi];
       if (u.is_chunk) {
-        Status s = load_chunk(u.offset, buf);
+        const size_t before = pending.size();
+        IssueKind kind = IssueKind::kChunkCorrupt;
+        Status s = load_chunk(u.offset, buf, &kind);
         if (s.ok()) {
           std::function<void(const MessageView&)> collect = [&](const MessageView& m) {
+            if (unknown(m)) return;
             if (wanted(m.channel_id)) pending.push_back(m);
           };
           s = parse_chunk_records(u.offset, buf, &collect, nullptr);
+          kind = IssueKind::kChunkCorrupt;
         }
         if (!s.ok()) {
-          if (!options_.allow_partial) return s;
+          pending.resize(before);  // nothing of a chunk whose records do not frame
+          if (reported_.insert({u.offset, kChunkKey}).second) {
+            count_skipped_chunk(u.offset, 0);
+            problem(kind, s.offset, "Chunk", what_of(s));
+          }
+          if (stop_on_damage && !damage_status().ok()) return s;
           continue;
         }
+        if (stop_on_damage && !damage_status().ok()) return damage_status();
       } else {
         std::vector<uint8_t> hdr;
         Status s = read_raw(u.offset, kRecordPrefixSize, hdr);
@@ -776,6 +935,10 @@ Status McapReader::read_messages(const MessageCallback& cb, ReadOrder order,
         m.data = buf.data() + kMessageHeaderSize;
         m.size = len - kMessageHeaderSize;
         m.record_offset = u.offset;
+        if (unknown(m)) {
+          if (stop_on_damage && !damage_status().ok()) return damage_status();
+          continue;
+        }
         if (wanted(m.channel_id)) pending.push_back(m);
       }
     }

@@ -14,8 +14,9 @@ namespace kite::mcap {
 using namespace bytes;
 
 std::string WriterOptions::validate() const {
-  if (chunk_size < 1024 || chunk_size > (1ULL << 30)) {
-    return "chunk_size: " + std::to_string(chunk_size) + " bytes, allowed 1024 .. 1073741824";
+  if (chunk_size < kMinChunkSize || chunk_size > kMaxChunkSize) {
+    return "chunk_size: " + std::to_string(chunk_size) + " bytes, allowed " +
+           std::to_string(kMinChunkSize) + " .. " + std::to_string(kMaxChunkSize);
   }
   if (library.size() > 1024) return "library: longer than 1024 characters";
   if (profile.size() > 1024) return "profile: longer than 1024 characters";

@@ -32,7 +32,9 @@ struct WriterOptions {
   std::string profile;                    // "" : our files follow the profile in docs/mcap.md
   std::string library = "kite_mcap 0.1";  // written into the Header
   Compression compression = Compression::kZstd;
-  uint64_t chunk_size = 1024 * 1024;           // [bytes] uncompressed, 1 KiB .. 1 GiB
+  static constexpr uint64_t kMinChunkSize = 1024;        // [bytes]
+  static constexpr uint64_t kMaxChunkSize = 1ULL << 30;  // [bytes]
+  uint64_t chunk_size = 1024 * 1024;  // [bytes] uncompressed, kMinChunkSize .. kMaxChunkSize
   uint64_t chunk_duration_ns = 1'000'000'000;  // [ns] log-time span of a chunk; 0 = no limit
   bool sync_each_chunk = false;                // fsync every chunk (power-loss safe)
 

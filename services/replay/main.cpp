@@ -16,6 +16,14 @@
 // --out FILE records the --lockstep-output samples; --compare checks them against the
 //   same topic in the recording, matched by header.seq, equal except
 //   header.publish_stamp_ns. Exit 1 if any differs or is missing.
+// Damage (docs/replay.md): before any DDS entity the whole recording is verified (every
+//   chunk, every payload of the replayed and compared topics, McapReader::verify).
+//   Strict (default): a damaged file is refused, exit 3, the first problem and the counts
+//   of what would be skipped in the log. --lenient: the same counts as a warning, the
+//   damaged chunks and messages are skipped. A payload that still fails to deserialize
+//   while replaying stops the replay (exit 3) or, --lenient, is skipped and counted.
+// Exit codes: 0 done, 1 runtime failure or --compare difference, 2 bad option or config,
+//   3 recording damaged (strict).
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 #include "dds/topics.hpp"
@@ -51,6 +59,25 @@ namespace {
 namespace mc = kite::mcap;
 using kite::service::StepResult;
 
+constexpr int kExitDamaged = 3;
+// The exit code a configure()/step() failure maps to (run_service returns 1 for both):
+// kExitConfigError for an option error, kExitDamaged for a damaged recording.
+int g_failure_exit = kite::service::kExitFailure;
+
+// A finite number in [lo, hi] (CLI::Range lets NaN through).
+CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& in) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(in, v) || !std::isfinite(v) || v < lo || v > hi) {
+          return "value " + in + " not a finite number in [" + CLI::detail::to_string(lo) + " - " +
+                 CLI::detail::to_string(hi) + "]";
+        }
+        return {};
+      },
+      "FLOAT in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
+}
+
 struct ReplayOptions {
   std::string file;
   double rate = 1.0;
@@ -72,6 +99,7 @@ struct ReplayOptions {
   kite::svc::RuntimeOptions rt;
   std::string timing_csv;
   int spin_us = 100;
+  bool lenient = false;  // replay over damage (skipped, counted) instead of exit 3
 };
 
 uint64_t mono_ns() {
@@ -116,6 +144,7 @@ struct Input {
   std::unique_ptr<kite::replay::SampleWriter> writer;
   bool trigger = false;
   uint64_t written = 0;
+  uint64_t skipped = 0;  // lenient: payloads that did not deserialize
 };
 
 // Output samples of the service under test, received on DDS threads.
@@ -132,8 +161,8 @@ class ReplayNode : public kite::service::Node {
       : ctx_(ctx), opt_(o) {}
 
   std::string configure(const kite::config::SystemConfig& config) override {
-    if (!(opt_.rate > 0.0) || !std::isfinite(opt_.rate)) return "--rate must be > 0";
-    if (opt_.start_s < 0.0) return "--start must be >= 0";
+    // Ranges are checked by CLI11 (exit 2); these relations are command-line errors too.
+    g_failure_exit = kite::service::kExitConfigError;
     if (opt_.end_s >= 0.0 && opt_.end_s <= opt_.start_s) return "--end must be > --start";
     if (opt_.lockstep && opt_.outputs.empty()) return "--lockstep needs --lockstep-output TOPIC";
     if ((!opt_.out.empty() || opt_.compare) && opt_.outputs.empty()) {
@@ -149,13 +178,13 @@ class ReplayNode : public kite::service::Node {
       }
       remap[r.substr(0, eq)] = r.substr(eq + 1);
     }
+    g_failure_exit = kite::service::kExitFailure;
 
     mc::ReaderOptions ro;
-    ro.allow_partial = true;  // a killed recording replays up to its last chunk
-    if (auto s = reader_.open(opt_.file, ro); !s.ok()) return opt_.file + ": " + s.message;
-    if (!reader_.damage().ok()) {
-      ctx_.logger->warn("{}: damaged, replaying what is readable: {}", opt_.file,
-                        reader_.damage().message);
+    ro.allow_partial = opt_.lenient;
+    if (auto s = reader_.open(opt_.file, ro); !s.ok()) {
+      if (reader_.damage_report().damaged()) return refuse_damaged();
+      return opt_.file + ": " + s.message;
     }
 
     const std::set<std::string> outputs(opt_.outputs.begin(), opt_.outputs.end());
@@ -174,6 +203,27 @@ class ReplayNode : public kite::service::Node {
       if (kite::dds::find_topic(t.c_str()) == nullptr) {
         return "--lockstep-output '" + t + "' is not a project topic";
       }
+    }
+
+    // The pre-scan, before any DDS entity: every chunk, every payload of the channels
+    // replayed or compared. Strict: damage refuses the replay (exit 3); lenient: counted
+    // here, skipped while replaying.
+    std::set<uint16_t> scanned;
+    for (const auto& [id, ch] : reader_.channels()) {
+      if (wanted.empty() || wanted.count(ch.topic) > 0 || outputs.count(ch.topic) > 0) {
+        scanned.insert(id);
+      }
+    }
+    mc::VerifyOptions vo;
+    vo.channel_ids = &scanned;
+    if (auto s = reader_.verify(vo); !s.ok()) {
+      if (reader_.damage_report().damaged()) return refuse_damaged();
+      return opt_.file + ": " + s.message;
+    }
+    if (reader_.damage_report().total_issues() > 0) {
+      ctx_.logger->warn("{}: {}{}", opt_.file,
+                        reader_.damage_report().damaged() ? "damaged, replaying leniently: " : "",
+                        reader_.damage_report().describe(reader_.channels()));
     }
 
     // Before the participant: its threads inherit priority and affinity (mlockall with
@@ -309,6 +359,7 @@ class ReplayNode : public kite::service::Node {
 
     auto publish = [&](Input& in, const uint8_t* d, size_t n) -> bool {
       if (!in.writer->write(d, n)) {
+        if (!in.writer->prepare(d, n) && undecodable(in)) return true;  // lenient: skipped
         failure = in.writer->error();
         return false;
       }
@@ -336,6 +387,7 @@ class ReplayNode : public kite::service::Node {
     const mc::Status st = reader_.read_messages(
         [&](const mc::MessageView& m) -> bool {
           if (kite::service::stop_requested()) return false;
+          if (reader_.flagged(m)) return true;  // undecodable, counted by the pre-scan (lenient)
           auto it = inputs_.find(m.channel_id);
           if (it == inputs_.end()) {  // a recorded output for --compare
             uint64_t seq = 0;
@@ -378,6 +430,7 @@ class ReplayNode : public kite::service::Node {
         },
         mc::ReadOrder::kLogTime, &ids);
     if (!st.ok()) {
+      if (reader_.damage_report().damaged()) g_failure_exit = kExitDamaged;
       ctx_.logger->error("{}: {}", opt_.file, st.message);
       return StepResult::kFailed;
     }
@@ -394,6 +447,7 @@ class ReplayNode : public kite::service::Node {
         Input& in = inputs_[tm.channel];
         // Deserialize before sleeping: only the DDS write is on the clock.
         if (!in.writer->prepare(payloads.data() + tm.offset, tm.size)) {
+          if (undecodable(in)) continue;  // lenient: skipped, counted
           failure = in.writer->error();
           break;
         }
@@ -451,6 +505,14 @@ class ReplayNode : public kite::service::Node {
     }
     for (const auto& [id, in] : inputs_) {
       ctx_.logger->info("'{}': {} written", in.topic, in.written);
+      if (in.skipped > 0) {
+        ctx_.logger->warn("'{}': {} messages skipped (payload does not deserialize)", in.topic,
+                          in.skipped);
+      }
+    }
+    if (reader_.damage_report().damaged()) {
+      ctx_.logger->warn("{}: replayed leniently over damage: {}", opt_.file,
+                        reader_.damage_report().describe(reader_.channels()));
     }
     return finish() ? StepResult::kFinished : StepResult::kFailed;
   }
@@ -462,6 +524,24 @@ class ReplayNode : public kite::service::Node {
   }
 
  private:
+  // Strict: the refusal (exit 3), before any DDS entity.
+  std::string refuse_damaged() {
+    g_failure_exit = kExitDamaged;
+    return opt_.file + ": damaged: " + reader_.damage_report().describe(reader_.channels()) +
+           "; nothing replayed (--lenient replays what is readable, kite-mcap doctor diagnoses)";
+  }
+
+  // A payload the pre-scan let through but the DDS type does not deserialize. Lenient:
+  // counted, true (skip it); strict: the replay stops with exit 3.
+  bool undecodable(Input& in) {
+    if (!opt_.lenient) {
+      g_failure_exit = kExitDamaged;
+      return false;
+    }
+    ++in.skipped;
+    return true;
+  }
+
   void wait_outputs(uint64_t expected, uint64_t seq, const std::string& topic) {
     std::unique_lock<std::mutex> lock(outputs_.mutex);
     const auto timeout =
@@ -656,10 +736,14 @@ int main(int argc, char** argv) {
   spec.description = "publish a recording's topics with the original timing, or in lockstep";
   spec.add_options = [opt](CLI::App& app) {
     app.add_option("file", opt->file, "MCAP recording")->required();
-    app.add_option("--rate", opt->rate, "Speed factor (2: twice as fast)")->capture_default_str();
-    app.add_option("--start", opt->start_s, "[s] start offset from the first message")
+    app.add_option("--rate", opt->rate, "Speed factor (2: twice as fast)")
+        ->check(finite_in(1e-3, 1e3))
         ->capture_default_str();
-    app.add_option("--end", opt->end_s, "[s] end offset from the first message (default: end)");
+    app.add_option("--start", opt->start_s, "[s] start offset from the first message")
+        ->check(finite_in(0.0, 1e7))
+        ->capture_default_str();
+    app.add_option("--end", opt->end_s, "[s] end offset from the first message (default: end)")
+        ->check(finite_in(0.0, 1e7));
     app.add_option("--topics", opt->topics, "Topics to replay (default: all but the outputs)")
         ->delimiter(',');
     app.add_option("--remap", opt->remaps, "Publish topic FROM as TO (repeatable)")
@@ -674,9 +758,11 @@ int main(int argc, char** argv) {
                    "Input topics that each produce one output (default: periodic inputs)")
         ->delimiter(',');
     app.add_option("--lockstep-timeout-s", opt->lockstep_timeout_s, "[s] wait for one output")
+        ->check(finite_in(1e-3, 3600.0))
         ->capture_default_str();
     app.add_option("--settle-us", opt->settle_us,
                    "[us] lockstep pause after a non-trigger input (after its ack if reliable)")
+        ->check(CLI::Range(0, 10'000'000))
         ->capture_default_str();
     app.add_option("--out", opt->out, "Record the received outputs into this MCAP file");
     app.add_flag("--compare", opt->compare,
@@ -686,15 +772,21 @@ int main(int argc, char** argv) {
            "Member left out of --compare (wall-clock diagnostics), e.g. solver.solve_time_us")
         ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
-                   "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)");
+                   "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)")
+        ->check(finite_in(0.0, 3600.0));
     kite::svc::add_runtime_options(app, &opt->rt);
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
     app.add_option("--spin-us", opt->spin_us,
                    "[us] timed mode: sleep until this long before a write, then spin")
+        ->check(CLI::Range(0, 1'000'000))
         ->capture_default_str();
+    app.add_flag("--lenient", opt->lenient,
+                 "Replay over damage: skip damaged chunks and undecodable messages (counted "
+                 "in the log) instead of refusing the recording with exit 3");
   };
   spec.factory = [opt](const kite::service::ServiceContext& ctx) {
     return std::make_unique<ReplayNode>(ctx, *opt);
   };
-  return kite::service::run_service(argc, argv, spec);
+  const int rc = kite::service::run_service(argc, argv, spec);
+  return rc == kite::service::kExitFailure ? g_failure_exit : rc;
 }

@@ -1,13 +1,17 @@
 // kite-mcap CLI: info (text and --json), cat, export, recover, doctor on the sample
-// recording; exit codes 0 / 1 (bad file) / 2 (usage) and error texts.
+// recording; exit codes 0 / 1 (bad file) / 2 (usage) / 3 (damaged) and error texts;
+// damaged copies of the sample (bits flipped in a chunk, a bad CRC, truncated mid-record,
+// a zeroed length, a short CDR payload) fail strict and are counted with --lenient.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "mcap/reader.hpp"
+#include "mcap/writer.hpp"
 #include "sample_recording.hpp"
 
 namespace kite::mcap {
@@ -126,9 +130,14 @@ TEST_F(Cli, RecoverAndDoctor) {
   r = run("doctor " + cut);
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.out.find("runs past end of file"), std::string::npos) << r.out;
-  r = run("info " + cut);  // still shows what is readable
+  r = run("info " + cut);  // strict: damaged, exit 3, named on stderr
+  EXPECT_EQ(r.rc, 3) << r.err;
+  EXPECT_NE(r.err.find(cut + ": damaged: first problem at offset"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  r = run("info --lenient " + cut);  // still shows what is readable
   EXPECT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.err.find("warning"), std::string::npos);
+  EXPECT_NE(r.err.find(cut + ": damaged, read leniently"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("messages:"), std::string::npos) << r.out;
   r = run("recover " + cut + " " + fixed);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("recovered "), std::string::npos);
@@ -178,6 +187,120 @@ TEST_F(Cli, ErrorsExitOneForBadFilesAndTwoForUsage) {
   r = run("info " + bad);
   EXPECT_EQ(r.rc, 0);
   std::remove(bad.c_str());
+}
+
+// Damaged copies of the sample recording, made here.
+std::map<std::string, std::vector<uint8_t>> damaged_copies(const std::string& intact) {
+  McapReader r;
+  EXPECT_TRUE(r.open(intact).ok());
+  EXPECT_GT(r.chunk_indexes().size(), 2u);
+  const ChunkIndex c = r.chunk_indexes().at(1);
+  const auto b = read_file(intact);
+  std::map<std::string, std::vector<uint8_t>> out;
+  {  // 40 bits flipped across the compressed records of chunk 1
+    auto d = b;
+    const uint64_t from = c.chunk_start_offset + c.chunk_length - c.compressed_size;
+    for (uint64_t k = 0; k < 40; ++k) d[from + (k * 131) % c.compressed_size] ^= 1u << (k % 8);
+    out["flipped"] = d;
+  }
+  {  // the stored CRC of chunk 1
+    auto d = b;
+    d[c.chunk_start_offset + 9 + 24] ^= 0x01;
+    out["bad_crc"] = d;
+  }
+  // cut in the middle of chunk 1
+  out["truncated"] = std::vector<uint8_t>(
+      b.begin(), b.begin() + static_cast<long>(c.chunk_start_offset + c.chunk_length / 2));
+  {  // the record length of chunk 1 zeroed
+    auto d = b;
+    for (int i = 1; i <= 8; ++i) d[c.chunk_start_offset + static_cast<uint64_t>(i)] = 0;
+    out["zero_length"] = d;
+  }
+  return out;
+}
+
+TEST_F(Cli, DamagedFilesFailStrictAndAreCountedWhenLenient) {
+  const std::string bad = temp_path("cli_damaged.mcap"), csv = temp_path("cli_damaged.csv");
+  auto copies = damaged_copies(file_);
+  {  // one short CDR payload (a state message cut by 4 bytes), written by our writer
+    McapReader r;
+    ASSERT_TRUE(r.open(file_).ok());
+    McapWriter w;
+    ASSERT_TRUE(w.open(bad).ok());
+    std::map<uint16_t, uint16_t> ch;
+    for (const auto& [id, c] : r.channels()) {
+      const Schema& s = r.schemas().at(c.schema_id);
+      ch[id] = w.add_channel(c.topic, w.add_schema(s.name, s.encoding, s.data), c.message_encoding,
+                             c.metadata);
+    }
+    uint64_t n = 0;
+    ASSERT_TRUE(
+        r.read_messages([&](const MessageView& m) {
+           size_t size = static_cast<size_t>(m.size);
+           if (m.channel->topic == "sample/state" && ++n == 50) size -= 4;
+           return w.write(ch[m.channel_id], m.sequence, m.log_time, m.publish_time, m.data, size)
+               .ok();
+         }).ok());
+    ASSERT_TRUE(w.close().ok());
+    copies["short_cdr"] = read_file(bad);
+  }
+  for (const auto& [name, bytes] : copies) {
+    SCOPED_TRACE(name);
+    write_file(bad, bytes);
+    for (const std::string& cmd : {"info " + bad, "info --json " + bad, "cat " + bad,
+                                   "export " + bad + " --topic sample/state --csv " + csv}) {
+      SCOPED_TRACE(cmd);
+      CliRun r = run(cmd);
+      EXPECT_EQ(r.rc, 3) << r.err;
+      EXPECT_EQ(r.out, "");
+      EXPECT_NE(r.err.find(bad + ": damaged: first problem at offset "), std::string::npos)
+          << r.err;
+      EXPECT_NE(r.err.find("skipped: "), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("--lenient"), std::string::npos) << r.err;
+
+      CliRun l = run(cmd + " --lenient");
+      EXPECT_EQ(l.rc, 0) << l.err;
+      EXPECT_NE(l.err.find(bad + ": damaged, read leniently: first problem at offset "),
+                std::string::npos)
+          << l.err;
+      // The same counts as the strict refusal.
+      const auto counts = [](const std::string& e) {
+        const size_t at = e.find("skipped: ");
+        return at == std::string::npos ? std::string() : e.substr(at, e.find('\n', at) - at);
+      };
+      EXPECT_EQ(counts(l.err), counts(r.err));
+    }
+    if (name == "short_cdr") {  // exactly one message lost, named by topic
+      CliRun l = run("cat --lenient " + bad);
+      EXPECT_EQ(std::count(l.out.begin(), l.out.end(), '\n'), 219);
+      EXPECT_NE(l.err.find("1 messages (sample/state 1)"), std::string::npos) << l.err;
+      EXPECT_NE(l.err.find("1 undecodable message"), std::string::npos) << l.err;
+    }
+    if (name == "bad_crc") {
+      CliRun l = run("info --json --lenient " + bad);
+      Json j = Json::parse(l.out);
+      EXPECT_EQ(j["damage"]["chunks_skipped"], 1);
+      EXPECT_EQ(j["damage"]["issues"]["chunk CRC mismatch"], 1);
+      EXPECT_GT(j["damage"]["messages_skipped"].get<int>(), 0);
+      CliRun c = run("cat --lenient " + bad);
+      EXPECT_EQ(std::count(c.out.begin(), c.out.end(), '\n') +
+                    j["damage"]["messages_skipped"].get<long>(),
+                220);
+    }
+  }
+  std::remove(bad.c_str());
+  std::remove(csv.c_str());
+}
+
+TEST_F(Cli, NumericOptionsAreRangeChecked) {
+  CliRun r = run("cat " + file_ + " --limit -1");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--limit"), std::string::npos) << r.err;
+  r = run("recover " + file_ + " " + temp_path("cli_rc.mcap") + " --chunk-size 10");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--chunk-size"), std::string::npos) << r.err;
+  r = run("cat " + file_ + " --limit 3");
+  EXPECT_EQ(r.rc, 0);
 }
 
 TEST(CliStrings, NonUtf8StringsAreReplacedNotFatal) {

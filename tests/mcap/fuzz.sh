@@ -12,7 +12,7 @@ CXX=${CXX_FUZZ:-clang++}
 mkdir -p "$out"
 command -v "$CXX" >/dev/null || { echo "fuzz.sh: $CXX not found" >&2; exit 2; }
 
-lib_src=("$here"/common/mcap/{compression,writer,reader,recover,idl,cdr}.cpp)
+lib_src=("$here"/common/mcap/{compression,writer,reader,damage,recover,idl,cdr}.cpp)
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -I"$here/common" -I"$here/tests/mcap")
 san=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 libs=(-lz -llz4 -lzstd)

@@ -1,5 +1,6 @@
 // libFuzzer target: the MCAP reader on arbitrary bytes, in strict and partial mode, both
-// read orders, and every message decoded through its channel's omgidl schema.
+// read orders, verify() and the damage report, and every message decoded through its
+// channel's omgidl schema.
 // Built and run by tests/mcap/fuzz.sh (clang -fsanitize=fuzzer,address,undefined).
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +20,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.max_record_bytes = 1u << 20;
     McapReader r;
     if (!r.open_bytes(std::vector<uint8_t>(data, data + size), o).ok()) continue;
+    if (mode == 1) {
+      // The pre-scan of the tools (every chunk, every payload), then the report's text.
+      r.verify();
+      (void)r.damage_report().describe(r.channels());
+    }
     std::map<uint16_t, std::unique_ptr<ChannelDecoder>> dec;
     uint64_t n = 0;
     r.read_messages(

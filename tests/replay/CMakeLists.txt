@@ -18,7 +18,7 @@ if(TARGET kite-recorder AND TARGET kite-replay)
                      kite-replay kite-mcap)
     add_test(NAME replay_process
              COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:replay_process_test>)
-    set_tests_properties(replay_process PROPERTIES LABELS integration TIMEOUT 120)
+    set_tests_properties(replay_process PROPERTIES LABELS integration TIMEOUT 180)
   endif()
 endif()
 

@@ -23,6 +23,7 @@
 #include "dds/participant.hpp"
 #include "mcap/idl.hpp"
 #include "mcap/reader.hpp"
+#include "mcap/writer.hpp"
 #include "replay/topic_io.hpp"
 
 namespace {
@@ -302,6 +303,150 @@ TEST(Replay, BadInputNamesTheCulprit) {
       spawn(kBin + "kite-recorder", {"--out", tmp("bad.mcap"), "--topics", "no/such"}, "bad_c");
   EXPECT_EQ(wait_exit(c), 1);
   EXPECT_NE(text(c).find("no/such"), std::string::npos) << text(c);
+}
+
+// A copy of `in` in small uncompressed chunks (so that a flipped bit is a CRC mismatch);
+// the `short_at`-th kite/measurement payload is cut by 8 bytes.
+void rewrite(const std::string& in, const std::string& out, uint64_t short_at = UINT64_MAX) {
+  mc::McapReader r;
+  ASSERT_TRUE(r.open(in).ok());
+  mc::McapWriter w;
+  mc::WriterOptions o;
+  o.compression = mc::Compression::kNone;
+  o.chunk_size = 4096;
+  ASSERT_TRUE(w.open(out, o).ok());
+  std::map<uint16_t, uint16_t> ch;
+  for (const auto& [id, c] : r.channels()) {
+    const mc::Schema& s = r.schemas().at(c.schema_id);
+    ch[id] = w.add_channel(c.topic, w.add_schema(s.name, s.encoding, s.data), c.message_encoding,
+                           c.metadata);
+  }
+  uint64_t n = 0;
+  ASSERT_TRUE(r.read_messages([&](const mc::MessageView& m) {
+                 size_t size = static_cast<size_t>(m.size);
+                 if (m.channel->topic == "kite/measurement" && n++ == short_at) size -= 8;
+                 return w
+                     .write(ch[m.channel_id], m.sequence, m.log_time, m.publish_time, m.data, size)
+                     .ok();
+               }).ok());
+  ASSERT_TRUE(w.close().ok());
+}
+
+// What a lenient reader keeps of kite/measurement in `path`.
+size_t readable_measurements(const std::string& path) {
+  mc::McapReader r;
+  mc::ReaderOptions o;
+  o.allow_partial = true;
+  EXPECT_TRUE(r.open(path, o).ok());
+  r.verify();
+  size_t n = 0;
+  r.read_messages([&](const mc::MessageView& m) {
+    n += m.channel->topic == "kite/measurement" && !r.flagged(m);
+    return true;
+  });
+  return n;
+}
+
+// A damaged recording (bits flipped in a chunk, truncated mid-record, a short CDR
+// payload) is refused before any DDS entity with exit 3, the file, the first problem and
+// the counts; --lenient replays what is readable, with the same counts, exit 0.
+TEST(Replay, DamagedRecordingIsRefusedOrReplayedLenientlyWithCounts) {
+  const std::string file = make_recording("dmg", 300, false);
+  const std::string intact = tmp("dmg_intact.mcap"), short_cdr = tmp("dmg_short.mcap");
+  rewrite(file, intact);
+  rewrite(file, short_cdr, 120);
+  const auto b = [&] {
+    std::ifstream f(intact, std::ios::binary);
+    return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), {});
+  }();
+  mc::McapReader ir;
+  ASSERT_TRUE(ir.open(intact).ok());
+  ASSERT_GT(ir.chunk_indexes().size(), 3u);
+  const mc::ChunkIndex c = ir.chunk_indexes().at(2);
+  auto write = [&](const std::string& path, const std::vector<uint8_t>& d) {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(reinterpret_cast<const char*>(d.data()), static_cast<std::streamsize>(d.size()));
+  };
+  const std::string flipped = tmp("dmg_flipped.mcap"), truncated = tmp("dmg_truncated.mcap");
+  {
+    auto d = b;
+    for (uint64_t k = 0; k < 100; ++k) {
+      const uint64_t at = c.chunk_start_offset + c.chunk_length - 1 - (k * 29) % 3000;
+      d[at] ^= static_cast<uint8_t>(1u << (k % 8));
+    }
+    write(flipped, d);
+    write(truncated, std::vector<uint8_t>(
+                         b.begin(), b.begin() + static_cast<long>(c.chunk_start_offset + 100)));
+  }
+
+  kite::dds::DdsSettings settings;
+  auto p = kite::dds::Participant::create(settings, "replay_test_damage_sink");
+  ASSERT_TRUE(static_cast<bool>(p)) << p.error();
+  auto sink = subscribe(**p, kite::dds::kMeasurement, "test/measurement");
+  const std::vector<std::string> common{"--rate",         "4",
+                                        "--remap",        "kite/measurement=test/measurement",
+                                        "--topics",       "kite/measurement",
+                                        "--wait-match-s", "3"};
+  for (const std::string& bad : {flipped, truncated, short_cdr}) {
+    SCOPED_TRACE(bad);
+    const size_t expected = readable_measurements(bad);
+    EXPECT_LT(expected, 300u);
+    EXPECT_GT(expected, 50u);
+    std::vector<std::string> args{bad};
+    args.insert(args.end(), common.begin(), common.end());
+    Child strict = spawn(kBin + "kite-replay", args, "dmg_strict");
+    EXPECT_EQ(wait_exit(strict), 3) << text(strict);
+    const std::string st = text(strict);
+    EXPECT_NE(st.find(bad + ": damaged: first problem at offset "), std::string::npos) << st;
+    EXPECT_NE(st.find("skipped: "), std::string::npos) << st;
+    EXPECT_NE(st.find("nothing replayed"), std::string::npos) << st;
+    EXPECT_EQ(st.find("written"), std::string::npos) << st;
+
+    args.push_back("--lenient");
+    Child lenient = spawn(kBin + "kite-replay", args, "dmg_lenient");
+    EXPECT_EQ(wait_exit(lenient), 0) << text(lenient);
+    const std::string lt = text(lenient);
+    EXPECT_NE(lt.find(bad + ": damaged, replaying leniently: first problem at offset "),
+              std::string::npos)
+        << lt;
+    EXPECT_NE(lt.find("'test/measurement': " + std::to_string(expected) + " written"),
+              std::string::npos)
+        << lt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::lock_guard<std::mutex> l(sink->m);
+    EXPECT_EQ(sink->data.size(), expected);  // nothing in strict mode, the readable part lenient
+    sink->data.clear();
+  }
+  // The intact copy replays in full, strict, without a word about damage.
+  std::vector<std::string> args{intact};
+  args.insert(args.end(), common.begin(), common.end());
+  Child ok = spawn(kBin + "kite-replay", args, "dmg_intact");
+  EXPECT_EQ(wait_exit(ok), 0) << text(ok);
+  EXPECT_EQ(text(ok).find("damaged"), std::string::npos) << text(ok);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard<std::mutex> l(sink->m);
+  EXPECT_EQ(sink->data.size(), 300u);
+}
+
+// Every numeric option is range-checked by the command line: exit 2 naming it.
+TEST(Replay, NumericOptionsAreRangeChecked) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--rate", "0"},
+                                              {"--rate", "nan"},
+                                              {"--start", "-1"},
+                                              {"--end", "-5"},
+                                              {"--lockstep-timeout-s", "0"},
+                                              {"--settle-us", "-1"},
+                                              {"--wait-match-s", "inf"},
+                                              {"--spin-us", "2000000"}}) {
+    std::vector<std::string> args{"/dev/null"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    Child c = spawn(kBin + "kite-replay", args, "range");
+    EXPECT_EQ(wait_exit(c), 2) << bad[0] << " " << bad[1] << ": " << text(c);
+    EXPECT_NE(text(c).find(bad[0]), std::string::npos) << text(c);
+  }
+  Child c = spawn(kBin + "kite-replay", {"/dev/null", "--start", "2", "--end", "1"}, "range_rel");
+  EXPECT_EQ(wait_exit(c), 2) << text(c);
+  EXPECT_NE(text(c).find("--end"), std::string::npos) << text(c);
 }
 
 // Both build their participant from the config's `dds` section as every service does

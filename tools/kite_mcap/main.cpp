@@ -1,13 +1,19 @@
 // kite-mcap: command-line tool for MCAP recordings (docs/mcap.md).
 //
-//   kite-mcap info FILE [--json]                 topics, types, counts, rates, duration
-//   kite-mcap cat FILE [--topic T]... [--limit N] [--order log|file]
+//   kite-mcap info FILE [--json] [--lenient]     topics, types, counts, rates, duration
+//   kite-mcap cat FILE [--topic T]... [--limit N] [--order log|file] [--lenient]
 //                                                decoded samples as JSON lines
-//   kite-mcap export FILE --topic T --csv OUT    flattened columns (OUT "-" = stdout)
+//   kite-mcap export FILE --topic T --csv OUT [--lenient]
+//                                                flattened columns (OUT "-" = stdout)
 //   kite-mcap recover IN OUT [--compression none|lz4|zstd]
 //   kite-mcap doctor FILE                        validate CRCs, indexes, summary
 //
-// Exit codes: 0 ok, 1 bad or unreadable file (message on stderr), 2 usage error.
+// info, cat and export first verify the whole file (every chunk, every payload of the
+// channels they read: McapReader::verify). Strict (default): a damaged file is an error
+// before any output; --lenient: the damage is reported and skipped.
+// Exit codes: 0 ok (with --lenient: also over damage, reported on stderr), 1 unreadable
+// file or failed command (message on stderr), 2 usage error, 3 data damaged (strict: the
+// file, the first problem and the counts of what would be skipped on stderr).
 #include <CLI/CLI.hpp>
 #include <cinttypes>
 #include <cstdio>
@@ -30,6 +36,7 @@ namespace mc = kite::mcap;
 
 constexpr int kExitBadFile = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitDamaged = 3;
 
 // Recorded strings may hold bytes that are not UTF-8: replace them instead of throwing.
 std::string safe_dump(const Json& j, int indent = -1) {
@@ -67,22 +74,76 @@ std::string human_bytes(double b) {
   return buf;
 }
 
-// Opens for reading; a file without a valid summary is scanned, a damaged one read in
-// partial mode with a warning (info/cat still show what is readable).
-int open_reader(mc::McapReader& r, const std::string& path, bool partial) {
+// What the reader found, on stderr: the file, the first problem, the counts. Returns
+// kExitDamaged if strict reading must stop, 0 to go on.
+int report_damage(const mc::McapReader& r, const std::string& path, bool lenient) {
+  const mc::DamageReport& d = r.damage_report();
+  if (d.total_issues() == 0) return 0;
+  if (!d.damaged()) {  // only the summary: the data section was scanned, nothing lost
+    std::cerr << "kite-mcap: warning: " << path << ": " << d.describe(r.channels()) << "\n";
+    return 0;
+  }
+  if (lenient) {
+    std::cerr << "kite-mcap: " << path << ": damaged, read leniently: " << d.describe(r.channels())
+              << "\n";
+    return 0;
+  }
+  std::cerr << "kite-mcap: " << path << ": damaged: " << d.describe(r.channels()) << "\n"
+            << "kite-mcap: " << path
+            << ": strict reading stops (exit 3); --lenient reads over the damage, "
+               "`kite-mcap doctor` diagnoses it\n";
+  return kExitDamaged;
+}
+
+// Opens for reading (a file without a valid summary is scanned). Strict: damage found
+// by the scan is exit 3; lenient: reported and skipped.
+int open_reader(mc::McapReader& r, const std::string& path, bool lenient) {
   mc::ReaderOptions o;
-  o.allow_partial = partial;
+  o.allow_partial = lenient;
   mc::Status s = r.open(path, o);
-  if (!s.ok()) return fail(s.message);
-  if (!r.damage().ok()) {
-    std::cerr << "kite-mcap: warning: " << path << ": " << r.damage().message << "\n";
+  if (!s.ok()) {
+    if (r.damage_report().damaged()) return report_damage(r, path, false);
+    return fail(s.message);
   }
   return 0;
 }
 
-int cmd_info(const std::string& path, bool as_json) {
+// The pre-scan of info/cat/export: every chunk, every payload of `ids` (nullptr: all).
+int verify_reader(mc::McapReader& r, const std::string& path, bool lenient,
+                  const std::set<uint16_t>* ids) {
+  mc::VerifyOptions vo;
+  vo.channel_ids = ids;
+  mc::Status s = r.verify(vo);
+  if (!s.ok() && !r.damage_report().damaged()) return fail(s.message);  // I/O
+  return report_damage(r, path, lenient);
+}
+
+mc::Json damage_json(const mc::McapReader& r) {
+  const mc::DamageReport& d = r.damage_report();
+  mc::Json j;
+  j["damaged"] = d.damaged();
+  j["chunks_skipped"] = d.chunks_skipped;
+  j["chunks_unindexed"] = d.chunks_unindexed;
+  j["bytes_unread"] = d.bytes_unread;
+  j["messages_skipped"] = d.total_messages_skipped();
+  j["messages_skipped_by_topic"] = Json::object();
+  for (const auto& kv : d.messages_skipped) {
+    auto it = r.channels().find(kv.first);
+    j["messages_skipped_by_topic"][it == r.channels().end() ? "channel " + std::to_string(kv.first)
+                                                            : it->second.topic] = kv.second;
+  }
+  j["issues"] = Json::object();
+  for (const auto& kv : d.counts) j["issues"][mc::issue_kind_name(kv.first)] = kv.second;
+  if (const mc::Issue* f = d.first()) {
+    j["first"] = {{"offset", f->offset}, {"record", f->record}, {"message", f->message}};
+  }
+  return j;
+}
+
+int cmd_info(const std::string& path, bool as_json, bool lenient) {
   mc::McapReader r;
-  if (int rc = open_reader(r, path, true)) return rc;
+  if (int rc = open_reader(r, path, lenient)) return rc;
+  if (int rc = verify_reader(r, path, lenient, nullptr)) return rc;
   const mc::Statistics& st = r.statistics();
   const double duration =
       st.message_count > 0 ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9
@@ -138,6 +199,7 @@ int cmd_info(const std::string& path, bool as_json) {
     j["metadata"] = st.metadata_count;
     j["problems"] = Json::array();
     for (const mc::Status& p : r.problems()) j["problems"].push_back(p.message);
+    j["damage"] = damage_json(r);
     std::cout << safe_dump(j, 2) << "\n";
     return 0;
   }
@@ -182,6 +244,12 @@ int cmd_info(const std::string& path, bool as_json) {
   std::printf("schemas:     %zu\n", r.schemas().size());
   std::printf("attachments: %u\n", st.attachment_count);
   std::printf("metadata:    %u\n", st.metadata_count);
+  if (r.damage_report().damaged()) {
+    const mc::DamageReport& d = r.damage_report();
+    std::printf("damaged:     %" PRIu64 " chunks and %" PRIu64
+                " messages skipped (counts above: what was readable)\n",
+                d.chunks_skipped, d.total_messages_skipped());
+  }
   return 0;
 }
 
@@ -239,17 +307,20 @@ class Decoders {
 };
 
 int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uint64_t limit,
-            const std::string& order) {
+            const std::string& order, bool lenient) {
   mc::McapReader r;
-  if (int rc = open_reader(r, path, true)) return rc;
+  if (int rc = open_reader(r, path, lenient)) return rc;
   std::set<uint16_t> ids;
   if (int rc = select_channels(r, topics, ids)) return rc;
+  if (int rc = verify_reader(r, path, lenient, &ids)) return rc;
   Decoders decoders;
   uint64_t n = 0;
   std::string error;
+  bool damaged = false;
   mc::Status s = r.read_messages(
       [&](const mc::MessageView& m) {
         if (limit > 0 && n >= limit) return false;
+        if (r.flagged(m)) return true;  // undecodable, counted by verify (lenient)
         std::string err;
         const mc::ChannelDecoder* d = decoders.get(m, err);
         if (d == nullptr) {
@@ -259,8 +330,8 @@ int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uin
         Json data;
         mc::Status ds = d->decode(m.data, static_cast<size_t>(m.size), data);
         if (!ds.ok()) {
-          error = "topic '" + m.channel->topic + "' message " + std::to_string(n) + " (log_time " +
-                  std::to_string(m.log_time) + "): " + ds.message;
+          if (r.report_undecodable(m, ds.message).ok()) return true;  // lenient: skipped
+          damaged = true;
           return false;
         }
         Json line;
@@ -276,6 +347,7 @@ int cmd_cat(const std::string& path, const std::vector<std::string>& topics, uin
       order == "file" ? mc::ReadOrder::kFile : mc::ReadOrder::kLogTime, &ids);
   std::cout.flush();
   if (!error.empty()) return fail(path + ": " + error);
+  if (damaged || (!s.ok() && r.damage_report().damaged())) return report_damage(r, path, lenient);
   if (!s.ok()) return fail(s.message);
   return 0;
 }
@@ -308,17 +380,22 @@ std::string csv_cell(const Json& v) {
   return v.dump();
 }
 
-int cmd_export(const std::string& path, const std::string& topic, const std::string& out_path) {
+int cmd_export(const std::string& path, const std::string& topic, const std::string& out_path,
+               bool lenient) {
   mc::McapReader r;
-  if (int rc = open_reader(r, path, true)) return rc;
+  if (int rc = open_reader(r, path, lenient)) return rc;
   std::set<uint16_t> ids;
   if (int rc = select_channels(r, {topic}, ids)) return rc;
+  if (int rc = verify_reader(r, path, lenient, &ids)) return rc;
   Decoders decoders;
+  bool damaged = false;
   // Pass 1: the union of columns (sequences may change length between samples).
   std::vector<std::string> columns;
   std::map<std::string, size_t> col_index;
   std::string error;
+  // False to stop; `data` stays null for a message skipped over damage (lenient).
   auto decode = [&](const mc::MessageView& m, Json& data) {
+    if (r.flagged(m)) return true;
     std::string err;
     const mc::ChannelDecoder* d = decoders.get(m, err);
     if (d == nullptr) {
@@ -327,7 +404,9 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
     }
     mc::Status ds = d->decode(m.data, static_cast<size_t>(m.size), data);
     if (!ds.ok()) {
-      error = "topic '" + topic + "' (log_time " + std::to_string(m.log_time) + "): " + ds.message;
+      data = Json();
+      if (r.report_undecodable(m, ds.message).ok()) return true;
+      damaged = true;
       return false;
     }
     return true;
@@ -336,6 +415,7 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
       [&](const mc::MessageView& m) {
         Json data;
         if (!decode(m, data)) return false;
+        if (data.is_null()) return true;
         std::vector<std::pair<std::string, const Json*>> flat;
         flatten(data, "", flat);
         // A column first seen in this sample goes right after its predecessor in the
@@ -358,6 +438,7 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
       },
       mc::ReadOrder::kLogTime, &ids);
   if (!error.empty()) return fail(path + ": " + error);
+  if (damaged || (!s.ok() && r.damage_report().damaged())) return report_damage(r, path, lenient);
   if (!s.ok()) return fail(s.message);
 
   std::ofstream file;
@@ -376,6 +457,7 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
       [&](const mc::MessageView& m) {
         Json data;
         if (!decode(m, data)) return false;
+        if (data.is_null()) return true;
         std::vector<std::pair<std::string, const Json*>> flat;
         flatten(data, "", flat);
         for (std::string& c : cells) c.clear();
@@ -388,11 +470,17 @@ int cmd_export(const std::string& path, const std::string& topic, const std::str
       },
       mc::ReadOrder::kLogTime, &ids);
   if (!error.empty()) return fail(path + ": " + error);
+  if (damaged || (!s.ok() && r.damage_report().damaged())) return report_damage(r, path, lenient);
   if (!s.ok()) return fail(s.message);
   out->flush();
   if (!*out) return fail(out_path + ": write failed");
   std::cerr << "kite-mcap: exported " << rows << " rows x " << columns.size() + 3 << " columns of "
-            << topic << "\n";
+            << topic;
+  if (r.damage_report().damaged()) {
+    std::cerr << " (" << r.damage_report().total_messages_skipped() << " messages and "
+              << r.damage_report().chunks_skipped << " chunks of the file skipped over damage)";
+  }
+  std::cerr << "\n";
   return 0;
 }
 
@@ -466,17 +554,23 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string file, topic, out, in, compression = "zstd", order = "log";
   std::vector<std::string> topics;
-  bool as_json = false;
+  bool as_json = false, lenient = false;
+  const char* lenient_help =
+      "read over damage (skipped chunks and messages counted on stderr, exit 0) instead of "
+      "failing with exit 3";
   uint64_t limit = 0, chunk_size = 1024 * 1024;
 
   CLI::App* info = app.add_subcommand("info", "topics, types, message counts, rates, duration");
   info->add_option("file", file, "MCAP file")->required();
   info->add_flag("--json", as_json, "machine-readable output");
+  info->add_flag("--lenient", lenient, lenient_help);
 
   CLI::App* cat = app.add_subcommand("cat", "decoded messages as JSON lines");
   cat->add_option("file", file, "MCAP file")->required();
   cat->add_option("--topic,-t", topics, "topic(s) to print (default: all)");
-  cat->add_option("--limit,-n", limit, "stop after N messages (0: all)");
+  cat->add_option("--limit,-n", limit, "stop after N messages (0: all)")
+      ->check(CLI::NonNegativeNumber);  // on the text: "-1" would convert to 2^64-1
+  cat->add_flag("--lenient", lenient, lenient_help);
   cat->add_option("--order", order, "log (log-time order) or file")
       ->check(CLI::IsMember({"log", "file"}));
 
@@ -484,13 +578,15 @@ int main(int argc, char** argv) {
   exp->add_option("file", file, "MCAP file")->required();
   exp->add_option("--topic,-t", topic, "topic to export")->required();
   exp->add_option("--csv", out, "output CSV file (- for stdout)")->required();
+  exp->add_flag("--lenient", lenient, lenient_help);
 
   CLI::App* rec =
       app.add_subcommand("recover", "rewrite a damaged/unfinished file with a valid summary");
   rec->add_option("in", in, "damaged MCAP file")->required();
   rec->add_option("out", out, "output MCAP file")->required();
   rec->add_option("--compression", compression, "none, lz4 or zstd (default zstd)");
-  rec->add_option("--chunk-size", chunk_size, "chunk size in bytes (default 1 MiB)");
+  rec->add_option("--chunk-size", chunk_size, "chunk size in bytes (default 1 MiB)")
+      ->check(CLI::Range(mc::WriterOptions::kMinChunkSize, mc::WriterOptions::kMaxChunkSize));
 
   CLI::App* doc =
       app.add_subcommand("doctor", "validate magic, CRCs, indexes, summary and payloads");
@@ -507,9 +603,9 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    if (info->parsed()) return cmd_info(file, as_json);
-    if (cat->parsed()) return cmd_cat(file, topics, limit, order);
-    if (exp->parsed()) return cmd_export(file, topic, out);
+    if (info->parsed()) return cmd_info(file, as_json, lenient);
+    if (cat->parsed()) return cmd_cat(file, topics, limit, order, lenient);
+    if (exp->parsed()) return cmd_export(file, topic, out, lenient);
     if (rec->parsed()) return cmd_recover(in, out, compression, chunk_size);
     if (doc->parsed()) return cmd_doctor(file);
   } catch (const std::exception& e) {
