@@ -30,6 +30,8 @@
 #include "mcap/cdr.hpp"
 #include "mcap/reader.hpp"
 #include "recorder/recording_file.hpp"
+#include "replay/compare.hpp"
+#include "replay/schedule.hpp"
 #include "replay/topic_io.hpp"
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
@@ -334,11 +336,8 @@ class ReplayNode : public kite::service::Node {
   }
 
   StepResult step() override {
-    const auto& stats = reader_.statistics();
-    const uint64_t file_start = stats.message_start_time;
-    const uint64_t origin = file_start + static_cast<uint64_t>(opt_.start_s * 1e9);
-    const uint64_t end =
-        opt_.end_s < 0.0 ? UINT64_MAX : file_start + static_cast<uint64_t>(opt_.end_s * 1e9);
+    const kite::replay::Window window = kite::replay::replay_window(
+        reader_.statistics().message_start_time, opt_.start_s, opt_.end_s);
     std::set<uint16_t> ids;
     for (const auto& [id, in] : inputs_) ids.insert(id);
     if (opt_.compare) {
@@ -389,21 +388,22 @@ class ReplayNode : public kite::service::Node {
           if (kite::service::stop_requested()) return false;
           if (reader_.flagged(m)) return true;  // undecodable, counted by the pre-scan (lenient)
           auto it = inputs_.find(m.channel_id);
-          if (it == inputs_.end()) {  // a recorded output for --compare
-            uint64_t seq = 0;
-            if (kite::replay::read_header(m.data, m.size, nullptr, &seq, nullptr)) {
-              recorded_[m.channel->topic][seq].emplace_back(m.data, m.data + m.size);
-            }
-            return true;
-          }
-          if (m.log_time > end) return true;  // keep reading outputs for --compare
-          Input& in = it->second;
-          if (m.log_time < origin) {
-            if (in.spec->kind == kite::dds::TopicKind::kConfig) {
+          const bool input = it != inputs_.end();
+          switch (kite::replay::classify(
+              m.log_time, input, input && it->second.spec->kind == kite::dds::TopicKind::kConfig,
+              window)) {
+            case kite::replay::Role::kRecordedOutput:  // for --compare
+              recorded_[m.channel->topic].add(m.data, static_cast<size_t>(m.size));
+              return true;
+            case kite::replay::Role::kConfigAtStart:
               pending_config[m.channel_id].assign(m.data, m.data + m.size);
-            }
-            return true;
+              return true;
+            case kite::replay::Role::kDropped:  // keep reading outputs for --compare
+              return true;
+            case kite::replay::Role::kReplay:
+              break;
           }
+          Input& in = it->second;
           if (opt_.lockstep) {
             if (!started && !start_now()) return false;
             if (!publish(in, m.data, m.size)) return false;
@@ -451,8 +451,7 @@ class ReplayNode : public kite::service::Node {
           failure = in.writer->error();
           break;
         }
-        const uint64_t target =
-            t0 + static_cast<uint64_t>(static_cast<double>(tm.log_time - origin) / opt_.rate);
+        const uint64_t target = kite::replay::schedule_target(t0, tm.log_time, window, opt_.rate);
         sleep_until_mono(target > spin_ns ? target - spin_ns : 0);
         uint64_t actual = mono_ns();
         while (actual < target) actual = mono_ns();  // the last --spin-us: no wake-up latency
@@ -621,97 +620,45 @@ class ReplayNode : public kite::service::Node {
     }
     if (!opt_.compare) return true;
 
-    uint64_t equal = 0, differ = 0, unmatched = 0, missing = 0;
+    kite::replay::CompareResult total;
+    size_t logged = 0;  // differences logged, over all topics
     for (const auto& t : opt_.outputs) {
-      const auto& rec = recorded_[t];
       // Decoder for --compare-ignore: bytes that differ are compared member by member.
       mc::ChannelDecoder decoder;
-      bool have_decoder = false;
+      kite::replay::CompareOptions co;
       if (!opt_.compare_ignore.empty()) {
         const auto* ch = reader_.channel_by_topic(t);
         auto sc = ch != nullptr ? reader_.schemas().find(ch->schema_id) : reader_.schemas().end();
-        have_decoder =
-            sc != reader_.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok();
-        if (!have_decoder) ctx_.logger->warn("--compare-ignore: no decodable schema for '{}'", t);
+        if (sc != reader_.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok()) {
+          co.ignore = opt_.compare_ignore;
+          co.decoder = &decoder;
+        } else {
+          ctx_.logger->warn("--compare-ignore: no decodable schema for '{}'", t);
+        }
       }
-      auto strip = [&](mc::Json& j) {
-        for (const auto& path : opt_.compare_ignore) {
-          mc::Json* node = &j;
-          size_t pos = 0;
-          while (node != nullptr && node->is_object()) {
-            const size_t dot = path.find('.', pos);
-            const std::string key =
-                path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
-            if (dot == std::string::npos) {
-              node->erase(key);
-              break;
-            }
-            auto it = node->find(key);
-            node = it == node->end() ? nullptr : &*it;
-            pos = dot + 1;
-          }
-        }
-        if (j.contains("header") && j["header"].is_object()) j["header"].erase("publish_stamp_ns");
-      };
-      auto same_ignoring = [&](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
-        if (!have_decoder) return false;
-        mc::Json ja, jb;
-        if (!decoder.decode(a.data(), a.size(), ja).ok() ||
-            !decoder.decode(b.data(), b.size(), jb).ok()) {
-          return false;
-        }
-        strip(ja);
-        strip(jb);
-        return ja == jb;
-      };
-      std::set<uint64_t> seen;
+      std::vector<const std::vector<uint8_t>*> replayed;
       for (const auto& [name, smp] : samples) {
-        if (name != t) continue;
-        uint64_t seq = 0;
-        kite::replay::read_header(smp.data.data(), smp.data.size(), nullptr, &seq, nullptr);
-        seen.insert(seq);
-        auto it = rec.find(seq);
-        if (it == rec.end()) {
-          ++unmatched;
-          continue;
-        }
-        bool same = false;
-        for (const auto& r : it->second) {
-          same = same ||
-                 kite::replay::same_except_publish_stamp(r.data(), r.size(), smp.data.data(),
-                                                         smp.data.size()) ||
-                 same_ignoring(r, smp.data);
-        }
-        if (same) {
-          ++equal;
-          continue;
-        }
-        ++differ;
-        if (differ <= 5) {
-          const auto& r = it->second.front();
-          size_t first = 0;
-          while (first < r.size() && first < smp.data.size() &&
-                 (r[first] == smp.data[first] ||
-                  (first >= kite::replay::kPublishStampOffset &&
-                   first < kite::replay::kPublishStampOffset + kite::replay::kPublishStampSize))) {
-            ++first;
-          }
-          ctx_.logger->error(
-              "compare '{}' seq {}: differs from the recording (sizes {} / {}, first byte {})", t,
-              seq, r.size(), smp.data.size(), first);
-        }
+        if (name == t) replayed.push_back(&smp.data);
       }
-      for (const auto& [seq, v] : rec) {
-        if (triggered_seqs_.count(seq) > 0 && seen.count(seq) == 0) ++missing;
+      const kite::replay::CompareResult r =
+          kite::replay::compare_outputs(recorded_[t], replayed, triggered_seqs_, co);
+      for (const auto& d : r.differences) {
+        if (logged++ >= kite::replay::CompareResult::kMaxDifferences) break;
+        ctx_.logger->error(
+            "compare '{}' seq {}: differs from the recording (sizes {} / {}, first byte {})", t,
+            d.seq, d.recorded_size, d.replayed_size, d.first_byte);
       }
+      total.add(r);
     }
+    const uint64_t equal = total.equal, differ = total.differ, missing = total.missing,
+                   unmatched = total.unmatched;
     std::printf("compare_equal=%" PRIu64 "\ncompare_differ=%" PRIu64 "\ncompare_missing=%" PRIu64
                 "\ncompare_unmatched=%" PRIu64 "\n",
                 equal, differ, missing, unmatched);
     std::fflush(stdout);
     ctx_.logger->info("compare: {} equal, {} differ, {} missing, {} not in the recording", equal,
                       differ, missing, unmatched);
-    return differ == 0 && missing == 0 && equal > 0;
+    return total.passed();
   }
 
   kite::service::ServiceContext ctx_;
@@ -722,7 +669,7 @@ class ReplayNode : public kite::service::Node {
   std::map<uint16_t, Input> inputs_;
   std::map<std::string, std::unique_ptr<kite::replay::SampleReader>> output_readers_;
   OutputLog outputs_;
-  std::map<std::string, std::map<uint64_t, std::vector<std::vector<uint8_t>>>> recorded_;
+  std::map<std::string, kite::replay::RecordedOutputs> recorded_;
   std::set<uint64_t> triggered_seqs_;
   uint64_t timeouts_ = 0;
 };
