@@ -27,7 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "bench", "system"))
 import kite_events  # noqa: E402
 VARIANTS = {
-    "none": [],
+    "none": ["--no-rt"],
     "chain": ["--rt", "--rt-plan", "chain"],
     "pipeline-sim0": ["--rt", "--rt-plan", "pipeline-sim0"],
     "pipeline": ["--rt"],

@@ -7,7 +7,10 @@
 // Outputs: --csv FILE  time series, one row per sim/truth sample (header: see kCsvHeader)
 //          --events FILE  one line per event: "<wall_ns> <kind> <details>", kinds
 //                   mode (steering mode change), health (service state change), start
-//          --summary FILE  JSON written at exit (see write_summary)
+//          --summary FILE  JSON written at exit (see write_summary), and a snapshot of it
+//                   (final: false) once a second, so that a monitor that is killed leaves
+//                   its figures up to the last second behind (deploy/kite-run restarts the
+//                   monitor and merges the summaries of its lives, the gap stated)
 // Runs for --duration seconds (0: until SIGTERM).
 #include "dds/data_waiter.hpp"
 #include "dds/messages.hpp"
@@ -134,6 +137,7 @@ class MonitorNode : public kite::service::Node {
 
   std::string activate() override {
     start_ = std::chrono::steady_clock::now();
+    last_snapshot_ = start_;
     event("start", "monitor");
     return {};
   }
@@ -143,6 +147,14 @@ class MonitorNode : public kite::service::Node {
     take_health();
     take_steering();
     take_truth();
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_snapshot_ >= std::chrono::seconds(1)) {
+      // The csv and events up to here, and the summary that covers them.
+      if (csv_ != nullptr) std::fflush(csv_);
+      if (events_ != nullptr) std::fflush(events_);
+      write_summary(false);
+      last_snapshot_ = now;
+    }
     if (g_opt.duration_s > 0.0 && std::chrono::steady_clock::now() - start_ >
                                       std::chrono::duration<double>(g_opt.duration_s)) {
       return kite::service::StepResult::kFinished;
@@ -154,7 +166,7 @@ class MonitorNode : public kite::service::Node {
     if (csv_ != nullptr) std::fclose(csv_);
     if (events_ != nullptr) std::fclose(events_);
     csv_ = events_ = nullptr;
-    write_summary();
+    write_summary(true);
   }
 
  private:
@@ -274,6 +286,7 @@ class MonitorNode : public kite::service::Node {
     }
     last_phi_ = t.phi();
     last_sim_time_ = t.sim_time();
+    if (truth_samples_ == 0) first_sim_time_ = t.sim_time();
     ++truth_samples_;
     if (csv_ == nullptr) return;
     const double nan = std::nan("");
@@ -292,7 +305,9 @@ class MonitorNode : public kite::service::Node {
         cmd ? cmd->solver().solve_time_us() : 0U, path ? path->path_id() : 0U, last_latency_us_);
   }
 
-  void write_summary() {
+  // final: written at exit; false: a snapshot during the run. Written to a temporary file
+  // and renamed, so that a reader (or a kill) never sees half a file.
+  void write_summary(bool final) {
     if (g_opt.summary.empty()) return;
     nlohmann::json j;
     j["latency_us"] = {
@@ -327,6 +342,8 @@ class MonitorNode : public kite::service::Node {
     j["min_elevation_rad"] = truth_samples_ > 0 ? min_theta_ : 0.0;
     j["crashed"] = crashed_;
     j["sim_time_s"] = last_sim_time_;
+    j["first_sim_time_s"] = first_sim_time_;
+    j["final"] = final;
     j["truth_samples"] = truth_samples_;
     j["azimuth_crossings"] = {{"to_negative", crossings_neg_}, {"to_positive", crossings_pos_}};
     j["steering_modes"] = {{"normal", mode_counts_[kite_msgs::STEERING_NORMAL]},
@@ -334,8 +351,13 @@ class MonitorNode : public kite::service::Node {
                            {"fault", mode_counts_[kite_msgs::STEERING_FAULT]},
                            {"starting", mode_counts_[kite_msgs::STEERING_STARTING]}};
     j["services"] = svcs;
-    std::ofstream f(g_opt.summary);
-    f << j.dump(2) << "\n";
+    const std::string tmp = g_opt.summary + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << j.dump(2) << "\n";
+      if (!f) return;
+    }
+    std::rename(tmp.c_str(), g_opt.summary.c_str());
   }
 
   struct ServiceSeen {
@@ -361,6 +383,7 @@ class MonitorNode : public kite::service::Node {
   std::unique_ptr<kite::dds::ModelParametersReader> params_r_;
   kite::dds::DataWaiter waiter_;
   std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_snapshot_;
   std::FILE* csv_ = nullptr;
   std::FILE* events_ = nullptr;
   std::map<std::string, ServiceSeen> services_;
@@ -379,6 +402,7 @@ class MonitorNode : public kite::service::Node {
   bool crashed_ = false;
   double last_phi_ = 0.0;
   double last_sim_time_ = 0.0;
+  double first_sim_time_ = -1.0;  // [s] sim time of this monitor's first sim/truth sample
   uint64_t truth_samples_ = 0;
   uint64_t crossings_neg_ = 0, crossings_pos_ = 0;
 };
