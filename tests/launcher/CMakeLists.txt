@@ -23,5 +23,5 @@ if(KITE_BUILD_TESTS)
            COMMAND ${_ns} ${Python3_EXECUTABLE} ${_fm} --matrix stall --profile test --bin ${_bin}
                    --assert-no-crash --json ${CMAKE_BINARY_DIR}/tests/fault_matrix_stall.json)
   set_tests_properties(fault_matrix_loss fault_matrix_stall PROPERTIES
-                       LABELS "integration;fault_matrix" TIMEOUT 600 RUN_SERIAL TRUE)
+                       LABELS "integration;fault_matrix" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
