@@ -34,7 +34,8 @@ import time
 import uuid
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-KITE_RUN = os.path.join(ROOT, "deploy", "kite-run")
+# KITE_LAUNCHER_TEST_KITE_RUN: another kite-run (e.g. an older one, to see the tests fail).
+KITE_RUN = os.environ.get("KITE_LAUNCHER_TEST_KITE_RUN", os.path.join(ROOT, "deploy", "kite-run"))
 FAILS = []
 
 
