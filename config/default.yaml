@@ -113,7 +113,14 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
   adapt: true  # false: ablation with frozen parameters
   min_quality: 0
   guidance_timeout_s: 0.015  # [s] heading command older -> FALLBACK (last plan, then zenith)
-  state_timeout_s: 0.015  # [s] state older -> FAULT (neutral steering)
+  state_timeout_s: 0.015  # [s] before the first usable state: a converging state older -> FAULT
+  state_bridge_s: 0.1  # [s] state missing up to this: bridged by prediction (NORMAL); longer:
+                       # FALLBACK on the prediction (last plan, then zenith)
+  state_fault_s: 3  # [s] missing longer -> FAULT (delta ramps to neutral at the rate bound)
+  resume_blend_s: 0.2  # [s] the prediction error is blended out over this when state returns
+  command_future_s: 0.05  # [s] heading command stamped further ahead: invalid (FALLBACK)
+  stamp_future_s: 0.5  # [s] state/measurement stamped further ahead of the clock: rejected
+  stamp_resync_samples: 5  # [-] consistent samples that re-anchor the clock (a real jump)
   safe_heading_rad: 0
   safe_heading_rate: 0.5
   excitation_m: 0.08      # [m] PRBS steering dither for the identifier (0: off; not in the paper)

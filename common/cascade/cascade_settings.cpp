@@ -63,6 +63,24 @@ std::string CascadeSettings::validate() const {
   if (!finite(state_timeout_s) || state_timeout_s <= ts || state_timeout_s > 10.0) {
     return range_error("state_timeout_s", state_timeout_s, "in (ts, 10] s");
   }
+  if (!finite(state_bridge_s) || state_bridge_s < state_timeout_s || state_bridge_s > 1.0) {
+    return range_error("state_bridge_s", state_bridge_s, "in [state_timeout_s, 1] s");
+  }
+  if (!finite(state_fault_s) || state_fault_s < state_bridge_s || state_fault_s > 30.0) {
+    return range_error("state_fault_s", state_fault_s, "in [state_bridge_s, 30] s");
+  }
+  if (!finite(resume_blend_s) || resume_blend_s < 0.0 || resume_blend_s > 5.0) {
+    return range_error("resume_blend_s", resume_blend_s, "in [0, 5] s (0: no blend)");
+  }
+  if (!finite(command_future_s) || command_future_s < ts || command_future_s > 10.0) {
+    return range_error("command_future_s", command_future_s, "in [ts, 10] s");
+  }
+  if (!finite(stamp_future_s) || stamp_future_s < 2.0 * ts || stamp_future_s > 60.0) {
+    return range_error("stamp_future_s", stamp_future_s, "in [2 ts, 60] s");
+  }
+  if (stamp_resync_samples < 2 || stamp_resync_samples > 1000) {
+    return range_error("stamp_resync_samples", stamp_resync_samples, "in [2, 1000]");
+  }
   if (!finite(safe_heading_rad) || std::fabs(safe_heading_rad) > 1.5) {
     return range_error("safe_heading_rad", safe_heading_rad, "in [-1.5, 1.5] rad (upwards)");
   }

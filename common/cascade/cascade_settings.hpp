@@ -45,14 +45,32 @@ struct CascadeSettings {
   // Identified parameters accepted by the planner only within these bounds (else ignored).
   double min_quality = 0.0;  // [-]
 
-  // Tracking-loop fallbacks (issue 5), measured from message stamps:
-  // heading command older than guidance_timeout_s -> follow its plan sample by sample, then
-  // a safe heading towards the zenith (FALLBACK); state older than state_timeout_s or not
-  // usable -> neutral steering (FAULT).
+  // Tracking-loop fallbacks: one ladder, measured from message stamps (TrackingCore header,
+  // services/tracking_loop/README.md). Age a = now - stamp of the latest usable kite/state:
+  //   a = 0 (the state of this stamp)       NORMAL, on the state;
+  //   0 < a <= state_bridge_s               NORMAL, bridged: the state propagated with the
+  //                                         control model and the commands sent (counted);
+  //   state_bridge_s  < a <= state_fault_s  FALLBACK on the prediction: the last plan, then
+  //                                         the safe heading (zenith);
+  //   a > state_fault_s                     FAULT: delta ramps to neutral at the rate bound.
+  // Heading command older than guidance_timeout_s, future-stamped or non-finite -> FALLBACK:
+  // its plan sample by sample, then the safe heading.
   double guidance_timeout_s = 0.015;  // [s] > 1 period: one missing sample is detected
-  double state_timeout_s = 0.015;     // [s]
+  double state_timeout_s = 0.015;     // [s] before the first usable state: a converging
+                                      // state older than this is FAULT, not STARTING
+  double state_bridge_s = 0.1;        // [s] missing state bridged by prediction in NORMAL
+  double state_fault_s = 3.0;         // [s] missing state steered on the prediction until
+  double resume_blend_s = 0.2;        // [s] prediction error blended out when state returns
+  double command_future_s = 0.05;     // [s] heading command stamped later than now by more: invalid
   double safe_heading_rad = 0.0;      // [rad] heading of the safe fallback (0 = zenith)
   double safe_heading_rate = 0.5;     // [rad/s] rate at which the fallback turns to it
+  // Stamp gate of the tracking loop's clock (TrackingWatchdog): a kite/state or
+  // kite/measurement stamped more than stamp_future_s ahead of the clock (the last step's
+  // stamp plus the wall time since) is rejected; stamp_resync_samples consecutive samples
+  // that agree with each other (a real jump: the sender restarted, the simulator runs
+  // faster than real time) are taken as a new epoch.
+  double stamp_future_s = 0.5;   // [s]
+  int stamp_resync_samples = 5;  // [-]
 
   // Identification excitation (not in the paper): a pseudo-random binary steering dither
   // +-excitation_m, switching on a excitation_bit_s grid, a pure function of the measurement

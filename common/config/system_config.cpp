@@ -186,6 +186,12 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get(k("min_quality"), &c->min_quality, Range<double>::closed(0.0, 1.0));
   r.get(k("guidance_timeout_s"), &c->guidance_timeout_s, kPositive, "s");
   r.get(k("state_timeout_s"), &c->state_timeout_s, kPositive, "s");
+  r.get(k("state_bridge_s"), &c->state_bridge_s, kPositive, "s");
+  r.get(k("state_fault_s"), &c->state_fault_s, kPositive, "s");
+  r.get(k("resume_blend_s"), &c->resume_blend_s, kNonNegative, "s");
+  r.get(k("command_future_s"), &c->command_future_s, kPositive, "s");
+  r.get(k("stamp_future_s"), &c->stamp_future_s, kPositive, "s");
+  r.get(k("stamp_resync_samples"), &c->stamp_resync_samples, Range<int>{2, 1000}, "samples");
   r.get(k("safe_heading_rad"), &c->safe_heading_rad, Range<double>::closed(-1.5, 1.5), "rad");
   r.get(k("safe_heading_rate"), &c->safe_heading_rate, kPositive, "rad/s");
   r.get(k("excitation_m"), &c->excitation_m, Range<double>::closed(0.0, 0.2), "m");

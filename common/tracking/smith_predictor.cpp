@@ -103,7 +103,30 @@ void SmithPredictor::push(double delta) noexcept {
   delta_prev_ = delta;
 }
 
-double SmithPredictor::step(double gamma_cmd, double gamma_measured) noexcept {
+double SmithPredictor::apply(double delta_raw) noexcept {
+  const double delta = limit(std::isfinite(delta_raw) ? delta_raw : 0.0);
+  push(delta);
+  return delta;
+}
+
+double SmithPredictor::acting_increments(int n) const noexcept {
+  const int cap = static_cast<int>(inc_.size());
+  const int whole = static_cast<int>(d_);
+  const double part = d_ - whole;
+  auto at = [&](int age) {
+    return age < cap ? inc_[static_cast<std::size_t>((head_ - age + cap) % cap)] : 0.0;
+  };
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    // Pre-push indexing: age 0 is delta_{k-1}; the input acting from k-1-j' to k-j' with
+    // delay d is delta_{k-1-j'-d}, age d + j'. Counting forward from the oldest: j' = n-1-j.
+    const int age = whole + (n - 1 - j);
+    sum += (1.0 - part) * at(age) + part * at(age + 1);
+  }
+  return sum;
+}
+
+double SmithPredictor::step(double gamma_cmd, double gamma_measured, double offset) noexcept {
   d_ = std::clamp(static_cast<double>(d_target_), d_ - d_step_, d_ + d_step_);
   c0_ = std::clamp(params_.C0, c0_ - c0_step_, c0_ + c0_step_);
   if (!std::isfinite(gamma_cmd) || !std::isfinite(gamma_measured)) {
@@ -126,7 +149,8 @@ double SmithPredictor::step(double gamma_cmd, double gamma_measured) noexcept {
   }
   gamma_hat_ = gamma_measured + pending;
   // wrap_pi: gamma is measured in (-pi, pi]; the error is the short way round.
-  const double delta = limit(c0_ * model::wrap_pi(gamma_cmd - gamma_hat_));
+  const double delta =
+      limit(c0_ * model::wrap_pi(gamma_cmd - gamma_hat_) + (std::isfinite(offset) ? offset : 0.0));
   push(delta);
   return delta;
 }

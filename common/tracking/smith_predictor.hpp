@@ -76,8 +76,23 @@ class SmithPredictor {
   // changes) when invalid. Allocation-free.
   bool set_parameters(const SmithParams& params) noexcept;
 
-  // One cycle: delta [m] to apply now.
-  double step(double gamma_cmd, double gamma_measured) noexcept;
+  // One cycle: delta [m] to apply now. `offset` [m] (the identification dither) is added
+  // before the saturation and the rate bound, so |delta| <= delta_max always and the
+  // buffer holds the input actually applied.
+  double step(double gamma_cmd, double gamma_measured, double offset = 0.0) noexcept;
+
+  // One cycle without the control law: delta_raw limited (saturation, rate bound) and
+  // recorded as applied; e.g. 0 ramps the steering to neutral at the rate bound.
+  double apply(double delta_raw) noexcept;
+
+  // Heading change [rad] of the model plant (eq. 3a discrete: gamma_{k+1} = gamma_k +
+  // K Ts delta_{k-d}) over the last n periods up to now, from the recorded inputs: the sum of
+  // the increments of ages d_eff .. d_eff + n - 1 (age 0: the input of the previous cycle; a
+  // fractional d_eff splits each between two inputs, as in the prediction). Call before this
+  // cycle's step(): it carries the heading of a state n periods old to now with the
+  // predictor's own model (TrackingCore bridges missing states so). Ages beyond the buffer
+  // (t_d_max) count as 0.
+  double acting_increments(int n) const noexcept;
 
   // Clears the input history (plant at rest, delta = 0).
   void reset() noexcept;

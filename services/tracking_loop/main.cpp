@@ -1,23 +1,13 @@
 // kite-tracking_loop: the Smith predictor (paper eq. 5) from the heading command to the
-// steering input, with the fallbacks (README.md), wrapping kite::cascade::TrackingCore.
-// Data-driven from kite/state (the critical path acquisition -> estimator -> tracking
-// loop); it never waits for guidance: it takes the latest guidance/heading_command from a
-// LatestBox and the core follows that command's plan sample for the current stamp.
-// Fallbacks (decided in the core from the stamps):
-//  - guidance silent (command older than the deadline) -> the last plan sample by sample,
-//    then a safe heading towards the zenith; mode FALLBACK, health DEGRADED;
-//  - state alive but not converged (ESTIMATE_INITIALIZING: start-up, estimator restart) ->
-//    neutral steering, mode STARTING, health STARTING (not a fault);
-//  - nothing at all yet (no measurement, no state: the plant is not reporting) -> no
-//    steering/command is published, health STARTING;
-//  - state silent -> neutral steering, mode FAULT, health FAULT. Silence of kite/state is
-//    detected from the reader's DEADLINE event (or, before the first sample, from the
-//    wall clock); the step then runs on the latest kite/measurement stamp, at least one
-//    deadline after the last state, so the core sees the state as stale.
+// steering input, with the graded fallbacks (README.md). Wiring only: DDS in and out, the
+// wall clock measured here and handed as numbers to kite::cascade::TrackingWatchdog (when
+// and on which stamp to step) and kite::cascade::TrackingCore (the ladder of fallbacks).
+// Data-driven from kite/state (the critical path acquisition -> estimator -> tracking loop);
+// it never waits for guidance: it takes the latest guidance/heading_command from a LatestBox.
 #include "cascade/tracking_core.hpp"
+#include "cascade/tracking_watchdog.hpp"
 #include "dds/data_waiter.hpp"
 #include "dds/messages.hpp"
-#include "dds/stamp.hpp"
 #include "service/service.hpp"
 #include "svc_common/convert.hpp"
 #include "svc_common/core_settings.hpp"
@@ -27,12 +17,12 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <optional>
 
 namespace {
 
+namespace c = kite::cascade;
 kite::svc::RuntimeOptions g_rt;
 
 class TrackingNode : public kite::service::Node {
@@ -42,11 +32,10 @@ class TrackingNode : public kite::service::Node {
   std::string configure(const kite::config::SystemConfig& config) override {
     const kite::svc::CoreSettings cs = kite::svc::core_settings(config);
     ts_ = cs.cascade.ts;
-    ts_ns_ = static_cast<uint64_t>(ts_ * 1e9);
     core_.emplace(cs.smith, cs.cascade);
     kite::svc::apply_realtime(g_rt, *log_);
     const auto dds = kite::svc::dds_settings(config, g_rt);
-    deadline_ns_ = static_cast<uint64_t>(dds.deadline_ms()) * 1000000ULL;
+    watchdog_.emplace(c::watchdog_settings(cs.cascade, dds.deadline_ms() * 1e-3));
     auto p = kite::dds::Participant::create(dds, "tracking_loop");
     if (!p) return p.error();
     participant_ = std::move(*p);
@@ -57,11 +46,11 @@ class TrackingNode : public kite::service::Node {
     auto m = d::MeasurementReader::create(*participant_, d::kMeasurement);
     if (!m) return m.error();
     meas_r_ = std::move(*m);
-    auto c = d::HeadingCommandReader::create(
+    auto cr = d::HeadingCommandReader::create(
         *participant_, d::kHeadingCommand, d::ReaderMode::kLatestBox,
         [](kite_msgs::HeadingCommand& h) { kite::svc::reserve_bounds(h); });
-    if (!c) return c.error();
-    cmd_r_ = std::move(*c);
+    if (!cr) return cr.error();
+    cmd_r_ = std::move(*cr);
     auto path = d::ReferencePathReader::create(
         *participant_, d::kReferencePath, d::ReaderMode::kLatestBox,
         [](kite_msgs::ReferencePath& m2) { kite::svc::reserve_bounds(m2); });
@@ -83,84 +72,61 @@ class TrackingNode : public kite::service::Node {
     health_.watch(*cmd_r_);
     auto* sw = steer_w_.get();
     health_.watch_writer(d::kSteeringCommand.name, [sw] { return sw->missed_deadlines(); });
-    last_state_rx_ = prev_wall_ = std::chrono::steady_clock::now();
+    prev_wall_ = std::chrono::steady_clock::now();
     return {};
   }
 
   kite::service::StepResult step() override {
     take_slow_inputs();
-    // Short wait: a silent state must turn into FAULT within one deadline.
+    // Short wait: a silent state must be noticed within one deadline.
     const auto r = waiter_.wait(kWait);
     const auto now_wall = std::chrono::steady_clock::now();
-    // Held off the CPU (the loop wakes every kWait at most): during a stall of the machine
-    // neither this loop nor the chain upstream could run, so that time is not silence of
-    // the estimator; the silence clock pauses for it, and after the stall the chain gets
-    // its deadline to deliver. A dead estimator is still reported one observed deadline
-    // after its last state.
-    const auto held = now_wall - prev_wall_ - kWait;
-    if (held > std::chrono::nanoseconds(ts_ns_)) last_state_rx_ += held;
+    c::TrackingWatchdog::Input in;
+    in.elapsed_ns = static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(now_wall - prev_wall_).count());
+    in.wait_ns = static_cast<std::uint64_t>(std::chrono::nanoseconds(kWait).count());
     prev_wall_ = now_wall;
+    if (r == kite::dds::WaitResult::kData && state_r_->take_latest(rx_idl_) > 0) {
+      in.state = true;
+      in.state_stamp_ns = rx_idl_.header().stamp_ns();
+    }
     bool new_meas = false;
-    const kite_msgs::Measurement* meas = meas_r_->latest(&new_meas);
-    if (r == kite::dds::WaitResult::kData && state_r_->take_latest(state_idl_) > 0) {
-      kite::svc::to_msg(state_idl_, &state_);
+    if (const auto* meas = meas_r_->latest(&new_meas); meas != nullptr && new_meas) {
+      in.meas = true;
+      in.meas_stamp_ns = meas->header().stamp_ns();
+    }
+    const auto d = watchdog_->update(in);
+    if (d.state_accepted) {
+      kite::svc::to_msg(rx_idl_, &state_);
       have_state_ = true;
-      last_state_rx_ = now_wall;
-      meas_since_state_ = false;
-      const uint64_t now = state_.header.stamp_ns;
-      run(now);
-    } else {
-      // State silent for a deadline (DDS event, or wall clock before any sample): step on
-      // the measurement clock, once per new measurement (or per period without any).
-      const uint64_t silent_ns = static_cast<uint64_t>(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(now_wall - last_state_rx_).count());
-      // The measurement clock alive (a measurement since the last state): the estimator is
-      // silent -> FAULT after one deadline. Nothing at all since the last state (the whole
-      // host stalled, or the acquisition died): one more period of grace first, so that
-      // after a stall of the machine the frame that the (lower-priority) plant and chain
-      // still deliver is taken instead of a FAULT cycle; a dead clock still gives FAULT.
-      // Only a measurement newer than that state counts: the one the state was made from
-      // can reach this reader after the state (the estimator, above the acquisition,
-      // publishes before the acquisition's write has reached every reader).
-      if (new_meas && (!have_state_ || meas->header().stamp_ns() > state_.header.stamp_ns)) {
-        meas_since_state_ = true;
-      }
-      const bool silent =
-          silent_ns >= deadline_ns_ + (meas_since_state_ || !have_state_ ? 0 : ts_ns_);
-      if (silent) {
-        uint64_t now = last_now_ + ts_ns_;
-        const bool tick =
-            new_meas || now_wall - last_fault_step_ >= std::chrono::nanoseconds(ts_ns_);
-        if (meas != nullptr && new_meas) now = std::max(now, meas->header().stamp_ns());
-        if (have_state_) now = std::max(now, state_.header.stamp_ns + deadline_ns_);
-        // Before the first measurement or state nothing flies yet: publish nothing (the
-        // actuator holds neutral); from the first measurement on a silent state is a FAULT.
-        if (tick && (meas != nullptr || have_state_)) {
-          last_fault_step_ = now_wall;
-          run(now);
-        }
-      }
     }
-    uint8_t st = kite_msgs::SERVICE_STARTING;
+    if (d.step != c::TrackingWatchdog::Step::kNone) run(d.now_ns);
+    std::uint8_t st = kite_msgs::SERVICE_STARTING;
     if (steps_ > 0) {
-      st = out_mode_ == kite::cascade::kSteeringNormal     ? kite_msgs::SERVICE_RUNNING
-           : out_mode_ == kite::cascade::kSteeringFallback ? kite_msgs::SERVICE_DEGRADED
-           : out_mode_ == kite::cascade::kSteeringStarting ? kite_msgs::SERVICE_STARTING
-                                                           : kite_msgs::SERVICE_FAULT;
+      st = out_mode_ == c::kSteeringNormal     ? kite_msgs::SERVICE_RUNNING
+           : out_mode_ == c::kSteeringFallback ? kite_msgs::SERVICE_DEGRADED
+           : out_mode_ == c::kSteeringStarting ? kite_msgs::SERVICE_STARTING
+                                               : kite_msgs::SERVICE_FAULT;
     }
-    health_.poll(st, steer_.header(), 0, 0, problem_);
+    const auto& w = watchdog_->counters();
+    if (health_.due(st)) report_ = report();  // built at 2 Hz only, outside the hot path
+    health_.poll(st, steer_.header(), core_->counters().rejected() + w.state_future + w.meas_future,
+                 0, report_);
     return kite::service::StepResult::kContinue;
   }
 
-  void deactivate() override { health_.stopping(steer_.header()); }
+  void deactivate() override {
+    log_->info("{}", report());
+    health_.stopping(steer_.header());
+  }
 
  private:
-  void run(uint64_t now) {
+  void run(std::uint64_t now) {
     health_.cycle_begin();
     bool fresh = false;
-    const kite_msgs::HeadingCommand* c = cmd_r_->latest(&fresh);
-    if (c != nullptr && fresh) {
-      kite::svc::to_msg(*c, paths_.find(c->path_version()), ts_, &cmd_);
+    const kite_msgs::HeadingCommand* hc = cmd_r_->latest(&fresh);
+    if (hc != nullptr && fresh) {
+      kite::svc::to_msg(*hc, paths_.find(hc->path_version()), ts_, &cmd_);
       have_cmd_ = true;
     }
     const auto& out =
@@ -168,15 +134,15 @@ class TrackingNode : public kite::service::Node {
     kite::svc::to_idl(out, &steer_);
     steer_w_->write(steer_);
     health_.cycle_end();
-    if (out.mode != out_mode_ || steps_ == 0) {
-      log_->info("mode {}", out.mode == kite::cascade::kSteeringNormal     ? "NORMAL"
-                            : out.mode == kite::cascade::kSteeringFallback ? "FALLBACK"
-                            : out.mode == kite::cascade::kSteeringStarting ? "STARTING"
-                                                                           : "FAULT");
-    }
+    if (out.mode != out_mode_ || steps_ == 0)
+      log_->info("mode {}", c::steering_mode_name(out.mode));
     out_mode_ = out.mode;
-    last_now_ = now;
     ++steps_;
+  }
+
+  std::string report() const {
+    const std::string t = c::counters_text(core_->counters(), watchdog_->counters());
+    return problem_.empty() ? t : problem_ + "; " + t;
   }
 
   void take_slow_inputs() {
@@ -194,9 +160,8 @@ class TrackingNode : public kite::service::Node {
 
   std::shared_ptr<spdlog::logger> log_;
   double ts_ = 0.01;
-  uint64_t ts_ns_ = 10000000;
-  uint64_t deadline_ns_ = 15000000;
-  std::optional<kite::cascade::TrackingCore> core_;
+  std::optional<c::TrackingCore> core_;
+  std::optional<c::TrackingWatchdog> watchdog_;
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::KiteStateReader> state_r_;
   std::unique_ptr<kite::dds::MeasurementReader> meas_r_;
@@ -208,23 +173,20 @@ class TrackingNode : public kite::service::Node {
   kite::dds::DataWaiter waiter_;
   kite::svc::HealthReporter health_;
   kite::svc::PathStore paths_;
-  kite_msgs::KiteState state_idl_;
-  kite::cascade::KiteStateMsg state_;
-  kite::cascade::HeadingCommandMsg cmd_;
-  kite::cascade::ModelParametersMsg params_;
-  kite::cascade::TrackingLimitsMsg limits_;
+  kite_msgs::KiteState rx_idl_;
+  c::KiteStateMsg state_;
+  c::HeadingCommandMsg cmd_;
+  c::ModelParametersMsg params_;
+  c::TrackingLimitsMsg limits_;
   kite_msgs::SteeringCommand steer_;
   bool have_state_ = false;
   bool have_cmd_ = false;
-  bool meas_since_state_ = false;  // a kite/measurement arrived after the latest kite/state
-  uint8_t out_mode_ = kite::cascade::kSteeringFault;
-  uint64_t steps_ = 0;
-  uint64_t last_now_ = 0;
+  std::uint8_t out_mode_ = c::kSteeringFault;
+  std::uint64_t steps_ = 0;
   static constexpr std::chrono::milliseconds kWait{2};
-  std::chrono::steady_clock::time_point last_state_rx_{};
   std::chrono::steady_clock::time_point prev_wall_{};  // the previous wake-up of step()
-  std::chrono::steady_clock::time_point last_fault_step_{};
   std::string problem_;
+  std::string report_;
 };
 
 }  // namespace

@@ -41,14 +41,22 @@ TEST(TrackingCore, NoStateIsFaultWithNeutralSteering) {
   EXPECT_EQ(out.delta, 0.0);
 }
 
-TEST(TrackingCore, StaleStateIsFault) {
-  TrackingCore t(tracking::SmithSettings{}, CascadeSettings{});
+TEST(TrackingCore, StaleStateIsBridgedThenFault) {
+  CascadeSettings cs;
+  TrackingCore t(tracking::SmithSettings{}, cs);
   const KiteStateMsg s = state_at(100 * kMs, 0.0);
   const HeadingCommandMsg c = command_at(100 * kMs, 0.3, 0.0);
   EXPECT_EQ(t.step(100 * kMs, &s, &c).mode, kSteeringNormal);
   EXPECT_NE(t.output().delta, 0.0);
-  // One missing state sample (the next measurement is 20 ms after the state) is detected.
-  EXPECT_EQ(t.step(120 * kMs, &s, &c).mode, kSteeringFault);
+  // One missing state sample (the next step is 20 ms after the state) is bridged by
+  // prediction, not a fault; the steering goes on.
+  const HeadingCommandMsg c2 = command_at(120 * kMs, 0.3, 0.0);  // guidance on another path
+  EXPECT_EQ(t.step(120 * kMs, &s, &c2).mode, kSteeringNormal);
+  EXPECT_NE(t.output().delta, 0.0);
+  EXPECT_EQ(t.counters().bridged, 1U);
+  // Only a sustained outage is the safe mode (no rate bound in SmithSettings{}: neutral).
+  const auto fault_at = 100 * kMs + static_cast<std::uint64_t>(cs.state_fault_s * 1e9) + 10 * kMs;
+  EXPECT_EQ(t.step(fault_at, &s, &c).mode, kSteeringFault);
   EXPECT_EQ(t.output().delta, 0.0);
 }
 

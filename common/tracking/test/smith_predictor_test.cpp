@@ -222,5 +222,43 @@ TEST(Smith, RejectsBadInputAndParameters) {
   EXPECT_NE(bs.validate().find("ts"), std::string::npos);
 }
 
+TEST(Smith, OffsetIsInsideTheSaturationAndTheRateBound) {
+  SmithSettings s;
+  s.delta_max = 1.0;
+  s.delta_rate_max = 3.0;
+  SmithPredictor smith(s, SmithParams{});
+  double prev = 0.0, largest = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    // A command far away (saturates) and a dither of +-0.08 m on top.
+    const double d = smith.step(3.0, 0.0, (k / 30) % 2 == 0 ? 0.08 : -0.08);
+    EXPECT_LE(std::abs(d - prev), s.delta_rate_max * s.ts + 1e-15) << k;
+    largest = std::max(largest, std::abs(d));
+    prev = d;
+  }
+  EXPECT_LE(largest, s.delta_max);
+  EXPECT_EQ(largest, s.delta_max);  // the limit is reached, not exceeded
+}
+
+TEST(Smith, ActingIncrementsAreTheDelayedInputs) {
+  SmithSettings s;
+  SmithParams p;
+  p.t_d = 0.03;  // d = 3
+  SmithPredictor smith(s, p);
+  // apply() records inputs without the control law: 0.1, 0.2, 0.3, 0.4, 0.5 (newest).
+  for (int i = 1; i <= 5; ++i) smith.apply(0.1 * i);
+  const double kts = p.K * s.ts;
+  // Over the last period the input of d = 3 periods before the newest acts: 0.2.
+  EXPECT_NEAR(smith.acting_increments(1), kts * 0.2, 1e-15);
+  // Over the last two: 0.2 + 0.1.
+  EXPECT_NEAR(smith.acting_increments(2), kts * 0.3, 1e-15);
+  // Steering to neutral with apply(0) is rate limited like any input.
+  SmithSettings r;
+  r.delta_rate_max = 1.0;
+  SmithPredictor ramp(r, p);
+  ramp.step(3.0, 0.0);
+  EXPECT_NEAR(std::abs(ramp.apply(0.0)), 0.0, 1e-15);
+  EXPECT_EQ(ramp.apply(5.0), r.delta_rate_max * r.ts);
+}
+
 }  // namespace
 }  // namespace kite::tracking
