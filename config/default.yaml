@@ -223,6 +223,9 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
   # fires after (15, 16] ms of silence: one missing sample is detected, jitter up to 5 ms is
   # not. Must satisfy ts_s < deadline_s - 1 ms and deadline_s < 2 ts_s. --deadline-ms overrides.
   deadline_s: 0.016
+  # Periodic topics sent RELIABLE (keep-last 1, heartbeat every period) instead of best effort;
+  # measured against best effort under loss in docs/dds.md. Every participant must agree.
+  reliable_topics: []
   discovery_server:               # instead of initial peers: clients of a discovery server
     enabled: false
     address: 127.0.0.1            # must be one of allowed_addresses

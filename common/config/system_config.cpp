@@ -240,6 +240,7 @@ void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
   r.get(k("announcement_period_s"), &c->announcement_period_s, Range<double>::closed(0.05, 60.0),
         "s");
   r.get(k("deadline_s"), &c->deadline_s, Range<double>::open(0.0, 2.0), "s");
+  r.get(k("reliable_topics"), &c->reliable_topics, SizeRange{0, 8});  // Participant::create
   auto& ds = c->discovery_server;
   const std::string dsk = k("discovery_server");
   r.get(join_key(dsk, "enabled"), &ds.enabled);

@@ -1,6 +1,7 @@
 #include "dds/participant.hpp"
 
 #include "dds/socket_check.hpp"
+#include "dds/topics.hpp"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -194,6 +195,7 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& q,
 
 Result<fdds::DomainParticipant*> create_participant(const DdsSettings& s, const std::string& name) {
   if (const std::string e = s.validate(); !e.empty()) return Error{e};
+  if (const std::string e = check_reliable_topics(s.reliable_topics); !e.empty()) return Error{e};
   if (const char* env = std::getenv("ROS_DISCOVERY_SERVER"); env != nullptr) {
     return Error{std::string("environment ROS_DISCOVERY_SERVER='") + env +
                  "' is set: it would turn participants into discovery clients behind the "

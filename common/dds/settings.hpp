@@ -47,6 +47,12 @@ struct DdsSettings {
   // Allowed: period < D - 1 ms and D < 2 period.
   double period_s = 0.01;     // [s] 0.001..1
   double deadline_s = 0.016;  // [s] see above
+  // Periodic topics sent RELIABLE (keep-last 1, writer heartbeat every period) instead of
+  // best effort, by name (only periodic topics of dds/topics.hpp). Every participant must
+  // agree (a reliable reader does not match a best-effort writer). Checked against the
+  // registry by check_reliable_topics (dds/topics.hpp) when a participant is created.
+  // Measured: docs/dds.md.
+  std::vector<std::string> reliable_topics;
   DiscoveryServerSettings discovery_server;
 
   // Empty when fine; otherwise names the field, its value and the allowed range.

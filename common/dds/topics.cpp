@@ -23,6 +23,9 @@ void apply_kind(Q& q, const TopicSpec& spec, const DdsSettings& s) {
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = 1;
       q.deadline().period = millis(s.deadline_ms());
+      for (const auto& t : s.reliable_topics) {
+        if (t == spec.name) q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      }
       break;
     case TopicKind::kConfig:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -48,6 +51,16 @@ const TopicSpec* find_topic(const char* name) {
   return nullptr;
 }
 
+std::string check_reliable_topics(const std::vector<std::string>& names) {
+  for (const auto& t : names) {
+    const TopicSpec* spec = find_topic(t.c_str());
+    if (spec == nullptr || spec->kind != TopicKind::kPeriodic) {
+      return "dds.reliable_topics: '" + t + "' is not a periodic topic (dds/topics.hpp)";
+    }
+  }
+  return {};
+}
+
 fdds::TopicQos topic_qos(const TopicSpec& spec) {
   fdds::TopicQos q = fdds::TOPIC_QOS_DEFAULT;
   // The topic QoS carries no deadline: the endpoints carry it from the settings.
@@ -61,6 +74,13 @@ fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_kind(q, spec, s);
   if (!s.data_sharing) q.data_sharing().off();
+  if (spec.kind == TopicKind::kPeriodic && q.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
+    // A lost sample can only be repaired before the next one replaces it (keep-last 1):
+    // announce every period, answer a NACK at once, never block the writer.
+    q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(s.period_s);
+    q.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
+    q.reliability().max_blocking_time = Duration_t(0, 0);
+  }
   // Let the (unbounded-size) sequences of generated types reuse their memory.
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;

@@ -20,6 +20,9 @@
 
 #include "dds/settings.hpp"
 
+#include <string>
+#include <vector>
+
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
@@ -60,6 +63,10 @@ inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kM
 
 // Looks a topic up by name; nullptr if it is not one of ours.
 const TopicSpec* find_topic(const char* name);
+
+// Empty when every name is a periodic topic of the registry, else names the culprit
+// (DdsSettings::reliable_topics; checked by Participant::create).
+std::string check_reliable_topics(const std::vector<std::string>& names);
 
 // History depth of system/health.
 inline constexpr int kHealthDepth = 10;

@@ -173,6 +173,24 @@ TEST(TopicQos, DataSharingOffUnlessAskedFor) {
   EXPECT_EQ(reader_qos(kKiteState, s).data_sharing().kind(), fdds::AUTO);
 }
 
+TEST(TopicQos, ReliableTopicsAreReliableAndOnlyPeriodicOnes) {
+  DdsSettings s;  // default: every periodic topic best effort
+  EXPECT_EQ(writer_qos(kKiteState, s).reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  s.reliable_topics = {"kite/state"};
+  EXPECT_EQ(writer_qos(kKiteState, s).reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(reader_qos(kKiteState, s).reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(writer_qos(kKiteState, s).history().depth, 1);
+  EXPECT_EQ(reader_qos(kMeasurement, s).reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(check_reliable_topics(s.reliable_topics), "");
+  EXPECT_NE(check_reliable_topics({"model/parameters"}).find("model/parameters"),
+            std::string::npos);
+  EXPECT_NE(check_reliable_topics({"kite/bogus"}).find("kite/bogus"), std::string::npos);
+  s.reliable_topics = {"kite/bogus"};
+  auto p = create_participant(s, "t");  // refused before any entity exists
+  ASSERT_FALSE(p);
+  EXPECT_NE(p.error().find("kite/bogus"), std::string::npos) << p.error();
+}
+
 // The shipped XML profile for external tools is the same profile: load it with the
 // library (the 2.9.1 XSD is unreliable) and check the resulting QoS in code.
 TEST(QosCheck, ShippedXmlProfilePassesTheCheck) {
