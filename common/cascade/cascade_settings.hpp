@@ -76,8 +76,9 @@ struct CascadeSettings {
   // +-excitation_m, switching on a excitation_bit_s grid, a pure function of the measurement
   // stamp (deterministic, the same in every process). A well-tracked eight is steered so
   // smoothly that the delay of (3a) is not identifiable (flat residual over the delays);
-  // the dither makes it so (paper scenario: 37 of 39 fits accepted instead of 12 of 38, the
-  // delay error 3 % instead of 7 %, path error unchanged). 0 disables it.
+  // the dither makes it so (docs/results.md). It is added inside the Smith predictor's
+  // saturation and rate bound (|delta| <= l_m, the predictor knows the input applied). 0
+  // disables it.
   double excitation_m = 0.08;     // [m]
   double excitation_bit_s = 0.3;  // [s]
 
