@@ -118,6 +118,7 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
                        # FALLBACK on the prediction (last plan, then zenith)
   state_fault_s: 3  # [s] missing longer -> FAULT (delta ramps to neutral at the rate bound)
   resume_blend_s: 0.2  # [s] the prediction error is blended out over this when state returns
+  gravity_turn_tau_s: 2  # [s] forgetting time of the gravity turn fitted for the prediction (0: off)
   command_future_s: 0.05  # [s] heading command stamped further ahead: invalid (FALLBACK)
   stamp_future_s: 0.5  # [s] state/measurement stamped further ahead of the clock: rejected
   stamp_resync_samples: 5  # [-] consistent samples that re-anchor the clock (a real jump)

@@ -72,6 +72,9 @@ std::string CascadeSettings::validate() const {
   if (!finite(resume_blend_s) || resume_blend_s < 0.0 || resume_blend_s > 5.0) {
     return range_error("resume_blend_s", resume_blend_s, "in [0, 5] s (0: no blend)");
   }
+  if (!finite(gravity_turn_tau_s) || gravity_turn_tau_s < 0.0 || gravity_turn_tau_s > 60.0) {
+    return range_error("gravity_turn_tau_s", gravity_turn_tau_s, "in [0, 60] s (0: off)");
+  }
   if (!finite(command_future_s) || command_future_s < ts || command_future_s > 10.0) {
     return range_error("command_future_s", command_future_s, "in [ts, 10] s");
   }

@@ -61,9 +61,13 @@ struct CascadeSettings {
   double state_bridge_s = 0.1;        // [s] missing state bridged by prediction in NORMAL
   double state_fault_s = 3.0;         // [s] missing state steered on the prediction until
   double resume_blend_s = 0.2;        // [s] prediction error blended out when state returns
-  double command_future_s = 0.05;     // [s] heading command stamped later than now by more: invalid
-  double safe_heading_rad = 0.0;      // [rad] heading of the safe fallback (0 = zenith)
-  double safe_heading_rate = 0.5;     // [rad/s] rate at which the fallback turns to it
+  // The prediction adds the turn of gravity that eq. (3a) leaves out, gamma_dot += c_g
+  // cos(theta) sin(gamma) (towards the ground; KPS3's turn-rate law), c_g >= 0 fitted online
+  // to the heading residual of consecutive states with this forgetting time. 0: off.
+  double gravity_turn_tau_s = 2.0;  // [s]
+  double command_future_s = 0.05;   // [s] heading command stamped later than now by more: invalid
+  double safe_heading_rad = 0.0;    // [rad] heading of the safe fallback (0 = zenith)
+  double safe_heading_rate = 0.5;   // [rad/s] rate at which the fallback turns to it
   // Stamp gate of the tracking loop's clock (TrackingWatchdog): a kite/state or
   // kite/measurement stamped more than stamp_future_s ahead of the clock (the last step's
   // stamp plus the wall time since) is rejected; stamp_resync_samples consecutive samples

@@ -113,23 +113,25 @@ void TrackingCore::propagate(PredictedState* p, std::uint64_t to_ns) const noexc
   const std::uint64_t n64 = (to_ns - p->stamp_ns + ts_ns / 10) / ts_ns;
   const int n = static_cast<int>(std::min<std::uint64_t>(n64, kMaxPropagateSteps));
   if (n == 0) return;
-  // Heading: the predictor's own model, eq. (3a) with the applied inputs.
-  const double dgamma = smith_.acting_increments(std::min(n, 1000));
-  // (theta, phi): f_d (eq. 3b, 3c) with the heading interpolated over the interval.
+  // Heading: the predictor's own model, eq. (3a) with the applied inputs, plus the fitted
+  // turn of gravity; (theta, phi): f_d (eq. 3b, 3c), step by step.
   model::ModelParams mp;
   mp.K = params_.K;
   mp.t_d = params_.t_d;
   mp.v = anchor_v_;
   mp.r = anchor_r_;
   model::Vec2 xi(p->theta, p->phi);
+  double gamma = p->gamma;
   for (int j = 0; j < n && j < 1000; ++j) {
-    const double g = p->gamma + dgamma * (static_cast<double>(j) + 0.5) / n;
-    xi = model::f_d(xi, g, mp, ts);
+    const double g0 = gamma;
+    gamma +=
+        smith_.acting_increment(n - 1 - j) + c_gravity_ * std::cos(xi(0)) * std::sin(gamma) * ts;
+    xi = model::f_d(xi, 0.5 * (g0 + gamma), mp, ts);
     xi(0) = std::clamp(xi(0), -kPi / 2 + 1e-3, kPi / 2 - 1e-3);  // keep 1/cos(theta) finite
   }
   p->theta = xi(0);
   p->phi = model::wrap_pi(xi(1));
-  p->gamma = model::wrap_pi(p->gamma + dgamma);
+  p->gamma = model::wrap_pi(gamma);
   p->stamp_ns += static_cast<std::uint64_t>(n) * ts_ns;
 }
 
@@ -157,6 +159,20 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
     seen_state_seq_ = state->header.seq;
     if (accept_state(now_ns, *state, new_sample) && state->usable() &&
         (!have_anchor_ || state->header.stamp_ns > anchor_stamp_)) {
+      if (have_anchor_ && cascade_.gravity_turn_tau_s > 0.0 &&
+          state->header.stamp_ns == anchor_stamp_ + ts_ns && !predicting_) {
+        // Consecutive states: the heading residual of eq. (3a) over one period against
+        // x = cos(theta) sin(gamma), an exponentially weighted least-squares fit of c_g.
+        const double resid =
+            model::wrap_pi(state->gamma - anchor_gamma_) - smith_.acting_increment(0);
+        const double x = std::cos(anchor_theta_) * std::sin(anchor_gamma_);
+        const double lambda = 1.0 - ts / cascade_.gravity_turn_tau_s;
+        sxx_ = lambda * sxx_ + x * x;
+        sxy_ = lambda * sxy_ + x * resid / ts;
+        c_gravity_ = sxx_ > 1.0 ? std::clamp(sxy_ / sxx_, 0.0, 3.0) : 0.0;
+      }
+      anchor_gamma_ = state->gamma;
+      anchor_theta_ = state->theta;
       PredictedState a;
       a.stamp_ns = state->header.stamp_ns;
       a.theta = state->theta;

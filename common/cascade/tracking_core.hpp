@@ -18,7 +18,9 @@
 //  - a = 0 (the state of this very stamp): NORMAL on the state.
 //  - 0 < a <= state_bridge_s: NORMAL, bridged: the heading of the last usable state carried to
 //    now with the Smith predictor's own model and the inputs actually applied
-//    (SmithPredictor::acting_increments, eq. 3a discrete), (theta, phi) with f_d (eq. 3b, 3c);
+//    (SmithPredictor::acting_increment, eq. 3a discrete) plus the turn of gravity fitted
+//    online (c_g cos(theta) sin(gamma), CascadeSettings::gravity_turn_tau_s), (theta, phi)
+//    with f_d (eq. 3b, 3c);
 //    counted in `bridged`.
 //  - a <= state_fault_s: FALLBACK on the same prediction (counted in `predicted_fallback`):
 //    the last plan sample by sample, then the safe heading (the zenith) at safe_heading_rate.
@@ -89,6 +91,7 @@ class TrackingCore {
   const tracking::SmithPredictor& smith() const noexcept { return smith_; }
   const TrackingCounters& counters() const noexcept { return counters_; }
   const PredictedState& predicted() const noexcept { return pred_; }
+  double gravity_turn() const noexcept { return c_gravity_; }  // [rad/s] fitted c_g
 
  private:
   bool accept_state(std::uint64_t now_ns, const KiteStateMsg& s, bool count) noexcept;
@@ -104,6 +107,8 @@ class TrackingCore {
   std::uint64_t anchor_stamp_ = 0;      // [ns] its stamp
   double anchor_v_ = 0.0;               // [m/s] its v_theta_phi (f_d)
   double anchor_r_ = 0.0;               // [m] its line length (f_d)
+  double anchor_gamma_ = 0.0;           // [rad] its heading (gravity fit)
+  double anchor_theta_ = 0.0;           // [rad] its elevation (gravity fit)
   std::uint64_t seen_state_stamp_ = 0;  // the latest state sample (a rejection counted once)
   std::uint64_t seen_state_seq_ = 0;
   bool seen_state_ = false;
@@ -111,11 +116,13 @@ class TrackingCore {
   bool seen_cmd_ = false;
   HeadingCommandMsg good_cmd_;  // the latest command that passed the checks
   bool have_good_cmd_ = false;
-  PredictedState pred_;          // the state steered on (prediction, no blend)
-  bool predicting_ = false;      // the previous cycle ran on a predicted state
-  double blend_ = 0.0;           // [rad] prediction - state, decaying to 0
-  double blend_step_ = 0.0;      // [rad] per cycle
-  double gamma_fallback_ = 0.0;  // heading command of the safe fallback while turning
+  PredictedState pred_;           // the state steered on (prediction, no blend)
+  bool predicting_ = false;       // the previous cycle ran on a predicted state
+  double sxx_ = 0.0, sxy_ = 0.0;  // EW sums of the gravity-turn fit (x = cos th sin g)
+  double c_gravity_ = 0.0;        // [rad/s] fitted c_g >= 0
+  double blend_ = 0.0;            // [rad] prediction - state, decaying to 0
+  double blend_step_ = 0.0;       // [rad] per cycle
+  double gamma_fallback_ = 0.0;   // heading command of the safe fallback while turning
   bool fallback_turning_ = false;
   double last_gamma_cmd_ = 0.0;  // [rad] heading tracked in the previous cycle
   SteeringCommandMsg out_;

@@ -189,6 +189,7 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get(k("state_bridge_s"), &c->state_bridge_s, kPositive, "s");
   r.get(k("state_fault_s"), &c->state_fault_s, kPositive, "s");
   r.get(k("resume_blend_s"), &c->resume_blend_s, kNonNegative, "s");
+  r.get(k("gravity_turn_tau_s"), &c->gravity_turn_tau_s, kNonNegative, "s");
   r.get(k("command_future_s"), &c->command_future_s, kPositive, "s");
   r.get(k("stamp_future_s"), &c->stamp_future_s, kPositive, "s");
   r.get(k("stamp_resync_samples"), &c->stamp_resync_samples, Range<int>{2, 1000}, "samples");

@@ -109,20 +109,22 @@ double SmithPredictor::apply(double delta_raw) noexcept {
   return delta;
 }
 
-double SmithPredictor::acting_increments(int n) const noexcept {
+double SmithPredictor::acting_increment(int periods_ago) const noexcept {
+  // Pre-push indexing: age 0 is delta_{k-1}; the input acting from k-1-p to k-p with delay
+  // d is delta_{k-1-p-d}, age d + p (a fractional d splits it between two inputs).
   const int cap = static_cast<int>(inc_.size());
   const int whole = static_cast<int>(d_);
   const double part = d_ - whole;
   auto at = [&](int age) {
     return age < cap ? inc_[static_cast<std::size_t>((head_ - age + cap) % cap)] : 0.0;
   };
+  const int age = whole + periods_ago;
+  return (1.0 - part) * at(age) + part * at(age + 1);
+}
+
+double SmithPredictor::acting_increments(int n) const noexcept {
   double sum = 0.0;
-  for (int j = 0; j < n; ++j) {
-    // Pre-push indexing: age 0 is delta_{k-1}; the input acting from k-1-j' to k-j' with
-    // delay d is delta_{k-1-j'-d}, age d + j'. Counting forward from the oldest: j' = n-1-j.
-    const int age = whole + (n - 1 - j);
-    sum += (1.0 - part) * at(age) + part * at(age + 1);
-  }
+  for (int p = 0; p < n; ++p) sum += acting_increment(p);
   return sum;
 }
 

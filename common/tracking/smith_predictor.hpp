@@ -93,6 +93,10 @@ class SmithPredictor {
   // predictor's own model (TrackingCore bridges missing states so). Ages beyond the buffer
   // (t_d_max) count as 0.
   double acting_increments(int n) const noexcept;
+  // The one of those increments acting over the period `periods_ago` periods before the
+  // current one (0: from the previous cycle to now); acting_increments(n) is their sum over
+  // periods_ago = 0 .. n-1.
+  double acting_increment(int periods_ago) const noexcept;
 
   // Clears the input history (plant at rest, delta = 0).
   void reset() noexcept;

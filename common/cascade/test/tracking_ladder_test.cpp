@@ -269,5 +269,44 @@ TEST(TrackingLadder, BadCommandsAreTheGuidanceFallback) {
   EXPECT_NEAR(t.output().gamma_cmd, 0.2, 1e-12);
 }
 
+// The plant turns towards the ground as well (gravity, c_g cos(theta) sin(gamma), which
+// eq. (3a) leaves out): the fitted turn keeps the prediction close over a 1 s outage.
+double gravity_outage_error(double tau_s, double* c_fit) {
+  CascadeSettings cs = cascade_settings();
+  cs.gravity_turn_tau_s = tau_s;
+  TrackingCore t(smith_settings(), cs);
+  const double c_g = 0.6, theta = 0.5;
+  double gamma = 0.0;
+  std::vector<double> applied;
+  double worst = 0.0;
+  for (std::uint64_t k = 1; k < 2600; ++k) {
+    const bool missing = k >= 2500;  // the last second without state
+    KiteStateMsg s = state_at(k, gamma);
+    s.theta = theta;
+    const double cmd = 1.2 * std::sin(0.004 * static_cast<double>(k) * 3.14159);
+    const HeadingCommandMsg c = command_at(k, cmd);
+    const auto& out = t.step(k * kTs, missing ? nullptr : &s, &c);
+    if (missing) worst = std::max(worst, std::fabs(model::wrap_pi(t.predicted().gamma - gamma)));
+    applied.push_back(out.delta);
+    const int d = 60;
+    const int i = static_cast<int>(applied.size()) - 1 - d;
+    gamma =
+        model::wrap_pi(gamma + -2.0 * 0.01 * (i >= 0 ? applied[static_cast<std::size_t>(i)] : 0.0) +
+                       c_g * std::cos(theta) * std::sin(gamma) * 0.01);
+  }
+  *c_fit = t.gravity_turn();
+  return worst;
+}
+
+TEST(TrackingLadder, PredictionIncludesTheFittedTurnOfGravity) {
+  double c_on = 0.0, c_off = 0.0;
+  const double with_fit = gravity_outage_error(2.0, &c_on);
+  const double without = gravity_outage_error(0.0, &c_off);
+  EXPECT_NEAR(c_on, 0.6, 0.1);
+  EXPECT_EQ(c_off, 0.0);
+  EXPECT_GT(without, 0.05);  // the test can fail: gravity matters over 1 s
+  EXPECT_LT(with_fit, without / 3.0) << with_fit << " vs " << without;
+}
+
 }  // namespace
 }  // namespace kite::cascade
