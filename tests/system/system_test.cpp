@@ -172,29 +172,31 @@ TEST(System, GuidanceKilled) {
 
 TEST(System, EstimatorKilled) {
   const std::string out = out_dir("estimator");
-  // A 1 s outage. With no state the kite is unsteered for the outage plus the restart
-  // (process start and DDS discovery about 0.4 s, filter convergence 0.5 s), and gravity
-  // turns an unsteered kite towards the ground. At the bottom of the eight (elevation about
-  // 0.2 rad here) 2.9 s of that can leave the kite too low and nose-down for the steering's
-  // rate bound and dead time: with a 2 s outage 2 of 24 runs crashed (docs/services.md,
-  // "Estimator outage"); with 1 s, none of 14 did.
+  // A 1 s outage plus the restart (process start and DDS discovery about 0.4 s, filter
+  // convergence 0.5 s). The tracking loop's ladder (services/tracking_loop/README.md): the
+  // missing state is bridged by prediction, then FALLBACK on the prediction towards the
+  // zenith; FAULT only after cascade.state_fault_s (3 s), so not here. The kite is never
+  // left unsteered (before the ladder: FAULT within one deadline, neutral steering).
   ASSERT_EQ(kite_run(out, 20, "--rt --fault estimator:12:13"), 0) << "see " << out;
   const uint64_t kill = fault_time(out, "kill");
   const uint64_t restart = fault_time(out, "restart");
   ASSERT_GT(kill, 0U);
   const auto ev = read_events(out + "/events.log");
+  const Event* fb = first_mode_after(ev, "FALLBACK", kill);
+  ASSERT_NE(fb, nullptr) << "no FALLBACK after the kill";
+  // Guidance starves at once (FALLBACK after one deadline); the state's own rung follows
+  // after cascade.state_bridge_s (0.1 s): either way within 0.1 s + a deadline + a period.
+  EXPECT_LE(fb->field("stamp") - fb->field("state_stamp"), 126 * kMs);
+  EXPECT_LT(fb->wall_ns, restart);
   const Event* fault = first_mode_after(ev, "FAULT", kill);
-  ASSERT_NE(fault, nullptr) << "no FAULT after the kill";
-  EXPECT_EQ(fault->dfield("delta"), 0.0) << "neutral steering";
-  // Within one deadline (16 ms requested) of the last state, plus one period of the clock.
-  EXPECT_LE(fault->field("stamp") - fault->field("state_stamp"), 26 * kMs);
-  EXPECT_LT(fault->wall_ns, restart);
+  EXPECT_EQ(fault, nullptr)
+      << "an outage of about 2 s with the restart must not reach FAULT (state_fault_s 3 s)";
   const Event* normal = first_mode_after(ev, "NORMAL", restart);
   ASSERT_NE(normal, nullptr) << "no recovery after the restart";
   const auto s = read_json(out + "/summary.json");
   EXPECT_FALSE(s.value("crashed", true));
-  std::printf("FAULT %.1f ms after the last state (stamps); NORMAL %.0f ms after the restart\n",
-              static_cast<double>(fault->field("stamp") - fault->field("state_stamp")) * 1e-6,
+  std::printf("FALLBACK %.1f ms after the last state (stamps); NORMAL %.0f ms after the restart\n",
+              static_cast<double>(fb->field("stamp") - fb->field("state_stamp")) * 1e-6,
               static_cast<double>(normal->wall_ns - restart) * 1e-6);
 }
 
