@@ -113,7 +113,15 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
   adapt: true  # false: ablation with frozen parameters
   min_quality: 0
   guidance_timeout_s: 0.015  # [s] heading command older -> FALLBACK (last plan, then zenith)
-  state_timeout_s: 0.015  # [s] state older -> FAULT (neutral steering)
+  state_timeout_s: 0.015  # [s] before the first usable state: a converging state older -> FAULT
+  state_bridge_s: 0.1  # [s] state missing up to this: bridged by prediction (NORMAL); longer:
+                       # FALLBACK on the prediction (last plan, then zenith)
+  state_fault_s: 3  # [s] missing longer -> FAULT (delta ramps to neutral at the rate bound)
+  resume_blend_s: 0.2  # [s] the prediction error is blended out over this when state returns
+  gravity_turn_tau_s: 2  # [s] forgetting time of the gravity turn fitted for the prediction (0: off)
+  command_future_s: 0.05  # [s] heading command stamped further ahead: invalid (FALLBACK)
+  stamp_future_s: 0.5  # [s] state/measurement stamped further ahead of the clock: rejected
+  stamp_resync_samples: 5  # [-] consistent samples that re-anchor the clock (a real jump)
   safe_heading_rad: 0
   safe_heading_rate: 0.5
   excitation_m: 0.08      # [m] PRBS steering dither for the identifier (0: off; not in the paper)
@@ -216,6 +224,9 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
   # fires after (15, 16] ms of silence: one missing sample is detected, jitter up to 5 ms is
   # not. Must satisfy ts_s < deadline_s - 1 ms and deadline_s < 2 ts_s. --deadline-ms overrides.
   deadline_s: 0.016
+  # Periodic topics sent RELIABLE (keep-last 1, heartbeat every period) instead of best effort;
+  # measured against best effort under loss in docs/dds.md. Every participant must agree.
+  reliable_topics: []
   discovery_server:               # instead of initial peers: clients of a discovery server
     enabled: false
     address: 127.0.0.1            # must be one of allowed_addresses

@@ -45,21 +45,44 @@ struct CascadeSettings {
   // Identified parameters accepted by the planner only within these bounds (else ignored).
   double min_quality = 0.0;  // [-]
 
-  // Tracking-loop fallbacks (issue 5), measured from message stamps:
-  // heading command older than guidance_timeout_s -> follow its plan sample by sample, then
-  // a safe heading towards the zenith (FALLBACK); state older than state_timeout_s or not
-  // usable -> neutral steering (FAULT).
+  // Tracking-loop fallbacks: one ladder, measured from message stamps (TrackingCore header,
+  // services/tracking_loop/README.md). Age a = now - stamp of the latest usable kite/state:
+  //   a = 0 (the state of this stamp)       NORMAL, on the state;
+  //   0 < a <= state_bridge_s               NORMAL, bridged: the state propagated with the
+  //                                         control model and the commands sent (counted);
+  //   state_bridge_s  < a <= state_fault_s  FALLBACK on the prediction: the last plan, then
+  //                                         the safe heading (zenith);
+  //   a > state_fault_s                     FAULT: delta ramps to neutral at the rate bound.
+  // Heading command older than guidance_timeout_s, future-stamped or non-finite -> FALLBACK:
+  // its plan sample by sample, then the safe heading.
   double guidance_timeout_s = 0.015;  // [s] > 1 period: one missing sample is detected
-  double state_timeout_s = 0.015;     // [s]
-  double safe_heading_rad = 0.0;      // [rad] heading of the safe fallback (0 = zenith)
-  double safe_heading_rate = 0.5;     // [rad/s] rate at which the fallback turns to it
+  double state_timeout_s = 0.015;     // [s] before the first usable state: a converging
+                                      // state older than this is FAULT, not STARTING
+  double state_bridge_s = 0.1;        // [s] missing state bridged by prediction in NORMAL
+  double state_fault_s = 3.0;         // [s] missing state steered on the prediction until
+  double resume_blend_s = 0.2;        // [s] prediction error blended out when state returns
+  // The prediction adds the turn of gravity that eq. (3a) leaves out, gamma_dot += c_g
+  // cos(theta) sin(gamma) (towards the ground; KPS3's turn-rate law), c_g >= 0 fitted online
+  // to the heading residual of consecutive states with this forgetting time. 0: off.
+  double gravity_turn_tau_s = 2.0;  // [s]
+  double command_future_s = 0.05;   // [s] heading command stamped later than now by more: invalid
+  double safe_heading_rad = 0.0;    // [rad] heading of the safe fallback (0 = zenith)
+  double safe_heading_rate = 0.5;   // [rad/s] rate at which the fallback turns to it
+  // Stamp gate of the tracking loop's clock (TrackingWatchdog): a kite/state or
+  // kite/measurement stamped more than stamp_future_s ahead of the clock (the last step's
+  // stamp plus the wall time since) is rejected; stamp_resync_samples consecutive samples
+  // that agree with each other (a real jump: the sender restarted, the simulator runs
+  // faster than real time) are taken as a new epoch.
+  double stamp_future_s = 0.5;   // [s]
+  int stamp_resync_samples = 5;  // [-]
 
   // Identification excitation (not in the paper): a pseudo-random binary steering dither
   // +-excitation_m, switching on a excitation_bit_s grid, a pure function of the measurement
   // stamp (deterministic, the same in every process). A well-tracked eight is steered so
   // smoothly that the delay of (3a) is not identifiable (flat residual over the delays);
-  // the dither makes it so (paper scenario: 37 of 39 fits accepted instead of 12 of 38, the
-  // delay error 3 % instead of 7 %, path error unchanged). 0 disables it.
+  // the dither makes it so (docs/results.md). It is added inside the Smith predictor's
+  // saturation and rate bound (|delta| <= l_m, the predictor knows the input applied). 0
+  // disables it.
   double excitation_m = 0.08;     // [m]
   double excitation_bit_s = 0.3;  // [s]
 
