@@ -49,13 +49,14 @@ estimator:  # common/estimation/state_estimator.hpp, docs/estimation.md
   r_max: 2000
   innovation_gate: 8
   max_consecutive_outliers: 10
-  max_gap_s: 0.5
+  max_gap_s: 6.0
   omega_hold: 0.01
   omega_full: 0.03
   use_turn_model: true
   q_turn: 1
   q_speed: 0.001
   q_position: 1e-08
+  q_bridge: 0.002
   turn_nis_limit: 8
   converge_samples: 50
 

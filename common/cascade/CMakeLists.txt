@@ -3,7 +3,7 @@
 kite_library(NAME kite_cascade
   SOURCES cascade_settings.cpp estimator_core.cpp planner_core.cpp guidance_core.cpp
           tracking_core.cpp
-  DEPS kite_model kite_estimation kite_planner kite_robust kite_mpc kite_tracking Eigen3::Eigen)
+  DEPS kite_model kite_guard kite_estimation kite_planner kite_robust kite_mpc kite_tracking Eigen3::Eigen)
 
 kite_test(NAME cascade_test SOURCES test/cascade_test.cpp DEPS kite_cascade LABELS unit)
 kite_test(NAME guidance_core_test SOURCES test/guidance_core_test.cpp DEPS kite_cascade LABELS unit)

@@ -46,9 +46,12 @@ estimation::IdentifierSettings with_initial(estimation::IdentifierSettings s,
 EstimatorCore::EstimatorCore(const estimation::EstimatorSettings& est,
                              const estimation::IdentifierSettings& id,
                              const CascadeSettings& cascade)
-    : cascade_(cascade), est_(est), id_(with_initial(id, cascade)) {
+    : cascade_(cascade), est_(est), id_(with_initial(id, cascade)), guard_(measurement_guard()) {
   out_.params = initial_parameters();
+  est_.set_steering_model(out_.params.params.K, out_.params.params.t_d);
 }
+
+guard::GuardSettings EstimatorCore::measurement_guard() { return guard::GuardSettings{}; }
 
 ModelParametersMsg EstimatorCore::initial_parameters() const noexcept {
   ModelParametersMsg p;
@@ -59,12 +62,44 @@ ModelParametersMsg EstimatorCore::initial_parameters() const noexcept {
   return p;
 }
 
-const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta_applied) noexcept {
+const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta_applied,
+                                           std::uint64_t rx_ns) noexcept {
   out_.params_updated = false;
+  out_.state_published = false;
   out_.event = estimation::IdentifierEvent::kNone;
+  const guard::Verdict v = guard_.check(m.header.stamp_ns, m.header.seq, rx_ns);
+  if (!guard::accepted(v)) return out_;
+  if (v == guard::Verdict::kNewEpoch) {
+    // The sender restarted (or its clock jumped): a new time line.
+    est_.reset();
+    id_.reset();
+    have_prev_ = false;
+  }
+  estimation::MeasurementSample s;
+  s.stamp_ns = m.header.stamp_ns;
+  s.seq = m.header.seq;
+  s.theta = m.theta;
+  s.phi = m.phi;
+  s.r = m.r;
+  s.theta_valid = m.theta_valid;
+  s.phi_valid = m.phi_valid;
+  s.r_valid = m.r_valid;
+  const double d = std::isfinite(delta_applied) ? delta_applied : 0.0;
+  const estimation::EstimatorCounters before = est_.estimate().counters;
+  const estimation::KiteStateEstimate& e = est_.update(s, d);
+  const auto& c = e.counters;
+  if (c.rejected_nan > before.rejected_nan || c.rejected_range > before.rejected_range ||
+      c.rejected_stamp > before.rejected_stamp ||
+      e.status == estimation::EstimateStatus::kInvalid) {
+    // Not fused and not on the filter's time line (NaN, flagged, out of range, stale for the
+    // filter): no state for this sample, and the guard's reference goes back.
+    guard_.reject_last(c.rejected_nan > before.rejected_nan       ? guard::Reason::kNonFinite
+                       : c.rejected_range > before.rejected_range ? guard::Reason::kOutOfRange
+                                                                  : guard::Reason::kStale);
+    return out_;
+  }
   // Complete the previous sample with the input applied since then, and identify.
   if (have_prev_) {
-    const double d = std::isfinite(delta_applied) ? delta_applied : 0.0;
     out_.event = id_.update(estimation::make_identifier_sample(prev_, d));
     if (out_.event != estimation::IdentifierEvent::kNone && cascade_.adapt) {
       const auto& pe = id_.parameters();
@@ -79,6 +114,7 @@ const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta
         out_.params.header.seq = pe.seq;
         ++out_.params.update_count;
         out_.params_updated = true;
+        est_.set_steering_model(pe.p.K, pe.p.t_d);
       } else if (st.rows > 0 && st.mean_v >= id_.settings().min_speed && st.mean_r > 0.0) {
         // The delay was not identifiable this half cycle (smooth tracking steers little),
         // but v and r of eq. (3b, 3c) are plain averages of the estimates: keep K, t_d of
@@ -92,18 +128,10 @@ const EstimatorOutput& EstimatorCore::step(const MeasurementMsg& m, double delta
       }
     }
   }
-  estimation::MeasurementSample s;
-  s.stamp_ns = m.header.stamp_ns;
-  s.seq = m.header.seq;
-  s.theta = m.theta;
-  s.phi = m.phi;
-  s.r = m.r;
-  s.theta_valid = m.theta_valid;
-  s.phi_valid = m.phi_valid;
-  s.r_valid = m.r_valid;
-  prev_ = est_.update(s);
+  prev_ = e;
   have_prev_ = true;
   out_.state = to_state_msg(prev_);
+  out_.state_published = true;
   return out_;
 }
 

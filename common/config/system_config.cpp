@@ -115,6 +115,7 @@ void bind(ConfigReader& r, const std::string& prefix, estimation::EstimatorSetti
   r.get(k("q_turn"), &c->q_turn, kPositive, "rad^2/s^5");
   r.get(k("q_speed"), &c->q_speed, kPositive, "rad^2/s^3");
   r.get(k("q_position"), &c->q_position, kPositive, "rad^2/s");
+  r.get(k("q_bridge"), &c->q_bridge, kPositive, "rad^2/s^3");
   r.get(k("turn_nis_limit"), &c->turn_nis_limit, kPositive);
   r.get(k("converge_samples"), &c->converge_samples, Range<int>::at_least(1), "samples");
   r.add_validation(prefix, c->validate());

@@ -1,7 +1,7 @@
 # kite_estimation: state estimator (eq. 2) and online identifier of eq. (3a).
 kite_library(NAME kite_estimation SOURCES state_estimator.cpp identifier.cpp
              DEPS kite_model Eigen3::Eigen)
-kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp test/identifier_test.cpp
+kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp test/identifier_test.cpp test/gap_test.cpp
           DEPS kite_estimation LABELS unit)
 # Separate binary: it replaces the global operator new to count allocations.
 kite_test(NAME estimation_alloc_test SOURCES test/alloc_test.cpp DEPS kite_estimation

@@ -45,6 +45,8 @@ const char* to_string(RejectReason r) {
       return "delay_at_bound";
     case RejectReason::kGainOutOfRange:
       return "gain_out_of_range";
+    case RejectReason::kGapInWindow:
+      return "gap_in_window";
   }
   return "unknown";
 }
@@ -104,6 +106,7 @@ OnlineIdentifier::OnlineIdentifier(const IdentifierSettings& settings) : setting
   g_grid_.resize(cap);
   x_grid_.resize(cap);
   grid_inv_prefix_.resize(cap + 1);
+  grid_gap_prefix_.resize(cap + 1);
   w_grid_.resize(cap);
   y_grid_.resize(cap);
   const auto n_delays =
@@ -112,6 +115,15 @@ OnlineIdentifier::OnlineIdentifier(const IdentifierSettings& settings) : setting
   ssr_sorted_.resize(n_delays);
   est_.p = s.initial;
   phi_c_ = s.center_azimuth;
+}
+
+void OnlineIdentifier::reset() noexcept {
+  head_ = size_ = 0;
+  side_ = 0;
+  crossings_ = 0;
+  crossing_stamp_[0] = crossing_stamp_[1] = 0;
+  last_attempt_ns_ = 0;
+  last_stamp_ns_ = 0;
 }
 
 const OnlineIdentifier::Entry& OnlineIdentifier::at(std::size_t i) const noexcept {
@@ -314,8 +326,9 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
   n_grid = std::min(n_grid, cap);
   {
     int p = 0;
-    int inv = 0;
+    int inv = 0, gap = 0;
     grid_inv_prefix_[0] = 0;
+    grid_gap_prefix_[0] = 0;
     for (std::size_t j = 0; j < n_grid; ++j) {
       const double tau = tau0 + static_cast<double>(j) * ts;
       while (p + 2 < n_ && t_[static_cast<std::size_t>(p) + 1] <= tau) ++p;
@@ -326,7 +339,9 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
       g_grid_[j] = gam_[pu] + f * (gam_[pu + 1] - gam_[pu]);
       const bool ok = ok_[pu] && ok_[pu + 1] && span <= max_bracket;
       inv += ok ? 0 : 1;
+      gap += span <= max_bracket ? 0 : 1;
       grid_inv_prefix_[j + 1] = inv;
+      grid_gap_prefix_[j + 1] = gap;
     }
   }
   for (std::size_t j = 0; j < n_grid; ++j) {
@@ -342,6 +357,16 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
   const int n_delays = static_cast<int>(ssr_.size());
   const int shift_max = shift_min + n_delays;  // + 1 spare step
   const double t_from = static_cast<double>(std::max(from_stamp_ns, t0_ns) - t0_ns) * kNsToS;
+  {
+    // A gap anywhere in the window or in the input history its delays reach back into.
+    std::size_t j_from = 0;
+    while (j_from < n_grid && tau0 + static_cast<double>(j_from) * ts < t_from) ++j_from;
+    const auto back_steps = static_cast<std::size_t>(shift_max + 1 + lag_);
+    const std::size_t lo = j_from > back_steps ? j_from - back_steps : 0;
+    if (grid_gap_prefix_[n_grid] != grid_gap_prefix_[lo]) {
+      return reject(RejectReason::kGapInWindow);
+    }
+  }
   rows_count_ = 0;
   sy_ = syy_ = 0.0;
   row_lo_ = row_hi_ = 0;
@@ -352,6 +377,12 @@ IdentifierEvent OnlineIdentifier::identify(std::uint64_t from_stamp_ns) noexcept
     if (tau0 + static_cast<double>(j) * ts < t_from) continue;
     if (ji - shift_max - 1 < lag_) continue;
     if (grid_inv_prefix_[j + 1] != grid_inv_prefix_[j - static_cast<std::size_t>(lag_)]) continue;
+    // The delayed input increment, for every candidate shift in [shift_min, shift_max + 1],
+    // reaches the grid points [j - shift_max - 1 - lag, j - shift_min]: none in a gap.
+    if (grid_gap_prefix_[j - static_cast<std::size_t>(shift_min) + 1] !=
+        grid_gap_prefix_[j - static_cast<std::size_t>(shift_max + 1 + lag_)]) {
+      continue;
+    }
     const double y = g_grid_[j] - g_grid_[j - static_cast<std::size_t>(lag_)];
     if (rows_count_ == 0) row_lo_ = ji;
     row_hi_ = ji + 1;

@@ -23,6 +23,15 @@
 // steering, low speed, a poor fit (R^2), a flat residual over the delays, the best delay on the
 // edge of the grid, an ill-conditioned fit or |K| out of range. See docs/estimation.md.
 //
+// Gaps (lost samples, stalls): a grid point whose neighbouring samples are more than
+// max_bracket = 5 ts apart has neither a heading nor a known input (the zero-order hold of
+// the delta across the gap is a guess), so no regression row may use it: not in its heading
+// increment, and not in its delayed input increment for any candidate delay. A fit whose
+// window (with the input history its delays reach back into) holds such a gap is skipped
+// (kGapInWindow): the identification resumes at the first crossing whose window is clear,
+// about one cycle after the gap. Single lost samples (bracket <= 5 ts) are interpolated.
+// reset() forgets the buffered samples (a new epoch of the stream) and keeps the parameters.
+//
 // update() is noexcept and allocation-free (all buffers are allocated in the constructor); the
 // fit at a crossing costs O(N) per candidate delay (N samples in the window).
 #pragma once
@@ -67,7 +76,8 @@ enum class RejectReason : std::uint8_t {
   kPoorFit,         // R^2 below min_r2
   kFlatMinimum,     // residual minimum over the delays not sharp: delay not identifiable
   kDelayAtBound,    // best delay on the edge of the candidate grid
-  kGainOutOfRange   // |K| outside [k_abs_min, k_abs_max]
+  kGainOutOfRange,  // |K| outside [k_abs_min, k_abs_max]
+  kGapInWindow      // a gap of more than 5 ts in the window: skipped
 };
 
 const char* to_string(RejectReason r);
@@ -148,6 +158,8 @@ class OnlineIdentifier {
   const ModelParameterEstimate& parameters() const noexcept { return est_; }
   const IdentifierSettings& settings() const noexcept { return settings_; }
   void set_center_azimuth(double phi_c) noexcept { phi_c_ = phi_c; }
+  // Forgets the buffered samples and the crossings; keeps the parameters and counts.
+  void reset() noexcept;
   double center_azimuth() const noexcept { return phi_c_; }
   std::uint32_t crossings() const noexcept { return crossings_; }
   std::uint64_t rejected_samples() const noexcept { return rejected_samples_; }
@@ -177,6 +189,7 @@ class OnlineIdentifier {
   // Uniform grid: cumulative input, heading, input increment over L, invalid prefix count.
   std::vector<double> d_grid_, g_grid_, x_grid_;
   std::vector<int> grid_inv_prefix_;
+  std::vector<int> grid_gap_prefix_;  // grid points in a gap (bracket > max_bracket), prefix
   // Regression rows: weight 1 on the grid points used, their heading increments (0 elsewhere),
   // the range [row_lo_, row_hi_) holding them; residual per candidate delay.
   std::vector<double> w_grid_, y_grid_, ssr_, ssr_sorted_;

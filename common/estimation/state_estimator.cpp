@@ -92,6 +92,7 @@ std::string EstimatorSettings::validate() const {
   positive("q_speed", q_speed);
   positive("q_position", q_position);
   positive("turn_nis_limit", turn_nis_limit);
+  positive("q_bridge", q_bridge);
   if (!(theta_min < theta_max)) e << "theta_min must be < theta_max; ";
   if (!(phi_min < phi_max)) e << "phi_min must be < phi_max; ";
   if (!(r_min < r_max) || !(r_min > 0.0)) e << "r_min must be in (0, r_max); ";
@@ -136,7 +137,69 @@ void StateEstimator::predict(double dt) noexcept {
   predict_ca(x_theta_, p_theta_, dt, settings_.q_angle);
   predict_ca(x_phi_, p_phi_, dt, settings_.q_angle);
   predict_cv(x_r_, p_r_, dt, settings_.q_r);
-  if (turn_active_) turn_predict(dt);
+  if (turn_active_) turn_predict(dt, settings_.q_turn);
+}
+
+void StateEstimator::set_steering_model(double K, double t_d) noexcept {
+  if (std::isfinite(K) && std::isfinite(t_d) && t_d >= 0.0) {
+    steer_K_ = K;
+    steer_td_ = t_d;
+  }
+}
+
+double StateEstimator::delta_at(std::int64_t t_ns) const noexcept {
+  // The entry whose interval (previous stamp, its stamp] holds t; beyond the newest the newest
+  // is held, before the oldest the oldest.
+  if (delta_n_ == 0) return 0.0;
+  double d = 0.0;
+  for (int i = 0; i < delta_n_; ++i) {  // newest to oldest
+    const int j = (delta_head_ - 1 - i + kDeltaHistory) % kDeltaHistory;
+    if (static_cast<std::int64_t>(delta_stamp_[j]) < t_ns) return i == 0 ? delta_[j] : d;
+    d = delta_[j];
+  }
+  return d;
+}
+
+void StateEstimator::propagate(std::uint64_t to_ns) noexcept {
+  const double dt = static_cast<double>(to_ns - last_stamp_ns_) * kNsToS;
+  if (dt <= kBridgeFromS) {
+    predict(dt);
+    return;
+  }
+  ++est_.counters.bridged;
+  after_bridge_ = true;
+  if (!turn_active_) {
+    // Constant rate: a turn's angular acceleration does not persist over seconds.
+    x_theta_(2) = 0.0;
+    x_phi_(2) = 0.0;
+    predict(dt);
+    return;
+  }
+  // Per-axis covariance over the gap; their means are re-centred on the turn model below.
+  predict_ca(x_theta_, p_theta_, dt, settings_.q_angle);
+  predict_ca(x_phi_, p_phi_, dt, settings_.q_angle);
+  predict_cv(x_r_, p_r_, dt, settings_.q_r);
+  // Turn model with eq. (3a): gamma_dot = K delta(t - t_d). Without a steering model (K = 0)
+  // the turn rate at the gap's start is held.
+  const auto t0 = static_cast<std::int64_t>(last_stamp_ns_);
+  const auto td_ns = static_cast<std::int64_t>(std::llround(steer_td_ * 1e9));
+  const double b0 = steer_K_ == 0.0 ? x_turn_(3) : 0.0;
+  const int n = static_cast<int>(std::ceil(dt / kBridgeStepS - 1e-9));
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
+    const auto tm = t0 + static_cast<std::int64_t>(std::llround((i + 0.5) * h * 1e9));
+    x_turn_(3) = steer_K_ * delta_at(tm - td_ns) + b0;
+    x_turn_(4) = 0.0;
+    // The turn rate comes from the input: its error is a random walk of density q_bridge.
+    turn_predict(h, 0.0);
+    p_turn_(3, 3) += settings_.q_bridge * h;
+  }
+  // Re-centre the per-axis filters on the turn-model prediction (eq. 3b, 3c).
+  const double th = x_turn_(0), g = x_turn_(2), gd = x_turn_(3), w = x_turn_(5);
+  const double ct = std::max(std::cos(th), kMinCosTheta), cg = std::cos(g), sg = std::sin(g);
+  const double th_dot = w * cg, ph_dot = w * sg / ct;
+  x_theta_ << th, th_dot, -w * sg * gd;
+  x_phi_ << x_turn_(1), ph_dot, (w * cg * gd + ph_dot * std::sin(th) * th_dot) / ct;
 }
 
 void StateEstimator::turn_start() noexcept {
@@ -160,7 +223,7 @@ void StateEstimator::turn_start() noexcept {
   ++est_.counters.turn_model_starts;
 }
 
-void StateEstimator::turn_predict(double dt) noexcept {
+void StateEstimator::turn_predict(double dt, double q_jerk) noexcept {
   // Eq. (3b), (3c) with omega = v/r, heading at the midpoint of the step; the heading itself
   // follows a constant-turn-acceleration model.
   const auto& s = settings_;
@@ -193,7 +256,7 @@ void StateEstimator::turn_predict(double dt) noexcept {
   qg << dt5 / 20.0, dt4 / 8.0, dt3 / 6.0,  //
       dt4 / 8.0, dt3 / 3.0, dt2 / 2.0,     //
       dt3 / 6.0, dt2 / 2.0, dt;
-  q.block<3, 3>(2, 2) = s.q_turn * qg;
+  q.block<3, 3>(2, 2) = q_jerk * qg;
   q(5, 5) = s.q_speed * dt;
   p_turn_ = f * p_turn_ * f.transpose() + q;
 }
@@ -255,9 +318,18 @@ void StateEstimator::correct(const MeasurementSample& m) noexcept {
   if (turn_active_) turn_correct(m);
 }
 
-const KiteStateEstimate& StateEstimator::update(const MeasurementSample& m) noexcept {
+const KiteStateEstimate& StateEstimator::update(const MeasurementSample& m, double delta) noexcept {
   auto& c = est_.counters;
   const auto& s = settings_;
+
+  // Steering history (for the dead time of the prediction over gaps), in stamp order.
+  const int newest = (delta_head_ - 1 + kDeltaHistory) % kDeltaHistory;
+  if (delta_n_ == 0 || m.stamp_ns > delta_stamp_[newest]) {
+    delta_stamp_[delta_head_] = m.stamp_ns;
+    delta_[delta_head_] = std::isfinite(delta) ? delta : 0.0;
+    delta_head_ = (delta_head_ + 1) % kDeltaHistory;
+    delta_n_ = std::min(delta_n_ + 1, kDeltaHistory);
+  }
 
   // Sequence gaps are counted whatever the sample's content.
   if (seen_seq_ && m.seq > last_seq_ + 1) c.missing += m.seq - last_seq_ - 1;
@@ -275,16 +347,45 @@ const KiteStateEstimate& StateEstimator::update(const MeasurementSample& m) noex
                         finite_in(m.phi, s.phi_min, s.phi_max) && finite_in(m.r, s.r_min, s.r_max);
   if (!finite || !in_range) {
     ++(finite ? c.rejected_range : c.rejected_nan);
-    // The stamp is plausible: predict to it, so that the output refers to this instant and
-    // the next dt is measured from here.
+    // The output is the prediction to this stamp, but the filter's time line stays at the
+    // last accepted stamp: the next good sample predicts over the whole interval, and a bad
+    // sample with a wrong stamp cannot make good ones stale.
     if (started_) {
       const double dt = static_cast<double>(m.stamp_ns - last_stamp_ns_) * kNsToS;
       if (dt <= s.max_gap_s) {
-        predict(dt);
+        const Vec3 xt = x_theta_, xp = x_phi_;
+        const Mat3 pt = p_theta_, pp = p_phi_;
+        const Vec2 xr = x_r_;
+        const Mat2 pr = p_r_;
+        const Vec6 xu = x_turn_;
+        const Mat6 pu = p_turn_;
+        const double gh = gamma_held_;
+        const std::uint64_t last = last_stamp_ns_, bridged = c.bridged;
+        const bool after_bridge = after_bridge_;
+        propagate(m.stamp_ns);
         last_stamp_ns_ = m.stamp_ns;
+        publish(m, false);
+        c.bridged = bridged;
+        after_bridge_ = after_bridge;
+        x_theta_ = xt;
+        x_phi_ = xp;
+        p_theta_ = pt;
+        p_phi_ = pp;
+        x_r_ = xr;
+        p_r_ = pr;
+        x_turn_ = xu;
+        p_turn_ = pu;
+        gamma_held_ = gh;
+        last_stamp_ns_ = last;
+        return est_;
       }
     }
     publish(m, false);
+    if (started_) {
+      // Beyond max_gap_s: the held estimate, referred to this (plausible) stamp.
+      est_.stamp_ns = m.stamp_ns;
+      est_.seq = m.seq;
+    }
     return est_;
   }
 
@@ -300,9 +401,20 @@ const KiteStateEstimate& StateEstimator::update(const MeasurementSample& m) noex
     publish(m, true);
     return est_;
   }
-  predict(dt);
+  propagate(m.stamp_ns);
   last_stamp_ns_ = m.stamp_ns;
+  const bool first_after_bridge = after_bridge_;
+  after_bridge_ = false;
   if (!gate(m)) {
+    if (first_after_bridge) {
+      // The covariance was grown over the gap and the sample still does not fit: the
+      // prediction is lost. Restart at the sample.
+      ++c.lost;
+      ++c.resets;
+      start(m);
+      publish(m, true);
+      return est_;
+    }
     ++c.rejected_outlier;
     if (++consecutive_outliers_ >= s.max_consecutive_outliers) {
       // The measurements moved away for good (e.g. a sensor re-zeroed): follow them.

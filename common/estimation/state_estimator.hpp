@@ -27,12 +27,33 @@
 // the direction singularity at low speed never produces a jump or a NaN.
 // See docs/estimation.md for the choice, the tuning and the measured accuracy.
 //
+// Gaps (lost samples, a stalled sender or receiver): the transition is evaluated over the
+// actual stamp difference, so a few missing samples only widen the covariance. A gap longer
+// than kBridgeFromS and up to max_gap_s is bridged by prediction without a restart: the
+// turn model is propagated in steps of kBridgeStepS with eq. (3a) driven by the steering the
+// caller reports (update(m, delta): the delta applied since the previous sample, kept in a
+// short history so that the dead time t_d of set_steering_model() reaches back before the
+// gap; over the gap itself the delta reported with the sample that ends it is held); the
+// estimated turn rate at the gap's start is too noisy to carry an offset over seconds, so
+// none is added (without a steering model the turn rate is held); the per-axis filters
+// are then re-centred on that prediction, their covariance grown over the gap. Without the
+// turn model (low speed, not converged) the per-axis filters predict at constant rate (a
+// turn's acceleration does not last seconds). The convergence count is kept: no
+// kInitializing after a bridged gap. Re-initialisation (counted in `resets`) only when the
+// gap exceeds max_gap_s, or when the first sample after a bridged gap fails the innovation
+// gate although the covariance was grown over the gap (`lost`: the prediction is lost).
+// See docs/estimation.md "Gaps".
+//
 // update() is noexcept and allocation-free. Bad samples (NaN, out of range, stamp not
-// strictly increasing) are counted by reason and never reach the filter.
+// strictly increasing) are counted by reason and never reach the filter; they do not move
+// its time line either (their output is the prediction to their stamp, computed aside; the
+// next good sample predicts over the whole interval), so bad samples with any stamp cannot
+// make the good ones that follow look stale.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace kite::estimation {
@@ -66,7 +87,9 @@ struct EstimatorCounters {
   std::uint64_t rejected_stamp = 0;     // stamp not strictly after the last accepted stamp
   std::uint64_t rejected_outlier = 0;   // innovation beyond the gate
   std::uint64_t missing = 0;            // samples missing according to the sequence number
-  std::uint64_t resets = 0;             // filter restarts after a gap longer than max_gap_s
+  std::uint64_t resets = 0;             // filter restarts (gap > max_gap_s, lost, outliers)
+  std::uint64_t bridged = 0;            // gaps > kBridgeFromS bridged by prediction
+  std::uint64_t lost = 0;               // restarts: the sample after a bridged gap failed the gate
   std::uint64_t turn_model_starts = 0;  // heading turn-model (re)starts
   std::uint64_t turn_model_drops = 0;   // turn model dropped (low speed / inconsistent)
 };
@@ -114,8 +137,9 @@ struct EstimatorSettings {
   // counted; `max_consecutive_outliers` of them in a row restart the filter at the sample.
   double innovation_gate = 8.0;
   int max_consecutive_outliers = 10;
-  // A gap between accepted stamps above this restarts the filter at the new sample.
-  double max_gap_s = 0.5;  // [s]
+  // Gaps between accepted stamps up to this are bridged by prediction (no restart, no
+  // kInitializing); a longer gap restarts the filter at the new sample.
+  double max_gap_s = 6.0;  // [s]
   // Heading: below omega_hold the heading is held, above omega_full it is taken from the
   // rates, linearly blended in between. omega = sqrt(theta_dot^2 + cos^2 theta phi_dot^2).
   double omega_hold = 0.01;  // [rad/s] (0.25 m/s at 25 m line ... 2 m/s at 200 m)
@@ -125,6 +149,9 @@ struct EstimatorSettings {
   double q_turn = 1.0;       // [rad^2/s^5] white noise density driving gamma_ddot
   double q_speed = 1e-3;     // [rad^2/s^3] white noise density driving omega
   double q_position = 1e-8;  // [rad^2/s] model error on theta, phi
+  // Over a bridged gap the turn rate comes from eq. (3a) and the steering; its error (K, t_d,
+  // commands not seen) is a random walk of this density instead of the white jerk q_turn.
+  double q_bridge = 2e-3;  // [rad^2/s^3]
   // The turn model is dropped when the running mean of its normalised innovation squared
   // (2 measurements, expected 2) exceeds this.
   double turn_nis_limit = 8.0;
@@ -137,12 +164,26 @@ struct EstimatorSettings {
 
 class StateEstimator {
  public:
+  // Gaps longer than this (5 nominal samples) are bridged with the steering model; shorter
+  // ones are one plain prediction over the stamp difference.
+  static constexpr double kBridgeFromS = 0.05;  // [s]
+  static constexpr double kBridgeStepS = 0.01;  // [s] step of the prediction over a gap
+  // Steering history kept for the dead time (2.56 s at 100 Hz, above any t_d of the grid).
+  static constexpr int kDeltaHistory = 256;
+
   // Settings must be valid (validate() empty); an invalid setting is a caller bug.
   explicit StateEstimator(const EstimatorSettings& settings = {});
 
   // Fuses one sample and returns the updated estimate (also when the sample is rejected:
-  // then the estimate is the prediction to the last accepted stamp, status degraded).
-  const KiteStateEstimate& update(const MeasurementSample& m) noexcept;
+  // then the estimate is the prediction to its stamp, status degraded, without moving the
+  // filter's time line).
+  // delta: the steering input [m] applied since the previous sample (NaN: unknown, 0 used).
+  const KiteStateEstimate& update(const MeasurementSample& m,
+                                  double delta = std::numeric_limits<double>::quiet_NaN()) noexcept;
+
+  // Eq. (3a) for the prediction over gaps: gamma_dot = K delta(t - t_d). Before any call
+  // K = 0: the turn rate is held over a gap.
+  void set_steering_model(double K, double t_d) noexcept;
 
   const KiteStateEstimate& estimate() const noexcept { return est_; }
   const EstimatorSettings& settings() const noexcept { return settings_; }
@@ -157,11 +198,14 @@ class StateEstimator {
 
   void start(const MeasurementSample& m) noexcept;
   void predict(double dt) noexcept;
+  // Prediction from the last accepted stamp to to_ns (plain or bridged, see the header).
+  void propagate(std::uint64_t to_ns) noexcept;
+  double delta_at(std::int64_t t_ns) const noexcept;
   bool gate(const MeasurementSample& m) const noexcept;
   void correct(const MeasurementSample& m) noexcept;
   void publish(const MeasurementSample& m, bool accepted) noexcept;
   void turn_start() noexcept;
-  void turn_predict(double dt) noexcept;
+  void turn_predict(double dt, double q_jerk) noexcept;
   void turn_correct(const MeasurementSample& m) noexcept;
   void turn_supervise() noexcept;
   void heading_from_rates(double cos_theta, double sin_theta) noexcept;
@@ -186,6 +230,12 @@ class StateEstimator {
   int samples_since_start_ = 0;
   int consecutive_outliers_ = 0;
   double gamma_held_ = 0.0;
+  bool after_bridge_ = false;  // the next accepted sample is the first after a bridged gap
+  // Steering model and history: delta_[i] applied over (stamp_[i-1], stamp_[i]].
+  double steer_K_ = 0.0, steer_td_ = 0.0;
+  std::uint64_t delta_stamp_[kDeltaHistory] = {};
+  double delta_[kDeltaHistory] = {};
+  int delta_head_ = 0, delta_n_ = 0;
   KiteStateEstimate est_;
 };
 

@@ -68,9 +68,15 @@ class EstimatorNode : public kite::service::Node {
       health_.cycle_begin();
       kite::svc::to_msg(meas_idl_, &meas_);
       if (const auto* c = cmd_r_->latest(); c != nullptr) delta_ = c->delta();
-      const auto& out = core_->step(meas_, delta_);
-      kite::svc::to_idl(out.state, &state_);
-      state_w_->write(state_);
+      // The receive time (monotonic) lets the core's input guard bound a stamp's lead.
+      const auto rx = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count();
+      const auto& out = core_->step(meas_, delta_, static_cast<std::uint64_t>(rx));
+      if (out.state_published) {
+        kite::svc::to_idl(out.state, &state_);
+        state_w_->write(state_);
+      }
       health_.cycle_end();
       if (out.params_updated) {
         kite::svc::to_idl(out.params, &params_);
@@ -92,15 +98,20 @@ class EstimatorNode : public kite::service::Node {
            : state_.status() == kite_msgs::ESTIMATE_OK ? kite_msgs::SERVICE_RUNNING
                                                        : kite_msgs::SERVICE_DEGRADED;
     }
-    health_.poll(st, state_.header(), rejected_inputs(), 0, "");
+    if (health_.due(st)) {
+      // Rejected kite/measurement samples by reason (InputGuard), e.g. "future=10 stale=0 ...".
+      core_->input_guard().format(text_, sizeof text_);
+    }
+    health_.poll(st, state_.header(), rejected_inputs(), 0, text_);
     return kite::service::StepResult::kContinue;
   }
 
   void deactivate() override { health_.stopping(state_.header()); }
 
   uint64_t rejected_inputs() const {
-    const auto& c = core_->estimator().estimate().counters;
-    return c.rejected_nan + c.rejected_range + c.rejected_stamp + c.rejected_outlier;
+    // The guard's counts (stamp, sequence, NaN, range) and the filter's innovation outliers.
+    return core_->input_guard().counts().total() +
+           core_->estimator().estimate().counters.rejected_outlier;
   }
 
  private:
@@ -118,6 +129,7 @@ class EstimatorNode : public kite::service::Node {
   kite_msgs::KiteState state_;
   kite_msgs::ModelParameters params_;
   double delta_ = 0.0;
+  char text_[160] = "";
   bool have_data_ = false;
   std::chrono::steady_clock::time_point last_rx_{};
 };

@@ -282,7 +282,9 @@ bool Flight::step() {
 
   // 4. Guidance (timed: the only wall-clock figure of the core cascade).
   const auto g0 = std::chrono::steady_clock::now();
-  const cascade::HeadingCommandMsg& cmd = guidance_.step(eo.state);
+  // A rejected measurement gives no new state: guidance keeps its last command.
+  const cascade::HeadingCommandMsg& cmd =
+      eo.state_published ? guidance_.step(eo.state) : guidance_.output();
   const auto g1 = std::chrono::steady_clock::now();
   const double qp_us = std::chrono::duration<double, std::micro>(g1 - g0).count();
 

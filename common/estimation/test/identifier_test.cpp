@@ -119,7 +119,13 @@ TEST(Identifier, StraightFlightGivesNoUpdate) {
   const RunResult r = fly(generate_flight(c));
   EXPECT_TRUE(r.updates.empty());
   EXPECT_GE(r.attempts, 2U);  // the fallback period still tries, and rejects
-  for (const auto& s : r.rejected) EXPECT_EQ(s.reason, RejectReason::kLowExcitation);
+  // The straight flight leaves the elevation range: its samples are rejected and give no
+  // rows (the filter's time line stays at the last accepted one).
+  for (const auto& s : r.rejected) {
+    EXPECT_TRUE(s.reason == RejectReason::kLowExcitation ||
+                s.reason == RejectReason::kTooFewSamples)
+        << to_string(s.reason);
+  }
 }
 
 TEST(Identifier, LittleSteeringGivesNoUpdate) {

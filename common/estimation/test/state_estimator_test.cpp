@@ -261,11 +261,13 @@ TEST(StateEstimator, MissingSamplesUseStampsForDt) {
   EXPECT_LT(std::sqrt(err2 / n), kHeadingRmsBound * 1.2);
 }
 
-TEST(StateEstimator, LongGapRestartsTheFilter) {
+TEST(StateEstimator, GapBeyondMaxGapRestartsTheFilter) {
   FlightConfig c;
   c.duration = 20.0;
   const auto f = generate_flight(c);
-  StateEstimator est;
+  EstimatorSettings es;
+  es.max_gap_s = 0.5;  // the 1 s gap below exceeds it (gap_test.cpp: bridged gaps)
+  StateEstimator est(es);
   for (std::size_t k = 0; k < f.size(); ++k) {
     if (k >= 1000 && k < 1100) continue;  // 1 s without data
     const auto& e = est.update(f[k].m);

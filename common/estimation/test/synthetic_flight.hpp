@@ -34,6 +34,8 @@ struct FlightConfig {
   double duration = 60.0;       // [s]
   double straight_until = 0.0;  // [s] delta = 0 (straight flight) before this time
   double turn_bias = 0.0;       // [rad/s] gamma_dot = K delta(t - t_d) + turn_bias (trim, gravity)
+  // delta = hold_delta over [hold_from, hold_to) (a steering held during an outage).
+  double hold_from = -1.0, hold_to = -1.0, hold_delta = 0.0;
   // Low-speed dip: v scaled down to slow_factor around [slow_from, slow_to] (sin^2 shape).
   double slow_from = -1.0, slow_to = -1.0, slow_factor = 0.02;
   // Sensor model.
@@ -77,6 +79,7 @@ inline std::vector<FlightSample> generate_flight(const FlightConfig& c) {
   auto delta_at = [&](long k) {  // steering held over [k ts, (k+1) ts)
     const double t = k * ts;
     if (c.straight_until > 0.0 && t < c.straight_until) return 0.0;
+    if (t >= c.hold_from && t < c.hold_to) return c.hold_delta;
     const double dg = gamma_des(t + c.t_d + ts) - gamma_des(t + c.t_d);
     return (dg - c.turn_bias * ts +
             c.perturb * 3.0 * omega * ts * std::cos(3.0 * omega * t + 0.7)) /
