@@ -1,5 +1,7 @@
 #include "cascade/cascade_settings.hpp"
 
+#include "cascade/input_checks.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -27,18 +29,7 @@ const char* to_string(C0Policy p) {
 std::string CascadeSettings::validate() const {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "in (0, 1] s");
-  if (!finite(initial.K) || initial.K == 0.0 || std::fabs(initial.K) > 50.0) {
-    return range_error("initial.K", initial.K, "non-zero, |K| <= 50 rad/(s m)");
-  }
-  if (!finite(initial.t_d) || initial.t_d < 0.0 || initial.t_d > 2.0) {
-    return range_error("initial.t_d", initial.t_d, "in [0, 2] s");
-  }
-  if (!finite(initial.v) || initial.v <= 0.0 || initial.v > 200.0) {
-    return range_error("initial.v", initial.v, "in (0, 200] m/s");
-  }
-  if (!finite(initial.r) || initial.r <= 0.0 || initial.r > 5000.0) {
-    return range_error("initial.r", initial.r, "in (0, 5000] m");
-  }
+  if (auto e = model_params_error(initial, "initial."); !e.empty()) return e;
   if (!finite(c0_margin) || c0_margin <= 0.0 || c0_margin > 1.0) {
     return range_error("c0_margin", c0_margin, "in (0, 1]");
   }

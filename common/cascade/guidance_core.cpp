@@ -1,5 +1,7 @@
 #include "cascade/guidance_core.hpp"
 
+#include "cascade/input_checks.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +16,40 @@ std::string GuidanceCore::configure(const mpc::MpcSettings& mpc, const CascadeSe
   return mpc_.configure(mpc, mpc::kMaxDelaySteps, max_path_points);
 }
 
-std::string GuidanceCore::set_path(const ReferencePathMsg& path) {
+guard::RejectCounts GuidanceCore::input_counts() const noexcept {
+  guard::RejectCounts c = state_guard_.counts();
+  c += path_guard_.counts();
+  c += limits_guard_.counts();
+  c += params_guard_.counts();
+  return c;
+}
+
+std::string GuidanceCore::admit(guard::InputGuard& g, const Header& h, bool bypass,
+                                const std::string& fields, bool finite, std::uint64_t rx_ns) {
+  if (!bypass) {
+    const guard::Verdict v = g.check(h.stamp_ns, h.seq, rx_ns);
+    if (!guard::accepted(v)) {
+      return v == guard::Verdict::kFuture  ? "stamp ahead of the stream"
+             : v == guard::Verdict::kStale ? "stale stamp"
+                                           : "sequence jump";
+    }
+  }
+  if (!fields.empty()) {
+    const auto r = finite ? guard::Reason::kOutOfRange : guard::Reason::kNonFinite;
+    if (bypass) {
+      g.count(r);
+    } else {
+      g.reject_last(r);
+    }
+  }
+  return fields;
+}
+
+std::string GuidanceCore::set_path(const ReferencePathMsg& path, std::uint64_t rx_ns) {
+  if (auto e = admit(path_guard_, path.header, path.header.stamp_ns == 0, "", true, rx_ns);
+      !e.empty()) {
+    return e;
+  }
   std::string e = mpc_.set_reference(path.path, path.path_id);
   if (e.empty()) {
     have_path_ = true;
@@ -23,7 +58,14 @@ std::string GuidanceCore::set_path(const ReferencePathMsg& path) {
   return e;
 }
 
-std::string GuidanceCore::set_limits(const TrackingLimitsMsg& limits) {
+std::string GuidanceCore::set_limits(const TrackingLimitsMsg& limits, std::uint64_t rx_ns) {
+  const bool finite =
+      std::isfinite(limits.c0) && std::isfinite(limits.l_r) && std::isfinite(limits.l_m);
+  if (auto e = admit(limits_guard_, limits.header, limits.header.stamp_ns == 0,
+                     limits_error(limits), finite, rx_ns);
+      !e.empty()) {
+    return e;
+  }
   if (!limits.valid) return "limits not valid";
   std::string e = mpc_.set_limits(limits.l_r, limits.l_m);
   if (e.empty()) {
@@ -33,7 +75,15 @@ std::string GuidanceCore::set_limits(const TrackingLimitsMsg& limits) {
   return e;
 }
 
-std::string GuidanceCore::set_params(const ModelParametersMsg& params) {
+std::string GuidanceCore::set_params(const ModelParametersMsg& params, std::uint64_t rx_ns) {
+  const model::ModelParams& p = params.params;
+  const bool finite =
+      std::isfinite(p.K) && std::isfinite(p.t_d) && std::isfinite(p.v) && std::isfinite(p.r);
+  const bool initial = params.update_count == 0 && params.header.stamp_ns == 0;
+  if (auto e = admit(params_guard_, params.header, initial, model_params_error(p), finite, rx_ns);
+      !e.empty()) {
+    return e;
+  }
   return mpc_.set_params(params.params);
 }
 
@@ -128,7 +178,26 @@ void GuidanceCore::apply_reports(std::uint64_t stamp_ns) noexcept {
   }
 }
 
-const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state) noexcept {
+const HeadingCommandMsg& GuidanceCore::step(const KiteStateMsg& state,
+                                            std::uint64_t rx_ns) noexcept {
+  // Input trust: stamp and sequence, then the fields (state_error allocates only on an error).
+  state_rejected_ = true;
+  const guard::Verdict v = state_guard_.check(state.header.stamp_ns, state.header.seq, rx_ns);
+  if (!guard::accepted(v)) return out_;
+  const bool finite = std::isfinite(state.theta) && std::isfinite(state.phi) &&
+                      std::isfinite(state.gamma) && std::isfinite(state.r) &&
+                      std::isfinite(state.v_theta_phi) && std::isfinite(state.theta_dot) &&
+                      std::isfinite(state.phi_dot) && std::isfinite(state.r_dot) &&
+                      std::isfinite(state.quality);
+  if (!finite) {
+    state_guard_.reject_last(guard::Reason::kNonFinite);
+    return out_;
+  }
+  if (!state_error(state).empty()) {
+    state_guard_.reject_last(guard::Reason::kOutOfRange);
+    return out_;
+  }
+  state_rejected_ = false;
   out_.header = state.header;
   out_.valid = false;
   out_.solver = SolverStatsMsg{};

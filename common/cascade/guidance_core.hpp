@@ -32,10 +32,18 @@
 //    then the own commands) replaces.
 // So a nominal flight (no FALLBACK / FAULT after the first NORMAL) is reproduced bit for bit by
 // replaying kite/state + slow inputs alone, without steering/command (tests/golden).
+// Input trust: kite/state, guidance/reference_path, guidance/limits and model/parameters each
+// pass their own InputGuard (stamp, sequence; rx_ns the shell's monotonic receive time, 0
+// unknown) and their field checks (input_checks.hpp; the path through the MPC's own checks).
+// A rejected state changes nothing (state_rejected() true: publish nothing for it); a
+// rejected slow input returns the reason; all are counted by reason (input_counts()). The
+// configured initial guess of model/parameters (update_count 0, stamp 0) and samples with
+// stamp 0 (a path planned from it) bypass the stamp rule.
 #pragma once
 
 #include "cascade/cascade_settings.hpp"
 #include "cascade/messages.hpp"
+#include "guard/input_guard.hpp"
 #include "mpc/path_following_mpc.hpp"
 
 #include <array>
@@ -50,11 +58,16 @@ class GuidanceCore {
   std::string configure(const mpc::MpcSettings& mpc, const CascadeSettings& cascade,
                         int max_path_points = 4096);
 
-  std::string set_path(const ReferencePathMsg& path);
-  std::string set_limits(const TrackingLimitsMsg& limits);
-  std::string set_params(const ModelParametersMsg& params);
+  std::string set_path(const ReferencePathMsg& path, std::uint64_t rx_ns = 0);
+  std::string set_limits(const TrackingLimitsMsg& limits, std::uint64_t rx_ns = 0);
+  std::string set_params(const ModelParametersMsg& params, std::uint64_t rx_ns = 0);
 
-  const HeadingCommandMsg& step(const KiteStateMsg& state) noexcept;
+  const HeadingCommandMsg& step(const KiteStateMsg& state, std::uint64_t rx_ns = 0) noexcept;
+  // The last step()'s state was rejected (the output is the previous one, unchanged).
+  bool state_rejected() const noexcept { return state_rejected_; }
+  // Rejected samples of the four inputs, by reason (summed), and per input.
+  guard::RejectCounts input_counts() const noexcept;
+  const guard::InputGuard& state_guard() const noexcept { return state_guard_; }
 
   // The tracking loop's steering/command for one state (header = that kite/state): a NORMAL
   // one arms the reports, the others are kept (rule above) and applied at the next step().
@@ -84,6 +97,11 @@ class GuidanceCore {
   std::uint64_t prev_stamp_ns_ = 0;
   double prev_cmd_ = 0.0;
   HeadingCommandMsg out_;
+  guard::InputGuard state_guard_, path_guard_, limits_guard_, params_guard_;
+  bool state_rejected_ = false;
+  // The guard rule for one slow sample: "" or the reason; `fields` the field check's result.
+  std::string admit(guard::InputGuard& g, const Header& h, bool bypass, const std::string& fields,
+                    bool finite, std::uint64_t rx_ns);
 
   // Command history bookkeeping: the state of the last MPC step (its history entry is the
   // newest) and the pending FALLBACK / FAULT reports.

@@ -1,5 +1,7 @@
 #include "cascade/planner_core.hpp"
 
+#include "cascade/input_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -68,10 +70,34 @@ void PlannerCore::update_limits(const model::ModelParams& p) {
   limits_cache_ = lim;
 }
 
-const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params) {
+const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params, std::uint64_t rx_ns) {
   out_.limits_updated = false;
   out_.path_updated = false;
   out_.error.clear();
+  const bool checked = params.update_count != 0 || params.header.stamp_ns != 0;
+  if (checked) {
+    const guard::Verdict v = guard_.check(params.header.stamp_ns, params.header.seq, rx_ns);
+    if (!guard::accepted(v)) {
+      out_.error = std::string("model/parameters rejected: ") +
+                   (v == guard::Verdict::kFuture  ? "stamp ahead of the stream"
+                    : v == guard::Verdict::kStale ? "stale stamp"
+                                                  : "sequence jump");
+      return out_;
+    }
+  }
+  if (auto e = model_params_error(params.params); !e.empty()) {
+    const model::ModelParams& q = params.params;
+    const bool finite =
+        std::isfinite(q.K) && std::isfinite(q.t_d) && std::isfinite(q.v) && std::isfinite(q.r);
+    const auto r = finite ? guard::Reason::kOutOfRange : guard::Reason::kNonFinite;
+    if (checked) {
+      guard_.reject_last(r);
+    } else {
+      guard_.count(r);
+    }
+    out_.error = "model/parameters rejected: " + e;
+    return out_;
+  }
   const model::ModelParams& p = params.params;
 
   // 1. Tracking limits (section 2.2): C0 and l_r. They depend on K and t_d only (the rest of

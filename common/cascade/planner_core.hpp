@@ -15,11 +15,17 @@
 // ~6 amplitude roots per update saved); an update with the K, t_d of the previous one (v, r
 // only, after a rejected fit) reuses its limits (the robust analysis depends on K, t_d only).
 // On failure (limits below l_r_min, path refused) the previous path/limits stay in force and
-// the output says why (error). Allocates (not on the 10 ms path). Deterministic.
+// the output says why (error).
+// Input trust: every model/parameters sample passes an InputGuard (stamp, sequence; rx_ns the
+// shell's monotonic receive time, 0 unknown) and model_params_error (input_checks.hpp); a
+// rejected one changes nothing, says why in error and is counted (input_guard()). The
+// configured initial guess (update_count 0, stamp 0) bypasses the stamp rule. Allocates (not on the
+// 10 ms path). Deterministic.
 #pragma once
 
 #include "cascade/cascade_settings.hpp"
 #include "cascade/messages.hpp"
+#include "guard/input_guard.hpp"
 #include "planner/figure_eight.hpp"
 #include "robust/robust_analysis.hpp"
 
@@ -41,7 +47,8 @@ class PlannerCore {
   PlannerCore(const planner::PlannerSettings& planner, const robust::RobustSettings& robust,
               const robust::GridSettings& grid, const CascadeSettings& cascade);
 
-  const PlannerOutput& step(const ModelParametersMsg& params);
+  const PlannerOutput& step(const ModelParametersMsg& params, std::uint64_t rx_ns = 0);
+  const guard::InputGuard& input_guard() const { return guard_; }
 
   const PlannerOutput& output() const { return out_; }
 
@@ -65,6 +72,7 @@ class PlannerCore {
   // Headings of the recent point counts N (they do not depend on the model parameters).
   planner::ShapeCache shapes_;
   PlannerOutput out_;
+  guard::InputGuard guard_;
 };
 
 }  // namespace kite::cascade

@@ -139,7 +139,13 @@ void InputGuard::reset() noexcept {
   ref_ = prev_ref_ = Ref{};
 }
 
-int InputGuard::format(char* buf, int size) const noexcept {
+RejectCounts& RejectCounts::operator+=(const RejectCounts& o) noexcept {
+  for (int i = 0; i < static_cast<int>(Reason::kCount); ++i) by_reason[i] += o.by_reason[i];
+  epochs += o.epochs;
+  return *this;
+}
+
+int format(const RejectCounts& counts_, char* buf, int size) noexcept {
   if (size <= 0) return 0;
   const int n = std::snprintf(buf, static_cast<std::size_t>(size),
                               "future=%llu stale=%llu seq_jump=%llu non_finite=%llu "

@@ -68,7 +68,12 @@ struct RejectCounts {
   std::uint64_t epochs = 0;  // new epochs accepted (sender restarts)
   std::uint64_t total() const noexcept;
   std::uint64_t operator[](Reason r) const noexcept { return by_reason[static_cast<int>(r)]; }
+  RejectCounts& operator+=(const RejectCounts& o) noexcept;
 };
+
+// "future=0 stale=2 seq_jump=0 non_finite=1 out_of_range=0 epochs=0" into buf (for the
+// system/health text); returns the length written (truncated to size - 1).
+int format(const RejectCounts& c, char* buf, int size) noexcept;
 
 class InputGuard {
  public:
@@ -80,6 +85,8 @@ class InputGuard {
   // The last checked sample failed a field check of the core: counted, and the reference
   // goes back to where it was before it.
   void reject_last(Reason r) noexcept;
+  // Counts a sample rejected by a field check that did not pass check() first.
+  void count(Reason r) noexcept { ++counts_.by_reason[static_cast<int>(r)]; }
 
   // Forget the stream (next sample accepted as the first), keep the counts.
   void reset() noexcept;
@@ -89,9 +96,8 @@ class InputGuard {
   std::uint64_t last_stamp_ns() const noexcept { return ref_.stamp_ns; }
   const GuardSettings& settings() const noexcept { return s_; }
 
-  // "future=0 stale=2 seq_jump=0 non_finite=1 out_of_range=0 epochs=0" into buf (for the
-  // system/health text); returns the length written (truncated to size - 1).
-  int format(char* buf, int size) const noexcept;
+  // format(counts(), buf, size).
+  int format(char* buf, int size) const noexcept { return guard::format(counts_, buf, size); }
 
  private:
   struct Ref {

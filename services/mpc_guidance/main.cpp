@@ -80,38 +80,57 @@ class GuidanceNode : public kite::service::Node {
         core_.tracking_report(steer_);
       }
       kite::svc::to_msg(state_idl_, &state_);
-      kite::cascade::HeadingCommandMsg out = core_.step(state_);
+      kite::cascade::HeadingCommandMsg out = core_.step(state_, rx_now());
       out.solver.solve_time_us =
           static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                     std::chrono::steady_clock::now() - t0)
                                     .count());
-      kite::svc::to_idl(out, paths_.find(out.path_version), &cmd_);
-      cmd_w_->write(cmd_);
+      if (!core_.state_rejected()) {  // a rejected state: nothing new to say
+        kite::svc::to_idl(out, paths_.find(out.path_version), &cmd_);
+        cmd_w_->write(cmd_);
+      }
       health_.cycle_end();
       valid_ = out.valid;
       if (out.valid && out.solver.status != kite::cascade::kSolverOptimal) ++solver_problems_;
     }
     const uint8_t st = !valid_ ? kite_msgs::SERVICE_STARTING : kite_msgs::SERVICE_RUNNING;
-    health_.poll(st, state_idl_.header(), solver_problems_, 0, problem_);
+    if (health_.due(st)) {
+      // Rejected input samples of the four inputs by reason (InputGuard), after the problem.
+      char counts[160];
+      kite::guard::format(core_.input_counts(), counts, sizeof counts);
+      report_ = problem_.empty() ? std::string(counts) : problem_ + "; " + counts;
+    }
+    health_.poll(st, state_idl_.header(), solver_problems_ + core_.input_counts().total(), 0,
+                 report_);
     return kite::service::StepResult::kContinue;
   }
 
   void deactivate() override { health_.stopping(state_idl_.header()); }
 
  private:
+  static std::uint64_t rx_now() {
+    return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          std::chrono::steady_clock::now().time_since_epoch())
+                                          .count());
+  }
+
   void take_slow_inputs() {
     bool fresh = false;
     if (const auto* p = params_r_->latest(&fresh); p != nullptr && fresh) {
       kite::svc::to_msg(*p, &params_);
-      if (auto e = core_.set_params(params_); !e.empty()) problem_ = "parameters refused: " + e;
+      if (auto e = core_.set_params(params_, rx_now()); !e.empty()) {
+        problem_ = "parameters refused: " + e;
+      }
     }
     if (const auto* l = limits_r_->latest(&fresh); l != nullptr && fresh) {
       kite::svc::to_msg(*l, &limits_);
-      if (auto e = core_.set_limits(limits_); !e.empty()) problem_ = "limits refused: " + e;
+      if (auto e = core_.set_limits(limits_, rx_now()); !e.empty()) {
+        problem_ = "limits refused: " + e;
+      }
     }
     if (const auto* p = path_r_->latest(&fresh); p != nullptr && fresh) {
       paths_.add(*p);
-      if (auto e = core_.set_path(*paths_.latest()); !e.empty()) {
+      if (auto e = core_.set_path(*paths_.latest(), rx_now()); !e.empty()) {
         problem_ = "path refused: " + e;
       } else {
         log_->info("path {} ({} points)", p->version(), p->points().size());
@@ -122,6 +141,7 @@ class GuidanceNode : public kite::service::Node {
   std::shared_ptr<spdlog::logger> log_;
   double ts_ = 0.01;
   kite::cascade::GuidanceCore core_;
+  std::string report_;
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::KiteStateReader> state_r_;
   std::unique_ptr<kite::dds::ReferencePathReader> path_r_;

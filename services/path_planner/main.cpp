@@ -53,7 +53,12 @@ class PlannerNode : public kite::service::Node {
     if (in != nullptr && fresh) {
       health_.cycle_begin();
       kite::svc::to_msg(*in, &params_);
-      const auto& out = core_->step(params_);
+      // The receive time (monotonic) lets the core's input guard bound a stamp's lead.
+      const auto& out = core_->step(
+          params_,
+          static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                         std::chrono::steady_clock::now().time_since_epoch())
+                                         .count()));
       if (out.limits_updated) {
         kite::svc::to_idl(out.limits, &limits_);
         limits_w_->write(limits_);
@@ -80,10 +85,18 @@ class PlannerNode : public kite::service::Node {
     const uint8_t st = !planned_          ? kite_msgs::SERVICE_STARTING
                        : problem_.empty() ? kite_msgs::SERVICE_RUNNING
                                           : kite_msgs::SERVICE_DEGRADED;
-    health_.poll(st, header_, 0, 0, problem_);
+    if (health_.due(st)) {
+      // Rejected model/parameters samples by reason (InputGuard) after the latest problem.
+      char counts[160];
+      kite::guard::format(core_->input_guard().counts(), counts, sizeof counts);
+      report_ = problem_.empty() ? std::string(counts) : problem_ + "; " + counts;
+    }
+    health_.poll(st, header_, core_->input_guard().counts().total(), 0, report_);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // slow topic: polled
     return kite::service::StepResult::kContinue;
   }
+
+  std::string report_;
 
   void deactivate() override {
     health_.stopping(header_);
