@@ -44,7 +44,7 @@ std::string state_error(const KiteStateMsg& s) {
 
 std::string limits_error(const TrackingLimitsMsg& l) {
   if (!l.valid) return {};
-  if (!(std::isfinite(l.c0) && l.c0 > 0.0)) return range("c0", l.c0, "finite and > 0 m/rad");
+  if (!(std::isfinite(l.c0) && l.c0 != 0.0)) return range("c0", l.c0, "finite and non-zero m/rad");
   if (!(std::isfinite(l.l_r) && l.l_r > 0.0)) return range("l_r", l.l_r, "finite and > 0 rad/s");
   if (!(std::isfinite(l.l_m) && l.l_m > 0.0)) return range("l_m", l.l_m, "finite and > 0 rad");
   return {};

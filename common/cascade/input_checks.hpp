@@ -21,7 +21,8 @@ std::string model_params_error(const model::ModelParams& p, const std::string& p
 // kite/state: theta in [-pi/2, pi/2], phi and gamma in [-pi, pi], r as above, v in
 // [0, kMaxSpeed], rates and quality finite, status one of ESTIMATE_*.
 std::string state_error(const KiteStateMsg& s);
-// guidance/limits: c0, l_r, l_m finite and > 0 when valid.
+// guidance/limits (when valid): c0 finite and non-zero (its sign is that of K), l_r, l_m
+// finite and > 0.
 std::string limits_error(const TrackingLimitsMsg& l);
 
 }  // namespace kite::cascade
