@@ -78,6 +78,20 @@ class EstimatorNode : public kite::service::Node {
         state_w_->write(state_);
       }
       health_.cycle_end();
+      // Gaps bridged and restarts are rare events: one line each (docs/estimation.md "Gaps").
+      const auto& c = core_->estimator().estimate().counters;
+      if (c.bridged != bridged_ || c.resets != resets_) {
+        const double gap_s = static_cast<double>(meas_.header.stamp_ns - last_stamp_ns_) * 1e-9;
+        if (c.resets != resets_) {
+          log_->warn("filter restarted after {:.3f} s ({} resets, {} lost predictions)", gap_s,
+                     c.resets, c.lost);
+        } else {
+          log_->info("gap of {:.3f} s bridged by prediction ({} gaps)", gap_s, c.bridged);
+        }
+        bridged_ = c.bridged;
+        resets_ = c.resets;
+      }
+      if (out.state_published) last_stamp_ns_ = meas_.header.stamp_ns;
       if (out.params_updated) {
         kite::svc::to_idl(out.params, &params_);
         params_w_->write(params_);
@@ -130,6 +144,8 @@ class EstimatorNode : public kite::service::Node {
   kite_msgs::ModelParameters params_;
   double delta_ = 0.0;
   char text_[160] = "";
+  std::uint64_t bridged_ = 0, resets_ = 0;
+  std::uint64_t last_stamp_ns_ = 0;  // [ns] stamp of the last state published
   bool have_data_ = false;
   std::chrono::steady_clock::time_point last_rx_{};
 };
