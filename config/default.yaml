@@ -222,3 +222,15 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
     port: 11811                   # 1024..65535
     server_id: 0                  # `fastdds discovery -i`, 0..255
     super_client: false           # true: sees every topic (recorder)
+
+viewer:  # kite-viewer: live view over HTTP + Foxglove WebSocket (services/viewer, common/viewer)
+  # Loopback by default. Another address only on purpose, and only one of this host's
+  # (the service refuses any other before it creates its DDS participant).
+  address: 127.0.0.1
+  port: 8765                      # 1024..65535 (Foxglove's default)
+  max_clients: 16                 # WebSocket clients at once, 1..64; more get HTTP 503
+  queue_messages: 512             # per-client send queue, 8..100000 messages; when full the
+  queue_bytes: 4194304            #   oldest 100 Hz sample is dropped (64 KiB..256 MiB)
+  stall_timeout_s: 5.0            # a write pending this long closes the client, 0.5..600 s
+  max_request_bytes: 65536        # largest HTTP request / WebSocket message accepted, 256..1 MiB
+  json_rate_hz: 50                # json/* twins of the 100 Hz topics at most this often, 1..1000 Hz

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs. Idempotent; run as root on a fresh
 # Debian 12 machine. Node packages for the MCAP ecosystem check go into tests/node/
-# (project-local) when npm is present.
+# (project-local) when npm is present. libboost-dev: Boost.Beast/Asio of kite-viewer;
+# chromium: the headless browser of the viewer page test (tests/viewer).
 set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
@@ -11,6 +12,7 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev liblz4-dev libzstd-dev
   python3 python3-matplotlib python3-numpy
   clang-format clang-tidy iproute2 util-linux procps
+  libboost-dev chromium
 )
 missing=()
 for p in "${PKGS[@]}"; do
@@ -26,7 +28,8 @@ else
 fi
 here=$(cd "$(dirname "$0")/.." && pwd)
 if [ -f "$here/tests/node/package.json" ] && command -v npm >/dev/null 2>&1; then
-  if [ ! -d "$here/tests/node/node_modules" ]; then
-    (cd "$here/tests/node" && npm install --no-audit --no-fund --silent) || echo "setup: npm install failed; the MCAP ecosystem test will be skipped" >&2
+  # Also when package.json gained a dependency since the last install (npm ls fails).
+  if [ ! -d "$here/tests/node/node_modules" ] || ! (cd "$here/tests/node" && npm ls --silent >/dev/null 2>&1); then
+    (cd "$here/tests/node" && npm install --no-audit --no-fund --silent) || echo "setup: npm install failed; the MCAP ecosystem and viewer tests will be skipped" >&2
   fi
 fi

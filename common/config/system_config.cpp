@@ -249,6 +249,31 @@ void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
   r.get(join_key(dsk, "super_client"), &ds.super_client);
 }
 
+void bind(ConfigReader& r, const std::string& prefix, viewer::ViewerSettings* c) {
+  using L = viewer::ViewerLimits;
+  auto k = [&](const char* name) { return join_key(prefix, name); };
+  if (r.get(k("address"), &c->address) && !viewer::is_unicast_ipv4(c->address)) {
+    r.add_error(k("address"), c->address,
+                "not a unicast IPv4 address (0.0.0.0, multicast, broadcast and host names are "
+                "refused)");
+  }
+  std::int64_t port = c->port;
+  if (r.get(k("port"), &port, Range<std::int64_t>{L::kPortMin, L::kPortMax})) {
+    c->port = static_cast<std::uint16_t>(port);
+  }
+  r.get(k("max_clients"), &c->max_clients, Range<int>{L::kClientsMin, L::kClientsMax}, "clients");
+  r.get(k("queue_messages"), &c->queue_messages,
+        Range<int>{L::kQueueMessagesMin, L::kQueueMessagesMax}, "messages");
+  r.get(k("queue_bytes"), &c->queue_bytes,
+        Range<std::int64_t>{L::kQueueBytesMin, L::kQueueBytesMax}, "bytes");
+  r.get(k("stall_timeout_s"), &c->stall_timeout_s,
+        Range<double>::closed(L::kStallMin, L::kStallMax), "s");
+  r.get(k("max_request_bytes"), &c->max_request_bytes,
+        Range<std::int64_t>{L::kRequestMin, L::kRequestMax}, "bytes");
+  r.get(k("json_rate_hz"), &c->json_rate_hz,
+        Range<double>::closed(L::kJsonRateMin, L::kJsonRateMax), "Hz");
+}
+
 mpc::MpcSettings SystemConfig::mpc_settings() const {
   mpc::MpcSettings s;
   s.ts = timing.ts_s;
@@ -327,6 +352,7 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "cascade"), &c->cascade);
   const std::size_t errors_before_dds = r.errors().size();
   config::bind(r, join_key(prefix, "dds"), &c->dds);
+  config::bind(r, join_key(prefix, "viewer"), &c->viewer);
   // The rules between dds keys and timing.ts_s (messages name the dds.* keys), once every
   // dds key is well-formed on its own.
   if (r.errors().size() == errors_before_dds) r.add_validation("", c->dds_settings().validate());

@@ -22,6 +22,7 @@
 #include "robust/robust_analysis.hpp"
 #include "sim/sim_settings.hpp"
 #include "tracking/smith_predictor.hpp"
+#include "viewer/viewer_settings.hpp"
 
 #include <array>
 #include <string>
@@ -91,6 +92,7 @@ struct SystemConfig {
   tracking::SmithSettings smith;
   cascade::CascadeSettings cascade;
   dds::DdsSettings dds;
+  viewer::ViewerSettings viewer;  // kite-viewer only (services/viewer)
 
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
   mpc::MpcSettings mpc_settings() const;
@@ -116,6 +118,8 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
 // (deadline vs. period, lease, discovery server address) are checked by the caller that
 // knows the period (bind(..., SystemConfig*)).
 void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c);
+// viewer.*: kite-viewer's server address, port and per-client limits (ranges: ViewerLimits).
+void bind(ConfigReader& r, const std::string& prefix, viewer::ViewerSettings* c);
 // Binds every section of SystemConfig under prefix ("" for the top level).
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
 

@@ -94,6 +94,40 @@ TEST(SystemConfig, DdsSectionMultiHost) {
   EXPECT_TRUE(s.discovery_server.super_client);
 }
 
+TEST(SystemConfig, ViewerSection) {
+  const auto l = load_system_config(kDefault, {});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  const kite::viewer::ViewerSettings d;  // struct defaults == default.yaml
+  EXPECT_EQ(l.config.viewer.address, d.address);
+  EXPECT_EQ(l.config.viewer.port, d.port);
+  EXPECT_EQ(l.config.viewer.queue_messages, d.queue_messages);
+  EXPECT_EQ(l.config.viewer.queue_bytes, d.queue_bytes);
+  EXPECT_EQ(l.config.viewer.json_rate_hz, d.json_rate_hz);
+  EXPECT_EQ(l.config.viewer.validate(), "");
+  struct Case {
+    const char* set;
+    const char* key;
+    const char* text;
+  };
+  const Case cases[] = {
+      {"viewer.address=0.0.0.0", "viewer.address", "not a unicast IPv4"},
+      {"viewer.address=localhost", "viewer.address", "host names"},
+      {"viewer.port=80", "viewer.port", "[1024, 65535]"},
+      {"viewer.max_clients=0", "viewer.max_clients", "[1, 64] clients"},
+      {"viewer.queue_messages=2", "viewer.queue_messages", "messages"},
+      {"viewer.stall_timeout_s=0", "viewer.stall_timeout_s", "[0.5, 600] s"},
+      {"viewer.json_rate_hz=5000", "viewer.json_rate_hz", "Hz"},
+      {"viewer.adress=127.0.0.1", "viewer.adress", "did you mean 'viewer.address'"},
+  };
+  for (const Case& c : cases) {
+    const auto e = load_system_config(kDefault, {c.set});
+    ASSERT_EQ(e.errors.size(), 1u) << c.set << ": " << format_errors(e.errors);
+    EXPECT_EQ(e.errors[0].key, c.key) << c.set;
+    EXPECT_NE(e.errors[0].to_string().find(c.text), std::string::npos)
+        << c.set << ": " << e.errors[0].to_string();
+  }
+}
+
 TEST(SystemConfig, DdsSectionRejectsWhatWouldLeaveTheAllowedNetwork) {
   struct Case {
     const char* set;
