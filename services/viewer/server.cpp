@@ -137,6 +137,8 @@ namespace {
 
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
+  static constexpr int kSendBuffer = 256 * 1024;  // [bytes] SO_SNDBUF of a WebSocket client
+
   WsSession(Server::Impl& srv, tcp::socket&& socket, uint64_t id)
       : srv_(srv),
         ws_(std::move(socket)),
@@ -146,6 +148,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void run(http::request<http::string_body> req) {
     beast::get_lowest_layer(ws_).expires_never();
+    // A fixed kernel send buffer (no autotuning to megabytes): a client that stops reading
+    // backs up into its ClientQueue within seconds, where it is decimated and detected.
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().set_option(
+        net::socket_base::send_buffer_size(kSendBuffer), ec);
     websocket::stream_base::timeout t{};
     t.handshake_timeout = std::chrono::seconds(10);
     t.idle_timeout = websocket::stream_base::none();
