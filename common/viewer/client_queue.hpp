@@ -56,7 +56,8 @@ class ClientQueue {
   }
   void write_done() { in_flight_ = false; }
   bool stalled(uint64_t now_ns, uint64_t timeout_ns) const {
-    return in_flight_ && now_ns - write_start_ns_ > timeout_ns;
+    // A write started after `now_ns` (the caller's clock reading is older) is not late.
+    return in_flight_ && now_ns > write_start_ns_ && now_ns - write_start_ns_ > timeout_ns;
   }
 
  private:

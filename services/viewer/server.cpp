@@ -163,8 +163,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       res.set(http::field::server, "kite-viewer");
     }));
     ws_.read_message_max(static_cast<size_t>(srv_.settings.max_request_bytes));
-    ws_.async_accept(req,
-                     [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+    ws_.async_accept(req, [self = shared_from_this()](beast::error_code e) { self->on_accept(e); });
   }
 
   bool closed() const { return closed_; }
@@ -559,7 +558,8 @@ void Server::Impl::fan_out(const Hub::Item& item, uint64_t now) {
 void Server::Impl::on_tick() {
   const uint64_t now = steady_ns();
   hub.drain([&](const Hub::Item& item) { fan_out(item, now); });
-  for (const auto& s : sessions) s->check_stall(now);
+  const uint64_t after = steady_ns();  // writes started during the fan-out are not late
+  for (const auto& s : sessions) s->check_stall(after);
   sessions.erase(std::remove_if(sessions.begin(), sessions.end(),
                                 [](const std::shared_ptr<WsSession>& s) { return s->closed(); }),
                  sessions.end());

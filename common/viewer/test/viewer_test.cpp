@@ -164,6 +164,8 @@ TEST(ClientQueue, StallOnlyWithAWriteInFlight) {
   q.write_started(1'000'000'000ull);
   EXPECT_FALSE(q.stalled(1'500'000'000ull, 1'000'000'000ull));
   EXPECT_TRUE(q.stalled(2'000'000'001ull, 1'000'000'000ull));
+  // A clock reading taken before the write started is not a stall (no unsigned wrap).
+  EXPECT_FALSE(q.stalled(999'999'999ull, 1'000'000'000ull));
   q.write_done();
   EXPECT_FALSE(q.stalled(9'000'000'000ull, 1'000'000'000ull));
 }

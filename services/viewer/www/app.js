@@ -18,7 +18,7 @@ const view = (window.kiteView = {
   kite: null, track: [], path: null, plan: null, delayPlan: null,
   gamma: [], gammaCmd: [], gammaRate: [], delta: [], latency: [],
   K: [], td: [], C0: [], lr: [], limits: null, mode: null, services: {},
-  msgRate: 0, drawRate: 0, errors: [],
+  msgRate: 0, drawRate: 0, errors: [], drawMs: [], slowVersion: 0, tableVersion: 0,
 });
 
 function secs(stamp) {
@@ -39,6 +39,7 @@ const handlers = {
     view.now = Math.max(view.now, t);
   },
   "steering/command": (m, t) => {
+    if (view.mode !== m.mode) ++view.tableVersion;
     view.mode = m.mode;
     push(view.delta, t, m.delta, FAST_S);
     const lat = (Number(m.header.publish_stamp_ns) - Number(m.header.stamp_ns)) / 1e6;
@@ -59,11 +60,13 @@ const handlers = {
     view.limits = m;
     push(view.C0, t, m.c0, SLOW_S);
     push(view.lr, t, m.l_r, SLOW_S);
+    ++view.slowVersion;
   },
   "model/parameters": (m, t) => {
     if (!m.valid) return;
     push(view.K, t, m.params.K, SLOW_S);
     push(view.td, t, m.params.t_d, SLOW_S);
+    ++view.slowVersion;
   },
   "system/health": (m) => {
     const deadlines = (m.deadlines || []).reduce((a, d) => a + Number(d.missed_deadlines), 0);
@@ -71,6 +74,7 @@ const handlers = {
       state: String(m.state).replace("SERVICE_", ""), deadlines,
       p99: m.cycle_time_p99_us, text: m.text, seen: performance.now(),
     };
+    ++view.tableVersion;
   },
 };
 
@@ -172,6 +176,17 @@ function drawPlots() {
     title: "End-to-end latency (steering publish \u2212 measurement stamp)", yLabel: "latency [ms]",
     window_s: FAST_S, now, series: [{ pts: view.latency, color: "#ffb347", label: "latency" }],
   });
+}
+
+// K, t_d, C0, l_r change twice per figure-eight cycle: redrawn when they do (and every
+// second, for the moving time axis).
+let slowDrawn = -1, slowAt = 0;
+function drawSlowPlots() {
+  const ms = performance.now();
+  if (view.slowVersion === slowDrawn && ms - slowAt < 1000) return;
+  slowDrawn = view.slowVersion;
+  slowAt = ms;
+  const now = view.now;
   const slow = (id, title, y, pts, color, label) => Plot.timeSeries(document.getElementById(id), {
     title, yLabel: y, window_s: SLOW_S, now, series: [{ pts, color, label }] });
   slow("gain", "Identified steering gain K", "K [rad/(s m)]", view.K, "#4f8cff", "K");
@@ -180,7 +195,10 @@ function drawPlots() {
   slow("lr", "Command rate bound l_r", "l_r [rad/s]", view.lr, "#5fd28a", "l_r");
 }
 
+let tableDrawn = -1;
 function drawTable() {
+  if (view.tableVersion === tableDrawn) return;
+  tableDrawn = view.tableVersion;
   const body = document.querySelector("#services tbody");
   const names = Object.keys(view.services).sort();
   const rows = names.map((n) => {
@@ -223,9 +241,13 @@ function draw() {
   drawHeader();
   if (view.messages === drawnMessages) return;  // nothing new
   drawnMessages = view.messages;
+  const t0 = performance.now();
   drawWindow();
   drawPlots();
+  drawSlowPlots();
   drawTable();
+  view.drawMs.push(performance.now() - t0);
+  if (view.drawMs.length > 200) view.drawMs.shift();
   ++view.draws;
 }
 

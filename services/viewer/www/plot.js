@@ -100,7 +100,8 @@ const Plot = (() => {
   // Time series: o = {title, yLabel, window_s, now, series:[{pts, color, label}],
   // bounds:[{v, color, label}], y: [lo, hi] or auto}.
   function timeSeries(cv, o) {
-    const t1 = o.now, t0 = t1 - o.window_s;
+    // The window ends now; before the window is full it starts at the first sample (t = 0).
+    const t0 = Math.max(0, o.now - o.window_s), t1 = Math.max(o.now, t0 + 5);
     let lo = Infinity, hi = -Infinity;
     for (const s of o.series) for (const [t, v] of s.pts) {
       if (t >= t0 && Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
