@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """viewer_load.py: does a viewer with clients slow the flight? (inside a network namespace)
 
-Interleaved kite-run flights: without a viewer, and with kite-run --viewer plus CLIENTS
-Foxglove clients subscribed to every channel and (--stalled) one client that subscribes to
+Interleaved kite-run flights: without a viewer, and with kite-run --viewer (nice 10) plus
+CLIENTS Foxglove clients (one Node process at nice 19) subscribed to every channel and (--stalled) one client that subscribes to
 everything and never reads. Per run: missed deadlines (all topics, kite-run's
 summary.json), end-to-end latency p50/p99/max, the viewer's CPU (summary cpu_s, from
 /proc). Writes OUT/figures.json and prints a table.
@@ -37,6 +37,12 @@ def wait_http(url, timeout_s=20.0):
     return False
 
 
+def nice():
+    # The clients stand for browsers and Foxglove on the operator's screen, usually another
+    # computer: here they share the two cores, at the lowest priority.
+    os.nice(19)
+
+
 def one_run(args, i, viewer):
     out = os.path.join(args.out, f"run{i:02d}-{'viewer' if viewer else 'base'}")
     cmd = [sys.executable, os.path.join(ROOT, "deploy", "kite-run"), "--bin", args.bin,
@@ -54,10 +60,11 @@ def one_run(args, i, viewer):
             log = open(os.path.join(args.out, f"run{i:02d}-clients.txt"), "w")
             if args.clients > 0:
                 clients.append(subprocess.Popen(["node", "check_viewer.mjs", "many", "ws://127.0.0.1:8765", secs,
-                                                 str(args.clients)], cwd=nd, stdout=log, stderr=subprocess.STDOUT))
+                                                 str(args.clients)], cwd=nd, stdout=log, stderr=subprocess.STDOUT,
+                                                preexec_fn=nice))
             if args.stalled:
                 clients.append(subprocess.Popen(["node", "check_viewer.mjs", "stall", "ws://127.0.0.1:8765", secs],
-                                                cwd=nd, stdout=log, stderr=subprocess.STDOUT))
+                                                cwd=nd, stdout=log, stderr=subprocess.STDOUT, preexec_fn=nice))
     rc = run.wait()
     client_rcs = [c.wait() for c in clients]
     with open(os.path.join(out, "summary.json")) as f:
