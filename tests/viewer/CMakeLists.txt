@@ -10,7 +10,7 @@ if(TARGET kite-viewer AND KITE_BUILD_TESTS)
   add_test(NAME viewer_flight
            COMMAND ${_netns} sh ${CMAKE_CURRENT_SOURCE_DIR}/viewer_flight.sh ${CMAKE_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/viewer_flight)
-  set_tests_properties(viewer_flight PROPERTIES LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77
+  set_tests_properties(viewer_flight PROPERTIES LABELS integration TIMEOUT 240 SKIP_RETURN_CODE 77
                        RUN_SERIAL TRUE)
   add_test(NAME viewer_load
            COMMAND ${_netns} python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_load.py

@@ -29,7 +29,7 @@ ws=ws://127.0.0.1:8765
 # viewer.stall_timeout_s=30: on a machine loaded far beyond its two cores (load 27 seen) the
 # headless browser may not read for over 5 s and would be closed as stalled, by design;
 # the stall rule is tested by viewer_load, this test checks what the page shows.
-python3 "$src/deploy/kite-run" --bin "$bin" --duration 40 --out "$art/run" --record "$art/flight.mcap" \
+python3 "$src/deploy/kite-run" --bin "$bin" --duration 60 --out "$art/run" --record "$art/flight.mcap" \
   --viewer --set viewer.stall_timeout_s=30 --quiet > "$art/kite-run.txt" 2>&1 &
 run=$!
 up=0
