@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs. Idempotent; run as root on a fresh
 # Debian 12 machine. Node packages for the ecosystem checks go into tests/node/
-# (project-local, from package-lock.json).
+# (project-local, from package-lock.json). libboost-dev: Boost.Beast/Asio of kite-viewer;
+# chromium: the headless browser of the viewer page test (tests/viewer).
 set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
@@ -11,6 +12,7 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev liblz4-dev libzstd-dev
   python3 python3-matplotlib python3-numpy
   clang-format clang-tidy iproute2 util-linux procps
+  libboost-dev chromium
 )
 missing=()
 for p in "${PKGS[@]}"; do
@@ -33,6 +35,7 @@ if ! command -v npm >/dev/null 2>&1; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends nodejs npm
 fi
-if [ -f "$here/tests/node/package.json" ] && { [ ! -f "$here/tests/node/node_modules/.package-lock.json" ] || [ "$here/tests/node/package-lock.json" -nt "$here/tests/node/node_modules/.package-lock.json" ]; }; then
+# Also when package.json gained a dependency since the last install (npm ls fails).
+if [ -f "$here/tests/node/package.json" ] && { [ ! -d "$here/tests/node/node_modules" ] || ! (cd "$here/tests/node" && npm ls --silent >/dev/null 2>&1); }; then
   (cd "$here/tests/node" && npm install --no-audit --no-fund --silent)
 fi
