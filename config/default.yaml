@@ -197,6 +197,15 @@ sim:  # common/sim/sim_settings.hpp, docs/kite-model.md; a scenario file overrid
     reel_speed_mps: 0
     delta_m: 0
 
+acquisition:  # the hardware-link receiver (common/hwlink/link_settings.hpp, docs/hardware-link.md)
+  # Frames arrive every timing.ts_s. A forward jump of at most max_gap_s (sequence and stamp)
+  # is lost frames or a stalled sender: accepted at once. Beyond it, or a sender restart, the
+  # new lineage is adopted after resync_frames consistent frames.
+  max_gap_s: 3.0                  # [s] 0.05..60, >= 2 ts_s
+  clock_tolerance_s: 0.25         # [s] stamp step vs receiver's clock, ts_s..max_gap_s
+  resync_frames: 5                # [frames] 2..100 (5 = 50 ms blind after a restart)
+  log_interval_s: 1.0             # [s] at most one log line per rejection reason per interval
+
 dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds.md)
   # DDS never leaves the machine unless a host map says so (deploy/hosts, docs/deployment.md).
   domain_id: 0                    # 0..232; --domain-id overrides (kite-run: one per run)

@@ -1,5 +1,5 @@
 kite_library(NAME kite_config SOURCES config_reader.cpp system_config.cpp
-             DEPS yaml-cpp kite_dds_settings kite_cascade kite_sim kite_estimation kite_planner kite_tracking
+             DEPS yaml-cpp kite_dds_settings kite_hwlink kite_cascade kite_sim kite_estimation kite_planner kite_tracking
                   kite_mpc kite_robust)
 kite_test(NAME config_test SOURCES test/config_reader_test.cpp test/system_config_test.cpp
           DEPS kite_config LABELS unit)

@@ -315,6 +315,30 @@ dds::DdsSettings SystemConfig::dds_settings() const {
   return s;
 }
 
+hwlink::LinkSettings SystemConfig::link_settings() const {
+  hwlink::LinkSettings s = acquisition;
+  s.frame_period_s = timing.ts_s;
+  return s;
+}
+
+namespace {
+struct LinkBinder {
+  ConfigReader& r;
+  const std::string& prefix;
+  void operator()(const hwlink::SettingSpec& s, double& v) const {
+    r.get(join_key(prefix, s.key), &v, Range<double>::closed(s.min, s.max), s.unit);
+  }
+  void operator()(const hwlink::SettingSpec& s, int& v) const {
+    r.get(join_key(prefix, s.key), &v, Range<int>{static_cast<int>(s.min), static_cast<int>(s.max)},
+          s.unit);
+  }
+};
+}  // namespace
+
+void bind(ConfigReader& r, const std::string& prefix, hwlink::LinkSettings* c) {
+  hwlink::for_each_setting(*c, LinkBinder{r, prefix});
+}
+
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "timing"), &c->timing);
   config::bind(r, join_key(prefix, "mpc"), &c->mpc);
@@ -330,6 +354,11 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   // The rules between dds keys and timing.ts_s (messages name the dds.* keys), once every
   // dds key is well-formed on its own.
   if (r.errors().size() == errors_before_dds) r.add_validation("", c->dds_settings().validate());
+  const std::size_t errors_before_link = r.errors().size();
+  config::bind(r, join_key(prefix, "acquisition"), &c->acquisition);
+  if (r.errors().size() == errors_before_link) {
+    r.add_validation(join_key(prefix, "acquisition"), c->link_settings().validate());
+  }
   // Cross-section rules: the planner's path must lie inside the MPC's soft bounds' range and
   // the Smith predictor must hold the longest identified delay.
   if (c->identifier.delay_max > c->smith.t_d_max) {

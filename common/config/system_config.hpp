@@ -17,6 +17,7 @@
 #include "dds/settings.hpp"
 #include "estimation/identifier.hpp"
 #include "estimation/state_estimator.hpp"
+#include "hwlink/link_settings.hpp"
 #include "mpc/mpc_settings.hpp"
 #include "planner/figure_eight.hpp"
 #include "robust/robust_analysis.hpp"
@@ -91,6 +92,7 @@ struct SystemConfig {
   tracking::SmithSettings smith;
   cascade::CascadeSettings cascade;
   dds::DdsSettings dds;
+  hwlink::LinkSettings acquisition;  // the hardware-link receiver (sensor_acquisition)
 
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
   mpc::MpcSettings mpc_settings() const;
@@ -101,6 +103,8 @@ struct SystemConfig {
   cascade::CascadeSettings cascade_settings() const;
   // The participant settings of every service (period_s = timing.ts_s).
   dds::DdsSettings dds_settings() const;
+  // The link receiver's settings (frame_period_s = timing.ts_s).
+  hwlink::LinkSettings link_settings() const;
 };
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c);
@@ -116,6 +120,9 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
 // (deadline vs. period, lease, discovery server address) are checked by the caller that
 // knows the period (bind(..., SystemConfig*)).
 void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c);
+// acquisition.*: the fields declared by hwlink::for_each_setting, with their ranges; the
+// rules against timing.ts_s are checked by bind(..., SystemConfig*).
+void bind(ConfigReader& r, const std::string& prefix, hwlink::LinkSettings* c);
 // Binds every section of SystemConfig under prefix ("" for the top level).
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
 

@@ -79,67 +79,48 @@ const char* to_string(Reject r) {
       return "reordered";
     case Reject::kStamp:
       return "stamp";
+    case Reject::kJump:
+      return "jump";
+    case Reject::kClock:
+      return "clock";
+    case Reject::kResync:
+      return "resync";
     case Reject::kCount:
       break;
   }
   return "unknown";
 }
 
-std::uint64_t Validator::rejected_total() const {
-  std::uint64_t n = 0;
-  for (std::size_t i = 1; i < counts_.size(); ++i) n += counts_[i];
-  return n;
-}
+Reject decode(const std::uint8_t* data, std::size_t size, const RangeLimits& l,
+              Sample* out) noexcept {
+  if (data == nullptr || size != kFrameSize) return Reject::kLength;
+  if (get<std::uint16_t>(data) != kMagic) return Reject::kBadMagic;
+  if (data[2] != kVersion) return Reject::kBadVersion;
+  if (get<std::uint32_t>(data + 36) != frame_crc(data, 36)) return Reject::kCrc;
 
-Reject Validator::accept(const std::uint8_t* data, std::size_t size, Sample* out) noexcept {
-  auto reject = [this](Reject r) {
-    ++counts_[static_cast<std::size_t>(r)];
-    return r;
-  };
-  if (data == nullptr || size != kFrameSize) return reject(Reject::kLength);
-  if (get<std::uint16_t>(data) != kMagic) return reject(Reject::kBadMagic);
-  if (data[2] != kVersion) return reject(Reject::kBadVersion);
-  if (get<std::uint32_t>(data + 36) != frame_crc(data, 36)) return reject(Reject::kCrc);
-
-  const auto seq = get<std::uint32_t>(data + 4);
-  const auto stamp = get<std::uint64_t>(data + 8);
   const double el = counts_to_angle(get<std::int32_t>(data + 16));
   const double az = counts_to_angle(get<std::int32_t>(data + 20));
   const auto len = static_cast<double>(get<float>(data + 24));
   const auto force = static_cast<double>(get<float>(data + 28));
   const auto reel = static_cast<double>(get<float>(data + 32));
   if (!std::isfinite(len) || !std::isfinite(force) || !std::isfinite(reel)) {
-    return reject(Reject::kNotFinite);
+    return Reject::kNotFinite;
   }
-  const RangeLimits& l = limits_;
   if (el < l.elevation_min_rad || el > l.elevation_max_rad ||
       std::abs(az) > l.azimuth_abs_max_rad || len < l.line_length_min_m ||
       len > l.line_length_max_m || force < l.line_force_min_n || force > l.line_force_max_n ||
       std::abs(reel) > l.reel_speed_abs_max_mps) {
-    return reject(Reject::kRange);
+    return Reject::kRange;
   }
-  std::uint32_t lost = 0;
-  if (have_last_) {
-    // Serial arithmetic on the wrapping u32 sequence (RFC 1982 style).
-    const auto diff = static_cast<std::int32_t>(seq - last_seq_);
-    if (diff == 0) return reject(Reject::kDuplicate);
-    if (diff < 0) return reject(Reject::kReordered);
-    if (stamp <= last_stamp_ns_) return reject(Reject::kStamp);
-    lost = static_cast<std::uint32_t>(diff - 1);
-  }
-  have_last_ = true;
-  last_seq_ = seq;
-  last_stamp_ns_ = stamp;
-  ++accepted_;
-  lost_ += lost;
-  out->seq = seq;
-  out->stamp_ns = stamp;
+  out->seq = get<std::uint32_t>(data + 4);
+  out->stamp_ns = get<std::uint64_t>(data + 8);
   out->elevation_rad = el;
   out->azimuth_rad = az;
   out->line_length_m = len;
   out->line_force_n = force;
   out->reel_speed_mps = reel;
-  out->lost_before = lost;
+  out->lost_before = 0;
+  out->new_epoch = false;
   return Reject::kNone;
 }
 

@@ -51,7 +51,8 @@ std::uint32_t frame_crc(const std::uint8_t* data, std::size_t n);
 std::int32_t angle_to_counts(double rad);
 double counts_to_angle(std::int32_t counts);
 
-// Why a frame was rejected. kGap is not a rejection: it counts lost frames.
+// Why a frame was rejected. The first six are checks of the datagram alone (decode()), the
+// others of the frame against the stream (StreamSync, validator.hpp).
 enum class Reject : std::uint8_t {
   kNone = 0,
   kLength,      // datagram size != kFrameSize
@@ -61,11 +62,15 @@ enum class Reject : std::uint8_t {
   kNotFinite,   // NaN or infinity in a float field
   kRange,       // a value outside its physical range (RangeLimits)
   kDuplicate,   // sequence number equal to the last accepted one
-  kReordered,   // sequence number older than the last accepted one
-  kStamp,       // sensor stamp not increasing
+  kReordered,   // sequence number older than the last accepted one, within the gap bound
+  kStamp,       // sensor stamp not increasing, or less than the sequence step allows
+  kJump,        // sequence or stamp step beyond the gap bound (LinkSettings::max_gap_s)
+  kClock,       // stamp step disagrees with the receiver's clock (clock_tolerance_s)
+  kResync,      // a frame of a new lineage, held until resync_frames consistent frames
   kCount
 };
 const char* to_string(Reject r);
+constexpr std::size_t kRejectCount = static_cast<std::size_t>(Reject::kCount);
 
 // Physical ranges outside which a value is a sensor fault, not a measurement.
 struct RangeLimits {
@@ -89,30 +94,13 @@ struct Sample {
   double line_force_n = 0.0;
   double reel_speed_mps = 0.0;
   std::uint32_t lost_before = 0;  // frames missing between the previous accepted one and this
+  bool new_epoch = false;         // first frame of an adopted new lineage (sender restart)
 };
 
-// Stateful validator: checks a datagram and the sequence against the last accepted frame.
-// Allocation-free and noexcept; counts every rejection by reason and every lost frame.
-class Validator {
- public:
-  explicit Validator(const RangeLimits& limits = {}) : limits_(limits) {}
-
-  // Returns kNone and fills *out when the datagram is accepted.
-  Reject accept(const std::uint8_t* data, std::size_t size, Sample* out) noexcept;
-
-  std::uint64_t rejected(Reject r) const { return counts_[static_cast<std::size_t>(r)]; }
-  std::uint64_t rejected_total() const;
-  std::uint64_t accepted() const { return accepted_; }
-  std::uint64_t lost() const { return lost_; }
-
- private:
-  RangeLimits limits_;
-  bool have_last_ = false;
-  std::uint32_t last_seq_ = 0;
-  std::uint64_t last_stamp_ns_ = 0;
-  std::uint64_t accepted_ = 0;
-  std::uint64_t lost_ = 0;
-  std::array<std::uint64_t, static_cast<std::size_t>(Reject::kCount)> counts_{};
-};
+// The checks of one datagram on its own (length, magic, version, CRC, finiteness, ranges),
+// in that order; fills *out (lost_before = 0) when they pass. Stateless, noexcept, no
+// allocation: the fuzzing target of the link.
+Reject decode(const std::uint8_t* data, std::size_t size, const RangeLimits& limits,
+              Sample* out) noexcept;
 
 }  // namespace kite::hwlink

@@ -4,7 +4,8 @@
 // over UDP to 127.0.0.1:--udp-port and publishes sim/truth.
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
-#include "hwlink/frame.hpp"
+#include "hwlink/convert.hpp"
+#include "hwlink/fault_injector.hpp"
 #include "service/service.hpp"
 #include "sim/kite_plant.hpp"
 #include "svc_common/health.hpp"
@@ -23,7 +24,9 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -32,13 +35,11 @@ using Clock = std::chrono::steady_clock;
 struct SimOptions {
   kite::svc::RuntimeOptions rt;
   int udp_port = 47800;
-  double rate = 1.0;        // [-] sim seconds per wall second
-  double inject_at_s = -1;  // [s] sim time of the fault-injection burst, < 0: none
+  double rate = 1.0;                     // [-] sim seconds per wall second
+  double inject_at_s = -1;               // [s] sim time of the fault-injection burst, < 0: none
+  std::vector<std::string> link_faults;  // KIND@T_S (hwlink::parse_link_fault)
 };
 SimOptions g_opt;
-
-// Fault kinds injected one per tick from inject_at_s on (docs/hardware-link.md).
-enum Fault { kCrc, kTruncated, kNan, kRange, kDuplicate, kReorder, kFaultCount };
 
 class SimNode : public kite::service::Node {
  public:
@@ -46,6 +47,17 @@ class SimNode : public kite::service::Node {
 
   std::string configure(const kite::config::SystemConfig& config) override {
     ts_ = config.timing.ts_s;
+    injector_.emplace(ts_, g_opt.inject_at_s);
+    for (const auto& text : g_opt.link_faults) {
+      kite::hwlink::LinkFaultSpec f;
+      std::string err;
+      if (!kite::hwlink::parse_link_fault(text, ts_, &f, &err)) return "--link-fault " + err;
+      if (!injector_->add(f)) {
+        return "--link-fault: at most " +
+               std::to_string(kite::hwlink::FaultInjector::kMaxLinkFaults) + " faults";
+      }
+      log_->info("link fault {} at sim time {} s", kite::hwlink::to_string(f.kind), f.at_s);
+    }
     std::string err;
     plant_ = kite::sim::KitePlant::create(config.sim, &err);
     if (!plant_) return "sim settings: " + err;
@@ -105,15 +117,7 @@ class SimNode : public kite::service::Node {
     plant_->step(ts_);
     const kite::sim::SensorSample s = plant_->sample();
     const uint64_t stamp = t0_stamp_ + static_cast<uint64_t>(s.stamp_ns);
-    kite::hwlink::Frame f;
-    f.seq = s.sequence;
-    f.stamp_ns = stamp;
-    f.elevation_counts = kite::hwlink::angle_to_counts(s.theta_rad);
-    f.azimuth_counts = kite::hwlink::angle_to_counts(s.phi_rad);
-    f.line_length_m = static_cast<float>(s.r_m);
-    f.line_force_n = static_cast<float>(s.force_n);
-    f.reel_speed_mps = static_cast<float>(s.reel_speed_mps);
-    send_frame(f);
+    send_frame(kite::hwlink::to_frame(s, t0_stamp_));
     const kite::sim::Truth t = plant_->truth();
     truth_.header().stamp_ns(stamp);
     truth_.header().seq(s.sequence);
@@ -151,68 +155,11 @@ class SimNode : public kite::service::Node {
   void send_raw(const uint8_t* data, size_t n) {
     sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&dest_), sizeof(dest_));
   }
-  // One good frame per tick; during the injection burst one fault of each kind around it.
+  // One good frame per tick, and the injected faults around it (hwlink::FaultInjector).
   void send_frame(const kite::hwlink::Frame& f) {
-    const kite::hwlink::Bytes good = kite::hwlink::encode(f);
-    const double t = static_cast<double>(tick_) * ts_;
-    const int k = g_opt.inject_at_s >= 0.0
-                      ? static_cast<int>(std::lround((t - g_opt.inject_at_s) / ts_))
-                      : -1;
-    if (held_) {  // reorder: the newer frame went first, now the older one
-      send_raw(good.data(), good.size());
-      send_raw(held_frame_.data(), held_frame_.size());
-      held_ = false;
-      log_->info("injected: reordered frame seq {}", f.seq - 1);
-      return;
-    }
-    if (k < 0 || k >= kFaultCount * 10 || k % 10 != 0) {
-      send_raw(good.data(), good.size());
-      return;
-    }
-    switch (static_cast<Fault>(k / 10)) {
-      case kCrc: {
-        kite::hwlink::Bytes bad = good;
-        bad[20] ^= 0x5A;
-        send_raw(bad.data(), bad.size());
-        send_raw(good.data(), good.size());
-        log_->info("injected: bad CRC, seq {}", f.seq);
-        break;
-      }
-      case kTruncated:
-        send_raw(good.data(), 20);
-        send_raw(good.data(), good.size());
-        log_->info("injected: truncated frame, seq {}", f.seq);
-        break;
-      case kNan: {
-        kite::hwlink::Frame g = f;
-        g.line_length_m = std::numeric_limits<float>::quiet_NaN();
-        const auto bad = kite::hwlink::encode(g);
-        send_raw(bad.data(), bad.size());
-        send_raw(good.data(), good.size());
-        log_->info("injected: NaN line length, seq {}", f.seq);
-        break;
-      }
-      case kRange: {
-        kite::hwlink::Frame g = f;
-        g.elevation_counts = kite::hwlink::angle_to_counts(3.0);
-        const auto bad = kite::hwlink::encode(g);
-        send_raw(bad.data(), bad.size());
-        send_raw(good.data(), good.size());
-        log_->info("injected: elevation out of range, seq {}", f.seq);
-        break;
-      }
-      case kDuplicate:
-        send_raw(good.data(), good.size());
-        send_raw(good.data(), good.size());
-        log_->info("injected: duplicated frame, seq {}", f.seq);
-        break;
-      case kReorder:
-        held_frame_ = good;  // sent after the next frame
-        held_ = true;
-        break;
-      case kFaultCount:
-        break;
-    }
+    const auto& t = injector_->apply(tick_, f);
+    for (size_t i = 0; i < t.n; ++i) send_raw(t.out[i].bytes.data(), t.out[i].size);
+    if (t.what != nullptr) log_->info("injected: {}, seq {}", t.what, t.seq);
   }
 
   std::shared_ptr<spdlog::logger> log_;
@@ -230,8 +177,7 @@ class SimNode : public kite::service::Node {
   int64_t tick_ = 0;
   uint64_t rejected_commands_ = 0;
   bool crash_logged_ = false;
-  bool held_ = false;
-  kite::hwlink::Bytes held_frame_{};
+  std::optional<kite::hwlink::FaultInjector> injector_;
 };
 
 }  // namespace
@@ -255,6 +201,17 @@ int main(int argc, char** argv) {
                    "sim time [s] of a burst of corrupt frames (bad CRC, truncated, NaN, "
                    "out of range, duplicated, reordered), < 0: none")
         ->capture_default_str();
+    app.add_option("--link-fault", g_opt.link_faults,
+                   "a fault of the link at sim time T_S (repeatable): forged_future@T_S (one "
+                   "frame with sequence +1000, stamp +1000 s, correct CRC), forged_old@T_S "
+                   "(-1000, -1000 s), restart@T_S (sequence back to 0, stamps continue), "
+                   "replay@T_S (the frames of 4 s earlier again for 1 s, T_S >= 4)")
+        ->check([](const std::string& v) {
+          kite::hwlink::LinkFaultSpec f;
+          std::string err;
+          // The period is checked against timing.ts_s again in configure().
+          return kite::hwlink::parse_link_fault(v, 0.01, &f, &err) ? std::string() : err;
+        });
   };
   return kite::service::run_service(argc, argv, spec);
 }

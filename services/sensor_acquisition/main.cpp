@@ -1,11 +1,16 @@
 // kite-sensor_acquisition: the clock of the system (README.md). Receives hardware-link
 // datagrams on 127.0.0.1:--udp-port, validates each with hwlink::Validator (length, magic,
-// version, CRC, NaN, ranges, duplicates, reordering), converts to SI and publishes
-// kite/measurement with header.stamp_ns = the sensor stamp, header.seq = +1 per accepted
-// frame. Every rejected frame is counted by reason (system/health).
+// version, CRC, NaN, ranges, then the stream synchroniser: bounded jumps, the receiver's
+// clock, resynchronisation to a restarted sender; section `acquisition` of the config),
+// converts to SI and publishes kite/measurement with header.stamp_ns = the sensor stamp,
+// header.seq = +1 per accepted frame. Every rejected frame is counted by reason
+// (system/health) and logged rate-limited (one line per reason per log_interval_s).
 #include "dds/messages.hpp"
-#include "hwlink/frame.hpp"
+#include "hwlink/convert.hpp"
+#include "hwlink/validator.hpp"
+#include "service/rate_limited_log.hpp"
 #include "service/service.hpp"
+#include "svc_common/convert.hpp"
 #include "svc_common/health.hpp"
 #include "svc_common/runtime.hpp"
 
@@ -19,7 +24,9 @@
 
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <optional>
 #include <string>
 
 namespace {
@@ -35,6 +42,9 @@ class AcquisitionNode : public kite::service::Node {
   explicit AcquisitionNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
 
   std::string configure(const kite::config::SystemConfig& config) override {
+    const kite::hwlink::LinkSettings link = config.link_settings();
+    validator_.emplace(kite::hwlink::RangeLimits{}, link);
+    reject_log_.emplace(static_cast<uint64_t>(link.log_interval_s * 1e9));
     kite::svc::apply_realtime(g_opt.rt, *log_);
     fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
     if (fd_ < 0) return std::string("socket(): ") + std::strerror(errno);
@@ -57,7 +67,11 @@ class AcquisitionNode : public kite::service::Node {
     auto* mw = meas_w_.get();
     health_.watch_writer(kite::dds::kMeasurement.name, [mw] { return mw->missed_deadlines(); });
     text_.reserve(512);
-    log_->info("listening on 127.0.0.1:{}", g_opt.udp_port);
+    log_->info(
+        "listening on 127.0.0.1:{}; resync: max gap {} s ({} frames), clock tolerance {} s, "
+        "new epoch after {} frames",
+        g_opt.udp_port, link.max_gap_s, link.max_step_frames(), link.clock_tolerance_s,
+        link.resync_frames);
     return {};
   }
 
@@ -69,10 +83,11 @@ class AcquisitionNode : public kite::service::Node {
         const ssize_t n = recv(fd_, buf_.data(), buf_.size(), 0);
         if (n < 0) break;  // EAGAIN: drained
         health_.cycle_begin();
-        handle(static_cast<size_t>(n));
+        handle(static_cast<size_t>(n), now_ns());
         health_.cycle_end();
       }
     }
+    log_rejections();
     report();
     return kite::service::StepResult::kContinue;
   }
@@ -84,30 +99,44 @@ class AcquisitionNode : public kite::service::Node {
   }
 
  private:
-  void handle(size_t n) {
+  // The receiver's clock of the link: monotonic, so that a step of the wall clock is not
+  // taken for a forged stamp (only differences are used).
+  static uint64_t now_ns() {
+    return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::steady_clock::now().time_since_epoch())
+                                     .count());
+  }
+
+  void handle(size_t n, uint64_t rx_ns) {
     kite::hwlink::Sample s;
-    const kite::hwlink::Reject r = validator_.accept(buf_.data(), n, &s);
+    const kite::hwlink::Reject r = validator_->accept(buf_.data(), n, rx_ns, &s);
     if (r != kite::hwlink::Reject::kNone) {
-      last_problem_ = std::string("rejected frame: ") + kite::hwlink::to_string(r);
-      log_->warn("{} (size {})", last_problem_, n);
+      reject_log_->note(static_cast<size_t>(r));
       return;
     }
-    ++seq_;
-    msg_.header().stamp_ns(s.stamp_ns);
-    msg_.header().seq(seq_);
-    msg_.frame_seq(s.seq);
-    msg_.theta(s.elevation_rad);
-    msg_.phi(s.azimuth_rad);
-    msg_.r(s.line_length_m);
-    msg_.line_force(s.line_force_n);
-    msg_.reel_speed(s.reel_speed_mps);
-    msg_.theta_valid(true);
-    msg_.phi_valid(true);
-    msg_.r_valid(true);
-    msg_.line_force_valid(true);
-    msg_.reel_speed_valid(true);
+    if (s.new_epoch) reject_log_->note(kEpochEvent);
+    kite::hwlink::to_measurement(s, ++seq_, &meas_);
+    kite::svc::to_idl(meas_, &msg_);
     meas_w_->write(msg_);
     last_rx_ = std::chrono::steady_clock::now();
+  }
+
+  // At most one line per reason per acquisition.log_interval_s, with the counts since the
+  // previous one (913 KB of log in 10 s of flood before, one line per frame).
+  void log_rejections() {
+    reject_log_->flush(now_ns(), [this](size_t reason, uint64_t n, uint64_t total,
+                                        uint64_t span_ns) {
+      const double span_s = static_cast<double>(span_ns) * 1e-9;
+      if (reason == kEpochEvent) {
+        log_->warn(
+            "link resynchronised: new sender epoch adopted ({} in {:.1f} s, {} in all); "
+            "longest blind interval {:.0f} ms",
+            n, span_s, total, static_cast<double>(validator_->sync().longest_gap_ns()) * 1e-6);
+        return;
+      }
+      log_->warn("rejected frames: {} x {} in {:.1f} s ({} in all)", n,
+                 kite::hwlink::to_string(static_cast<kite::hwlink::Reject>(reason)), span_s, total);
+    });
   }
 
   void report() {
@@ -125,24 +154,29 @@ class AcquisitionNode : public kite::service::Node {
       const auto r = static_cast<Reject>(i);
       text_ += kite::hwlink::to_string(r);
       text_ += '=';
-      text_ += std::to_string(validator_.rejected(r));
+      text_ += std::to_string(validator_->rejected(r));
       text_ += ' ';
     }
-    text_ += "lost=" + std::to_string(validator_.lost());
-    health_.poll(state, msg_.header(), 0, validator_.rejected_total(), text_);
+    const auto& sync = validator_->sync();
+    text_ += "lost=" + std::to_string(validator_->lost());
+    text_ += " epochs=" + std::to_string(sync.epochs());
+    text_ += " longest_gap_ms=" + std::to_string(sync.longest_gap_ns() / 1000000);
+    health_.poll(state, msg_.header(), 0, validator_->rejected_total(), text_);
   }
 
   std::shared_ptr<spdlog::logger> log_;
   int fd_ = -1;
   std::array<uint8_t, 2048> buf_{};
-  kite::hwlink::Validator validator_;
+  static constexpr size_t kEpochEvent = kite::hwlink::kRejectCount;  // log slot: new epoch
+  std::optional<kite::hwlink::Validator> validator_;
+  std::optional<kite::service::RateLimitedCounts<kite::hwlink::kRejectCount + 1>> reject_log_;
+  kite::cascade::MeasurementMsg meas_;
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::MeasurementWriter> meas_w_;
   kite::svc::HealthReporter health_;
   kite_msgs::Measurement msg_;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_rx_{};
-  std::string last_problem_;
   std::string text_;
 };
 

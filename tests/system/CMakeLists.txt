@@ -14,6 +14,7 @@ if(KITE_BUILD_TESTS)
   endif()
   add_dependencies(system_test ${_svc})
   foreach(_case FullFlight GuidanceKilled EstimatorKilled MachineStall CorruptFrames
+                LinkForgedFutureFrame LinkSenderRestart LinkReplayedStream
                 ServicesStartReportStop)
     add_test(NAME system_${_case}
              COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:system_test>

@@ -234,6 +234,64 @@ TEST(System, CorruptFrames) {
   expect_airborne(s);
 }
 
+// "key=N" in sensor_acquisition's health text (summary.json frames_rejected_by_reason).
+long count_in(const std::string& text, const std::string& key) {
+  const auto p = text.find(key + "=");
+  if (p == std::string::npos) return -1;
+  return std::stol(text.substr(p + key.size() + 1));
+}
+
+// Lines of a log file that contain `what`.
+int lines_with(const std::string& path, const std::string& what) {
+  std::ifstream f(path);
+  std::string line;
+  int n = 0;
+  while (std::getline(f, line)) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+// A link fault of kite_sim (--link-fault, docs/hardware-link.md): the acquisition's
+// accepted stream must resume within 1 s (the longest interval between two accepted frames
+// on its clock, which also covers any stall of the receiver), the flight goes on.
+nlohmann::json link_fault_flight(const std::string& tag, const std::string& fault,
+                                 std::string* by_reason) {
+  const std::string out = out_dir(tag);
+  EXPECT_EQ(kite_run(out, 12, "--rt --link-fault " + fault), 0) << "see " << out;
+  auto s = read_json(out + "/summary.json");
+  *by_reason = s.value("frames_rejected_by_reason", std::string());
+  EXPECT_TRUE(s.value("completed", false)) << out;
+  expect_airborne(s);
+  const long gap = count_in(*by_reason, "longest_gap_ms");
+  EXPECT_GE(gap, 0) << "'" << *by_reason << "'";
+  EXPECT_LT(gap, 1000) << "blind for " << gap << " ms; see " << out;
+  EXPECT_GE(lines_with(out + "/logs/kite_sim.log", "injected:"), 1) << "fault not injected";
+  // Rate-limited: a few lines, not one per rejected frame.
+  EXPECT_LE(lines_with(out + "/logs/sensor_acquisition.log", "rejected frames"), 12);
+  std::printf("%s: longest interval without an accepted frame %ld ms; %s\n", fault.c_str(), gap,
+              by_reason->c_str());
+  return s;
+}
+
+TEST(System, LinkForgedFutureFrame) {
+  std::string by;
+  link_fault_flight("link_forged", "forged_future@6", &by);
+  EXPECT_EQ(count_in(by, "jump"), 1) << by;
+  EXPECT_EQ(count_in(by, "epochs"), 0) << by;
+}
+
+TEST(System, LinkSenderRestart) {
+  std::string by;
+  link_fault_flight("link_restart", "restart@6", &by);
+  EXPECT_EQ(count_in(by, "epochs"), 1) << by;
+}
+
+TEST(System, LinkReplayedStream) {
+  std::string by;
+  link_fault_flight("link_replay", "replay@6", &by);
+  EXPECT_EQ(count_in(by, "jump") + count_in(by, "reordered"), 100) << by;
+  EXPECT_EQ(count_in(by, "epochs"), 0) << by;
+}
+
 struct Child {
   pid_t pid = -1;
 };

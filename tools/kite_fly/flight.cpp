@@ -215,28 +215,17 @@ bool Flight::step() {
   // 1. Sensors through the hardware-link frame and its validator.
   const sim::SensorSample s = plant_->sample();
   const sim::Truth tr = plant_->truth();
-  hwlink::Frame f;
-  f.seq = s.sequence;
-  f.stamp_ns = static_cast<std::uint64_t>(s.stamp_ns);
-  f.elevation_counts = hwlink::angle_to_counts(s.theta_rad);
-  f.azimuth_counts = hwlink::angle_to_counts(s.phi_rad);
-  f.line_length_m = static_cast<float>(s.r_m);
-  f.line_force_n = static_cast<float>(s.force_n);
-  f.reel_speed_mps = static_cast<float>(s.reel_speed_mps);
+  const hwlink::Frame f = hwlink::to_frame(s);
   const hwlink::Bytes bytes = hwlink::encode(f);
   hwlink::Sample hs;
   const bool frame_ok = validator_.accept(bytes.data(), bytes.size(), &hs) == hwlink::Reject::kNone;
   cascade::MeasurementMsg m;
-  m.header.stamp_ns = f.stamp_ns;
-  m.header.seq = f.seq;
-  m.frame_seq = f.seq;
   if (frame_ok) {
-    m.theta = hs.elevation_rad;
-    m.phi = hs.azimuth_rad;
-    m.r = hs.line_length_m;
-    m.line_force = hs.line_force_n;
-    m.reel_speed = hs.reel_speed_mps;
+    hwlink::to_measurement(hs, f.seq, &m);
   } else {
+    m.header.stamp_ns = f.stamp_ns;
+    m.header.seq = f.seq;
+    m.frame_seq = f.seq;
     m.theta_valid = m.phi_valid = m.r_valid = m.line_force_valid = m.reel_speed_valid = false;
   }
 

@@ -20,7 +20,8 @@
 #include "cascade/planner_core.hpp"
 #include "cascade/tracking_core.hpp"
 #include "config/system_config.hpp"
-#include "hwlink/frame.hpp"
+#include "hwlink/convert.hpp"
+#include "hwlink/validator.hpp"
 #include "sim/kite_plant.hpp"
 
 #include <functional>

@@ -139,6 +139,28 @@ TEST(SystemConfig, DdsSectionRejectsWhatWouldLeaveTheAllowedNetwork) {
   EXPECT_TRUE(load_system_config(kDefault, {"dds.deadline_s=0.025", "timing.ts_s=0.02"}).ok());
 }
 
+TEST(SystemConfig, AcquisitionSectionFromTheLinkDeclaration) {
+  const auto l = load_system_config(kDefault, {});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  const hwlink::LinkSettings s = l.config.link_settings();
+  EXPECT_EQ(s.frame_period_s, l.config.timing.ts_s);  // one key for the period
+  EXPECT_EQ(s.max_gap_s, hwlink::LinkSettings{}.max_gap_s);
+  EXPECT_EQ(s.resync_frames, hwlink::LinkSettings{}.resync_frames);
+  // Ranges from hwlink::for_each_setting, cross rules from LinkSettings::validate().
+  const auto a = load_system_config(kDefault, {"acquisition.resync_frames=1"});
+  EXPECT_NE(format_errors(a.errors).find("acquisition.resync_frames = 1: out of range"),
+            std::string::npos)
+      << format_errors(a.errors);
+  const auto b = load_system_config(kDefault, {"acquisition.clock_tolerance_s=4"});
+  EXPECT_NE(format_errors(b.errors).find("clock_tolerance_s = 4: must be < max_gap_s = 3"),
+            std::string::npos)
+      << format_errors(b.errors);
+  const auto c = load_system_config(kDefault, {"acquisition.max_gap_s=0.1", "timing.ts_s=0.1"});
+  EXPECT_NE(format_errors(c.errors).find("must be >= 2 frame periods"), std::string::npos)
+      << format_errors(c.errors);
+  EXPECT_TRUE(load_system_config(kDefault, {"acquisition.resync_frames=10"}).ok());
+}
+
 TEST(SystemConfig, MissingFile) {
   const auto l = load_system_config("/nonexistent.yaml", {"mpc.horizon=3"});
   ASSERT_EQ(l.errors.size(), 1u);

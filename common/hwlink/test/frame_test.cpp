@@ -1,4 +1,5 @@
 #include "hwlink/frame.hpp"
+#include "hwlink/validator.hpp"
 
 #include <gtest/gtest.h>
 
