@@ -126,15 +126,16 @@ class AcquisitionNode : public kite::service::Node {
   void log_rejections() {
     reject_log_->flush(now_ns(), [this](size_t reason, uint64_t n, uint64_t total,
                                         uint64_t span_ns) {
+      // span 0: the first line of this reason; else the time since its previous line.
       const double span_s = static_cast<double>(span_ns) * 1e-9;
       if (reason == kEpochEvent) {
         log_->warn(
-            "link resynchronised: new sender epoch adopted ({} in {:.1f} s, {} in all); "
-            "longest blind interval {:.0f} ms",
+            "link resynchronised: new sender epoch adopted ({} since the last such line {:.1f} s "
+            "ago, {} in all); longest blind interval {:.0f} ms",
             n, span_s, total, static_cast<double>(validator_->sync().longest_gap_ns()) * 1e-6);
         return;
       }
-      log_->warn("rejected frames: {} x {} in {:.1f} s ({} in all)", n,
+      log_->warn("rejected frames: {} x {} since the last such line {:.1f} s ago ({} in all)", n,
                  kite::hwlink::to_string(static_cast<kite::hwlink::Reject>(reason)), span_s, total);
     });
   }
