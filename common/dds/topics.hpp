@@ -1,5 +1,8 @@
 // The one registry of topic names, their types and their QoS (DESIGN.md rule 3).
 //
+// Writers (who may publish, the permissions documents are generated from it): see the
+// `writers` column of each TopicSpec below.
+//
 // | topic                    | type                       | kind     | QoS |
 // |--------------------------|----------------------------|----------|--------------------------------------|
 // | kite/measurement         | kite_msgs::Measurement     | periodic | best effort, volatile,
@@ -36,23 +39,39 @@ struct TopicSpec {
   const char* name;       // DDS topic name
   const char* type_name;  // DDS type name of the generated type, e.g. "kite_msgs::Measurement"
   TopicKind kind;
+  // The participant identities (service names) that may publish the topic, separated by
+  // spaces. The signed permissions documents are generated from this column
+  // (deploy/security/kite-keystore, via `kite-topics --json`); the monitor names any other
+  // writer it discovers. kAnyTopicWriters may publish every topic besides.
+  const char* writers = "";
 };
 
+// Identities allowed to publish every topic: replay plays recorded topics back into a
+// service under test (docs/security.md: never deploy the replay identity on a flight host).
+inline constexpr const char* kAnyTopicWriters = "replay";
+// Identities that subscribe only (no topic lists them as a writer). The identities of the
+// project are the writers of every topic, kAnyTopicWriters and these.
+inline constexpr const char* kSubscribeOnly = "monitor recorder viewer";
+
 inline constexpr TopicSpec kMeasurement{"kite/measurement", "kite_msgs::Measurement",
-                                        TopicKind::kPeriodic};
-inline constexpr TopicSpec kKiteState{"kite/state", "kite_msgs::KiteState", TopicKind::kPeriodic};
+                                        TopicKind::kPeriodic, "sensor_acquisition"};
+inline constexpr TopicSpec kKiteState{"kite/state", "kite_msgs::KiteState", TopicKind::kPeriodic,
+                                      "estimator"};
 inline constexpr TopicSpec kModelParameters{"model/parameters", "kite_msgs::ModelParameters",
-                                            TopicKind::kConfig};
+                                            TopicKind::kConfig, "estimator"};
 inline constexpr TopicSpec kReferencePath{"guidance/reference_path", "kite_msgs::ReferencePath",
-                                          TopicKind::kConfig};
+                                          TopicKind::kConfig, "path_planner"};
 inline constexpr TopicSpec kTrackingLimits{"guidance/limits", "kite_msgs::TrackingLimits",
-                                           TopicKind::kConfig};
+                                           TopicKind::kConfig, "path_planner"};
 inline constexpr TopicSpec kHeadingCommand{"guidance/heading_command", "kite_msgs::HeadingCommand",
-                                           TopicKind::kPeriodic};
+                                           TopicKind::kPeriodic, "mpc_guidance"};
 inline constexpr TopicSpec kSteeringCommand{"steering/command", "kite_msgs::SteeringCommand",
-                                            TopicKind::kPeriodic};
-inline constexpr TopicSpec kSimTruth{"sim/truth", "kite_msgs::SimTruth", TopicKind::kPeriodic};
-inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKind::kHealth};
+                                            TopicKind::kPeriodic, "tracking_loop"};
+inline constexpr TopicSpec kSimTruth{"sim/truth", "kite_msgs::SimTruth", TopicKind::kPeriodic,
+                                     "kite_sim"};
+inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKind::kHealth,
+                                   "sensor_acquisition estimator path_planner mpc_guidance "
+                                   "tracking_loop kite_sim"};
 
 inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kModelParameters,
                                            kReferencePath,   kTrackingLimits, kHeadingCommand,
