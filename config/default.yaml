@@ -222,3 +222,10 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
     port: 11811                   # 1024..65535
     server_id: 0                  # `fastdds discovery -i`, 0..255
     super_client: false           # true: sees every topic (recorder)
+  # DDS Security (docs/security.md): authentication, signed permissions per service, encryption.
+  # deploy/kite-run and the systemd units turn it on with a keystore (kite-run --insecure to
+  # fly without); a bad keystore file is a configuration error (exit 2, the file named).
+  security:
+    enabled: false
+    keystore: ""                  # deploy/security/kite-keystore init DIR (or DIR/hosts/HOST)
+    identity: ""                  # identities/<identity>/ of the keystore; "" = the service name

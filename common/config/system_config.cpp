@@ -247,6 +247,16 @@ void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
     ds.server_id = static_cast<std::uint32_t>(id);
   }
   r.get(join_key(dsk, "super_client"), &ds.super_client);
+  auto& sec = c->security;
+  const std::string sk = k("security");
+  r.get(join_key(sk, "enabled"), &sec.enabled);
+  r.get(join_key(sk, "keystore"), &sec.keystore);
+  r.get(join_key(sk, "identity"), &sec.identity);
+  if (sec.enabled && sec.keystore.empty()) {
+    r.add_error(join_key(sk, "keystore"), "",
+                "empty while dds.security.enabled is true: give "
+                "the keystore directory (deploy/security/kite-keystore init DIR)");
+  }
 }
 
 mpc::MpcSettings SystemConfig::mpc_settings() const {

@@ -1,5 +1,6 @@
 #include "dds/participant.hpp"
 
+#include "dds/security.hpp"
 #include "dds/socket_check.hpp"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 namespace kite::dds {
@@ -119,7 +121,49 @@ fdds::DomainParticipantQos build_participant_qos(const DdsSettings& s, const std
   } else {
     b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
   }
+  if (s.security.enabled) {
+    for (const auto& [k, v] : security_properties(s.security, name)) {
+      q.properties().properties().emplace_back(k, v);
+    }
+  }
   return q;
+}
+
+std::vector<std::pair<std::string, std::string>> security_properties(const SecuritySettings& sec,
+                                                                     const std::string& name) {
+  SecuritySettings abs = sec;
+  std::error_code ec;
+  const auto dir = std::filesystem::absolute(sec.keystore, ec);
+  if (!ec) abs.keystore = dir.lexically_normal().string();
+  const SecurityFiles f = security_files(abs, security_identity(sec, name));
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {auth + "identity_ca", "file://" + f.identity_ca},
+      {auth + "identity_certificate", "file://" + f.certificate},
+      {auth + "private_key", "file://" + f.private_key},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {access + "permissions_ca", "file://" + f.permissions_ca},
+      {access + "governance", "file://" + f.governance},
+      {access + "permissions", "file://" + f.permissions},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
+
+std::string check_security_qos(const fdds::DomainParticipantQos& q, const SecuritySettings& sec,
+                               const std::string& name) {
+  if (!sec.enabled) return {};
+  const auto& props = q.properties().properties();
+  for (const auto& [k, v] : security_properties(sec, name)) {
+    const auto it = std::find_if(props.begin(), props.end(),
+                                 [&](const rtps::Property& p) { return p.name() == k; });
+    if (it == props.end() || it->value() != v) {
+      return "dds.security.enabled is true but the participant's property " + k + " is " +
+             (it == props.end() ? std::string("missing") : "'" + it->value() + "'");
+    }
+  }
+  return {};
 }
 
 std::string check_participant_qos(const fdds::DomainParticipantQos& q,
@@ -192,25 +236,40 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& q,
   return {};
 }
 
-Result<fdds::DomainParticipant*> create_participant(const DdsSettings& s, const std::string& name) {
+Result<fdds::DomainParticipant*> create_participant(const DdsSettings& s, const std::string& name,
+                                                    fdds::DomainParticipantListener* listener) {
   if (const std::string e = s.validate(); !e.empty()) return Error{e};
   if (const char* env = std::getenv("ROS_DISCOVERY_SERVER"); env != nullptr) {
     return Error{std::string("environment ROS_DISCOVERY_SERVER='") + env +
                  "' is set: it would turn participants into discovery clients behind the "
                  "project profile; unset it and configure dds.discovery_server instead"};
   }
+  if (s.security.enabled) {
+    // Before any entity: a bad keystore is a configuration error naming the file.
+    const std::string id = security_identity(s.security, name);
+    if (const std::string e = check_security_files(security_files(s.security, id), id);
+        !e.empty()) {
+      return Error{"dds.security: " + e};
+    }
+  }
   const fdds::DomainParticipantQos qos = build_participant_qos(s, name);
   if (const std::string e = check_participant_qos(qos, s.allowed_addresses); !e.empty()) {
     return Error{"participant '" + name + "': project profile refused (bug): " + e};
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* p = factory->create_participant(s.domain_id, qos);
+  // Discovery callbacks reach the listener whatever the mask; no status callback goes to it.
+  fdds::DomainParticipant* p =
+      factory->create_participant(s.domain_id, qos, listener, fdds::StatusMask::none());
   if (p == nullptr) {
     return Error{"participant '" + name + "': Fast DDS could not create it on domain " +
-                 std::to_string(s.domain_id)};
+                 std::to_string(s.domain_id) +
+                 (s.security.enabled ? " (DDS Security refused the keystore " +
+                                           s.security.keystore + ": see the Fast DDS log)"
+                                     : std::string())};
   }
   // Check what the participant actually holds, not what we meant to give it...
   std::string e = check_participant_qos(p->get_qos(), s.allowed_addresses);
+  if (e.empty()) e = check_security_qos(p->get_qos(), s.security, name);
   // ... and the UDP sockets it (and this process) actually bound.
   if (e.empty() && udp_sockets_of_this_process().ok()) e = check_udp_sockets(s.allowed_addresses);
   if (!e.empty()) {
@@ -229,9 +288,9 @@ void destroy_participant(fdds::DomainParticipant* p) {
 Participant::Participant(const DdsSettings& s, std::string name, fdds::DomainParticipant* p)
     : settings_(s), name_(std::move(name)), participant_(p) {}
 
-Result<std::unique_ptr<Participant>> Participant::create(const DdsSettings& s,
-                                                         const std::string& name) {
-  auto p = create_participant(s, name);
+Result<std::unique_ptr<Participant>> Participant::create(
+    const DdsSettings& s, const std::string& name, fdds::DomainParticipantListener* listener) {
+  auto p = create_participant(s, name, listener);
   if (!p) return Error{p.error()};
   std::unique_ptr<Participant> out(new Participant(s, name, *p));
   out->publisher_ = (*p)->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

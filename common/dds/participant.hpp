@@ -28,6 +28,7 @@
 #include "dds/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -38,6 +39,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kite::dds {
@@ -49,6 +51,17 @@ namespace fdds = eprosima::fastdds::dds;
 fdds::DomainParticipantQos build_participant_qos(const DdsSettings& settings,
                                                  const std::string& name);
 
+// The DDS Security properties of a participant named `name` (PKI-DH, Access-Permissions,
+// AES-GCM-GMAC; file: URIs of the keystore's files for its identity, see security.hpp).
+// build_participant_qos adds them when settings.security.enabled.
+std::vector<std::pair<std::string, std::string>> security_properties(const SecuritySettings& sec,
+                                                                     const std::string& name);
+
+// Empty when security is off or the QoS carries every security property; else what is
+// missing (checked on the created participant's QoS).
+std::string check_security_qos(const fdds::DomainParticipantQos& qos, const SecuritySettings& sec,
+                               const std::string& name);
+
 // Pure check of a participant QoS against the confinement rules. Returns an empty string
 // when the QoS is acceptable, else a message naming what is wrong: builtin transports on;
 // a transport other than SHM/UDPv4; a UDPv4 transport with an empty whitelist (= every
@@ -59,16 +72,20 @@ fdds::DomainParticipantQos build_participant_qos(const DdsSettings& settings,
 std::string check_participant_qos(const fdds::DomainParticipantQos& qos,
                                   const std::vector<std::string>& allowed);
 
-// Validates the settings, refuses a ROS_DISCOVERY_SERVER environment (it would change
-// discovery behind the QoS; configure DdsSettings::discovery_server instead), creates
-// the participant on settings.domain_id, reads back its QoS and checks it with
+// Validates the settings, with security on checks the keystore files of the identity
+// (check_security_files: "dds.security: FILE: reason"), refuses a ROS_DISCOVERY_SERVER environment
+// (it would change discovery behind the QoS; configure DdsSettings::discovery_server instead),
+// creates the participant on settings.domain_id, reads back its QoS and checks it with
 // check_participant_qos, then checks that every UDP socket of the process is bound to an
 // allowed address (/proc/self/net/udp; 0.0.0.0 is refused). On any failure nothing is
 // left behind and the error names the culprit. The caller owns the participant (delete
 // with destroy_participant). Create participants after the allowed interfaces are up:
 // Fast DDS reads the whitelist once and silently never communicates otherwise.
-Result<fdds::DomainParticipant*> create_participant(const DdsSettings& settings,
-                                                    const std::string& name);
+// `listener` (optional, outlives the participant): discovery callbacks only, e.g. the
+// monitor's DiscoveryWatch (discovery_watch.hpp).
+Result<fdds::DomainParticipant*> create_participant(
+    const DdsSettings& settings, const std::string& name,
+    fdds::DomainParticipantListener* listener = nullptr);
 // Deletes everything the participant contains, then the participant. nullptr is fine.
 void destroy_participant(fdds::DomainParticipant* p);
 
@@ -77,8 +94,9 @@ void destroy_participant(fdds::DomainParticipant* p);
 // destroyed before it. Setup-time only; not thread-safe against concurrent teardown.
 class Participant {
  public:
-  static Result<std::unique_ptr<Participant>> create(const DdsSettings& settings,
-                                                     const std::string& name);
+  static Result<std::unique_ptr<Participant>> create(
+      const DdsSettings& settings, const std::string& name,
+      fdds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

@@ -69,6 +69,10 @@ std::string DdsSettings::validate() const {
       << " s (timing.ts_s)";
     return e.str();
   }
+  if (security.enabled && security.keystore.empty()) {
+    return "dds.security.keystore is empty while dds.security.enabled is true: give the keystore "
+           "directory (deploy/security/kite-keystore init DIR)";
+  }
   if (discovery_server.enabled) {
     const auto& ds = discovery_server;
     if (std::find(allowed_addresses.begin(), allowed_addresses.end(), ds.address) ==

@@ -17,6 +17,20 @@ struct DiscoveryServerSettings {
   bool super_client = false;          // true: SUPER_CLIENT (sees every topic, e.g. the recorder)
 };
 
+// DDS Security (docs/security.md): PKI-DH authentication, Access-Permissions access control
+// with the signed governance and per-identity permissions, AES-GCM-GMAC cryptography. The
+// keystore is a directory written by deploy/security/kite-keystore: public/ (the two CA
+// certificates, governance.p7s) and identities/<identity>/ (cert.pem, key.pem,
+// permissions.p7s). Off here (a plain struct default); deploy/kite-run and the systemd units
+// turn it on; running without it is an explicit choice (kite-run --insecure).
+struct SecuritySettings {
+  bool enabled = false;  // authenticate, check permissions, sign/encrypt per governance
+  std::string keystore;  // keystore directory (kite-keystore init DIR, or DIR/hosts/HOST)
+  // The identity of the participant (identities/<identity>/ of the keystore). Empty: the
+  // participant's name, which is the service name (tracking_loop, monitor, ...).
+  std::string identity;
+};
+
 struct DdsSettings {
   uint32_t domain_id = 0;  // [-] DDS domain, 0..232 (RTPS port formula must stay < 65536)
   // IPv4 addresses DDS may bind to and talk to: the UDP whitelist, the metatraffic
@@ -48,6 +62,7 @@ struct DdsSettings {
   double period_s = 0.01;     // [s] 0.001..1
   double deadline_s = 0.016;  // [s] see above
   DiscoveryServerSettings discovery_server;
+  SecuritySettings security;
 
   // Empty when fine; otherwise names the field, its value and the allowed range.
   std::string validate() const;

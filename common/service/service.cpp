@@ -1,5 +1,7 @@
 #include "service/service.hpp"
 
+#include "dds/security.hpp"
+
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
@@ -122,6 +124,21 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
     return kExitConfigError;
   }
   logger->info("{} {} with config {}", spec.name, version(), config_path);
+  // DDS Security files of this service's identity: a configuration error before any entity
+  // (the participant factory checks them again for participants made outside a service).
+  const auto& sec = loaded.config.dds.security;
+  if (spec.dds_participant && sec.enabled) {
+    const std::string id = dds::security_identity(sec, spec.name);
+    if (const std::string e = dds::check_security_files(dds::security_files(sec, id), id);
+        !e.empty()) {
+      logger->error("invalid configuration {}: dds.security (identity '{}'): {}", config_path, id,
+                    e);
+      return kExitConfigError;
+    }
+    logger->info("dds.security: on, identity '{}', keystore {}", id, sec.keystore);
+  } else if (spec.dds_participant) {
+    logger->warn("dds.security: OFF (dds.security.enabled false): unauthenticated, unencrypted");
+  }
   if (check_only) {
     std::fputs(config::format_values(loaded.values).c_str(), stdout);
     return kExitOk;

@@ -78,6 +78,10 @@ struct ServiceSpec {
   // Optional: adds service-specific options to the parser; the values must be bound to
   // variables that outlive run_service (e.g. captured by the factory).
   std::function<void(CLI::App&)> add_options;
+  // The node creates a DDS participant whose identity is `name`: with dds.security.enabled
+  // its keystore files are checked before configure (exit 2 naming the file). false for
+  // tools without DDS (kite-version).
+  bool dds_participant = true;
 };
 
 int run_service(int argc, char** argv, const ServiceSpec& spec);

@@ -6,10 +6,13 @@
 //
 // Outputs: --csv FILE  time series, one row per sim/truth sample (header: see kCsvHeader)
 //          --events FILE  one line per event: "<wall_ns> <kind> <details>", kinds
-//                   mode (steering mode change), health (service state change), start
+//                   mode (steering mode change), health (service state change), start,
+//                   security (DiscoveryWatch: unexpected writer, authentication or
+//                   access-control failure; also in the summary's "security")
 //          --summary FILE  JSON written at exit (see write_summary)
 // Runs for --duration seconds (0: until SIGTERM).
 #include "dds/data_waiter.hpp"
+#include "dds/discovery_watch.hpp"
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
 #include "model/kinematics.hpp"
@@ -80,7 +83,9 @@ class MonitorNode : public kite::service::Node {
   explicit MonitorNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
 
   std::string configure(const kite::config::SystemConfig& config) override {
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "monitor");
+    // The security alarm: unexpected writers, authentication and access-control failures.
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "monitor",
+                                            &watch_);
     if (!p) return p.error();
     participant_ = std::move(*p);
     namespace d = kite::dds;
@@ -143,6 +148,7 @@ class MonitorNode : public kite::service::Node {
     take_health();
     take_steering();
     take_truth();
+    take_security();
     if (g_opt.duration_s > 0.0 && std::chrono::steady_clock::now() - start_ >
                                       std::chrono::duration<double>(g_opt.duration_s)) {
       return kite::service::StepResult::kFinished;
@@ -162,6 +168,14 @@ class MonitorNode : public kite::service::Node {
     if (events_ == nullptr) return;
     std::fprintf(events_, "%llu %s %s\n", static_cast<unsigned long long>(kite::dds::now_ns()),
                  kind, text.c_str());
+  }
+
+  void take_security() {
+    for (const auto& e : watch_.take_events()) {
+      log_->warn("security alarm: {} {}", e.kind, e.text);
+      event("security", e.kind + " " + e.text);
+      if (security_alarms_.size() < 100) security_alarms_.push_back(e.kind + " " + e.text);
+    }
   }
 
   void take_health() {
@@ -334,6 +348,13 @@ class MonitorNode : public kite::service::Node {
                            {"fault", mode_counts_[kite_msgs::STEERING_FAULT]},
                            {"starting", mode_counts_[kite_msgs::STEERING_STARTING]}};
     j["services"] = svcs;
+    const auto sc = watch_.counts();
+    j["security"] = {{"writers_seen", sc.writers_seen},
+                     {"unexpected_writers", sc.unexpected_writers},
+                     {"unknown_topics", sc.unknown_topics},
+                     {"authentication_failures", sc.authentication_failures},
+                     {"security_errors", sc.security_errors},
+                     {"alarms", security_alarms_}};
     std::ofstream f(g_opt.summary);
     f << j.dump(2) << "\n";
   }
@@ -349,6 +370,7 @@ class MonitorNode : public kite::service::Node {
   };
 
   std::shared_ptr<spdlog::logger> log_;
+  kite::dds::DiscoveryWatch watch_;  // declared before participant_: outlives it
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>> health_r_;
   std::unique_ptr<kite::dds::SteeringCommandReader> steer_r_;
@@ -363,6 +385,7 @@ class MonitorNode : public kite::service::Node {
   std::chrono::steady_clock::time_point start_;
   std::FILE* csv_ = nullptr;
   std::FILE* events_ = nullptr;
+  std::vector<std::string> security_alarms_;
   std::map<std::string, ServiceSeen> services_;
   std::string frames_text_;
   std::vector<double> latency_us_;

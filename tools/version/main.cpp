@@ -33,6 +33,7 @@ class VersionNode : public kite::service::Node {
 int main(int argc, char** argv) {
   kite::service::ServiceSpec spec;
   spec.name = "kite-version";
+  spec.dds_participant = false;  // no DDS: no keystore check
   spec.description = "print the version and the effective configuration";
   spec.factory = [](const kite::service::ServiceContext& ctx) {
     return std::make_unique<VersionNode>(ctx);

@@ -1,0 +1,149 @@
+#include "dds/discovery_watch.hpp"
+
+#include "dds/topics.hpp"
+
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <fastdds/dds/log/Log.hpp>
+
+#include <atomic>
+#include <cstring>
+#include <sstream>
+
+namespace kite::dds {
+
+namespace rtps = eprosima::fastrtps::rtps;
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+std::atomic<DiscoveryWatch*> g_watch{nullptr};
+
+class SecurityLogConsumer : public fdds::LogConsumer {
+ public:
+  void Consume(const fdds::Log::Entry& e) override {
+    if (e.kind != fdds::Log::Kind::Error || e.context.category == nullptr) return;
+    if (std::strcmp(e.context.category, "SECURITY") != 0) return;
+    if (DiscoveryWatch* w = g_watch.load()) w->add("security-error", e.message);
+  }
+};
+
+bool word_in(const char* list, const std::string& w) {
+  std::istringstream in(list);
+  for (std::string x; in >> x;) {
+    if (x == w) return true;
+  }
+  return false;
+}
+
+std::string prefix_text(const rtps::GuidPrefix_t& p) {
+  std::ostringstream s;
+  s << p;
+  return s.str();
+}
+
+// CN of an RFC 2253 subject "O=kite,CN=name" (or "CN=name,O=kite").
+std::string common_name(const std::string& subject) {
+  const auto at = subject.find("CN=");
+  if (at == std::string::npos) return {};
+  const auto end = subject.find(',', at);
+  return subject.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
+}
+
+}  // namespace
+
+std::string check_writer(const std::string& topic, const std::string& type_name,
+                         const std::string& identity) {
+  const TopicSpec* spec = find_topic(topic.c_str());
+  if (spec == nullptr) return "topic '" + topic + "' is not in the topic table";
+  if (type_name != spec->type_name) {
+    return "type '" + type_name + "' on topic '" + topic + "' (the table says " + spec->type_name +
+           ")";
+  }
+  if (word_in(spec->writers, identity) || word_in(kAnyTopicWriters, identity)) return {};
+  return "identity '" + identity + "' writes '" + topic + "' (allowed: " + spec->writers + ")";
+}
+
+DiscoveryWatch::DiscoveryWatch() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    fdds::Log::RegisterConsumer(std::unique_ptr<fdds::LogConsumer>(new SecurityLogConsumer()));
+  });
+  g_watch.store(this);
+}
+
+DiscoveryWatch::~DiscoveryWatch() {
+  DiscoveryWatch* self = this;
+  g_watch.compare_exchange_strong(self, nullptr);
+}
+
+void DiscoveryWatch::add(const std::string& kind, const std::string& text) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (kind == "security-error") ++counts_.security_errors;
+  if (events_.size() < 10000) events_.push_back({kind, text});
+}
+
+void DiscoveryWatch::on_participant_discovery(fdds::DomainParticipant*,
+                                              rtps::ParticipantDiscoveryInfo&& info) {
+  if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+  std::string identity;
+  for (const auto& p : info.info.identity_token_.properties()) {
+    if (p.name() == "dds.cert.sn") identity = common_name(p.value());
+  }
+  if (identity.empty()) identity = info.info.m_participantName.to_string();
+  std::lock_guard<std::mutex> lock(mutex_);
+  identities_[prefix_text(info.info.m_guid.guidPrefix)] = identity;
+}
+
+void DiscoveryWatch::onParticipantAuthentication(fdds::DomainParticipant*,
+                                                 rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  std::ostringstream s;
+  s << "participant " << info.guid << " failed authentication";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.authentication_failures;
+  }
+  add("authentication", s.str());
+}
+
+void DiscoveryWatch::on_publisher_discovery(fdds::DomainParticipant*,
+                                            rtps::WriterDiscoveryInfo&& info) {
+  if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+  const std::string topic = info.info.topicName().to_string();
+  const std::string type = info.info.typeName().to_string();
+  std::string identity;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_.writers_seen;
+    const auto it = identities_.find(prefix_text(info.info.guid().guidPrefix));
+    identity = it != identities_.end() ? it->second : "?";
+  }
+  const std::string why = check_writer(topic, type, identity);
+  if (why.empty()) return;
+  std::ostringstream s;
+  s << why << ", writer " << info.info.guid();
+  const bool unknown = find_topic(topic.c_str()) == nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++(unknown ? counts_.unknown_topics : counts_.unexpected_writers);
+  }
+  add(unknown ? "unknown-topic" : "unexpected-writer", s.str());
+}
+
+std::vector<SecurityEvent> DiscoveryWatch::take_events() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<SecurityEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+SecurityCounts DiscoveryWatch::counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counts_;
+}
+
+}  // namespace kite::dds
