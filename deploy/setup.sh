@@ -11,6 +11,7 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev liblz4-dev libzstd-dev
   python3 python3-matplotlib python3-numpy
   clang-format clang-tidy iproute2 util-linux procps
+  openssl libssl-dev tcpdump  # DDS Security: kite-keystore, the keystore checks, the capture test
 )
 missing=()
 for p in "${PKGS[@]}"; do

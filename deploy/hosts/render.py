@@ -23,6 +23,11 @@ address, port, server_id, super_client}. Rules applied (docs/deployment.md):
 - a service runs on exactly one host; kite_sim and sensor_acquisition share one (their
   sensor link is UDP on loopback); the discovery server address belongs to its host;
 - discovery_server mode: every service is a CLIENT, those in super_clients SUPER_CLIENT.
+DDS Security (docs/security.md) is on in every overlay: dds.security.enabled = true and
+dds.security.keystore = --keystore (default /etc/kite/keystore: the copy of the keystore's
+hosts/HOST directory written by `deploy/security/kite-keystore init DIR --hosts HOSTMAP`,
+which holds only that host's private keys). --insecure renders dds.security.enabled = false
+(an explicit choice; every service logs it).
 Exit 0, or 2 with a message naming the key on a bad map or host.
 """
 import argparse
@@ -133,6 +138,9 @@ def load(path):
             "ds": ds, "supers": supers, "hosts": m["hosts"], "allowed": union}
 
 
+SECURITY = {"enabled": True, "keystore": "/etc/kite/keystore"}  # set by main() from the options
+
+
 def settings_for(hm, service):
     """The dds section (nested dict, DdsSettings field names) of one service."""
     d = {"domain_id": hm["domain_id"], "allowed_addresses": list(hm["allowed"])}
@@ -140,6 +148,7 @@ def settings_for(hm, service):
         ds = hm["ds"]
         d["discovery_server"] = {"enabled": True, "address": ds["address"], "port": ds["port"],
                                  "server_id": ds["server_id"], "super_client": service in hm["supers"]}
+    d["security"] = dict(SECURITY) if SECURITY["enabled"] else {"enabled": False}
     return d
 
 
@@ -182,7 +191,11 @@ def main():
     ap.add_argument("--service", help="only this service (required for --format overlay)")
     ap.add_argument("--out-dir", help="write <service>.yaml overlays and a 'services' file here")
     ap.add_argument("--check", action="store_true", help="validate the map and exit")
+    ap.add_argument("--keystore", default="/etc/kite/keystore",
+                    help="this host's DDS Security keystore (kite-keystore init DIR --hosts MAP: DIR/hosts/HOST)")
+    ap.add_argument("--insecure", action="store_true", help="render dds.security.enabled = false")
     a = ap.parse_args()
+    SECURITY.update({"enabled": not a.insecure, "keystore": os.path.abspath(a.keystore)})
     try:
         hm = load(a.hostmap)
         if a.check:

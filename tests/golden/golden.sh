@@ -26,11 +26,22 @@ done
 if [ ! -f "$REC" ]; then echo "golden: no recording $REC (tests/golden/refresh.sh): skipped"; exit 77; fi
 T=$(mktemp -d /tmp/kite_golden.XXXXXX)
 FAIL=0
+# Secured as a flight is (docs/security.md): the replay and the service under test
+# authenticate with a fresh keystore; the data (and so the comparison) is unchanged.
+# KITE_GOLDEN_INSECURE=1 replays without DDS Security.
+SEC=""
+if [ "${KITE_GOLDEN_INSECURE:-}" != "1" ]; then
+  python3 "$HERE/../../deploy/security/kite-keystore" init "$T/keystore" --bin "$BIN" >/dev/null ||
+    { echo "golden: kite-keystore init failed"; exit 1; }
+  SEC="--set dds.security.enabled=true --set dds.security.keystore=$T/keystore"
+fi
 
 lockstep() {  # $1 service, $2 inputs, $3 trigger, $4 output, $5 extra replay options
-  "$BIN/kite-$1" --log-level warn > "$T/$1.log" 2>&1 &
+  # shellcheck disable=SC2086
+  "$BIN/kite-$1" --log-level warn $SEC > "$T/$1.log" 2>&1 &
   S=$!
-  if "$BIN/kite-replay" "$REC" --lockstep --topics "$2" --lockstep-trigger "$3" \
+  # shellcheck disable=SC2086
+  if "$BIN/kite-replay" "$REC" $SEC --lockstep --topics "$2" --lockstep-trigger "$3" \
        --lockstep-output "$4" ${5:-} --compare --out "$T/$1_out.mcap" > "$T/$1_replay.out" 2>&1; then
     echo "golden $1: PASS ($(grep compare_equal "$T/$1_replay.out"))"
   else

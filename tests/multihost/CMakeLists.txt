@@ -17,7 +17,7 @@ if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
   # (77) until the kite-* executables are built and bind the `dds` config section.
   add_test(NAME multihost_system
            COMMAND ${_mh}/two_hosts_system.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 20)
-  set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 60 SKIP_RETURN_CODE 77)
+  set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 90 SKIP_RETURN_CODE 77)
 endif()
 
 # Host maps and systemd units: render every host of every shipped map, verify the units.

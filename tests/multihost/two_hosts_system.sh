@@ -43,13 +43,17 @@ if [ "${KITE_MH_INNER:-}" != "1" ]; then
     exit 77
   fi
 fi
-export KITE_MH_TIMEOUT=$((SECS + 35))
+export KITE_MH_TIMEOUT=$((SECS + 50))  # + the keystore (kite-keystore init)
 . "$(dirname "$(readlink -f "$0")")/netns_pair.sh"
 
 DOMAIN=$((40 + RANDOM % 150))
 PORT=$((20000 + RANDOM % 20000))
+# Secured (docs/security.md): one keystore for the map, each host gets only its own keys.
+python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" >/dev/null ||
+  { echo "FAIL: kite-keystore init"; exit 1; }
 for h in A B; do
-  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" || { echo "FAIL: render $h"; exit 1; }
+  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" --keystore "$OUT/keystore/hosts/$h" ||
+    { echo "FAIL: render $h"; exit 1; }
 done
 declare -A PID_OF
 # Real-time levers as deploy/kite-run --rt (RT_PLANS["pipeline"] there): the plant and

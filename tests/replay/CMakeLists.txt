@@ -28,5 +28,5 @@ find_program(KITE_REPLAY_IP_TOOL ip PATHS /usr/sbin /sbin)
 if(KITE_BUILD_TESTS AND TARGET kite-recorder AND TARGET kite-replay AND KITE_REPLAY_IP_TOOL)
   add_test(NAME replay_two_hosts
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_record.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
-  set_tests_properties(replay_two_hosts PROPERTIES LABELS integration TIMEOUT 90 SKIP_RETURN_CODE 77)
+  set_tests_properties(replay_two_hosts PROPERTIES LABELS integration TIMEOUT 110 SKIP_RETURN_CODE 77)
 endif()

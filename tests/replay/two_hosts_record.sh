@@ -22,11 +22,15 @@ if [ "${KITE_MH_INNER:-}" != "1" ]; then
   done
   [ -f "$IN" ] || { echo "SKIP: $IN missing"; exit 77; }
 fi
-export KITE_MH_TIMEOUT=60
+export KITE_MH_TIMEOUT=80  # + the keystore (kite-keystore init)
 . "$SRC/tests/multihost/netns_pair.sh"
 
+# Secured (docs/security.md): one keystore for the map, each host gets only its own keys.
+python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" >/dev/null ||
+  { echo "FAIL: kite-keystore init"; exit 1; }
 for h in A B; do
-  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" || { echo "FAIL: render $h"; exit 1; }
+  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" --keystore "$OUT/keystore/hosts/$h" ||
+    { echo "FAIL: render $h"; exit 1; }
 done
 DOMAIN=$((40 + RANDOM % 150))
 CFG="--config $SRC/config/default.yaml --set dds.domain_id=$DOMAIN --log-level info"
