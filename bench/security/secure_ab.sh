@@ -4,7 +4,8 @@
 # Per run: deploy/kite-run's summary.json (latency measurement -> steering/command p50/p99,
 # CPU per service) and the discovery time of a late subscriber (security_probe dump-state
 # started 8 s into the flight: participant creation to its first kite/state sample).
-# Prints one line per run and the medians per mode. Bounded: PAIRS x 2 flights.
+# PROBE_S (default 4): how long the late subscriber waits. Prints one line per run.
+# Bounded: PAIRS x 2 flights.
 set -u
 BIN=$1; SRC=$2; PAIRS=${3:-3}; SECS=${4:-30}; OUT=${5:-$(mktemp -d)}
 mkdir -p "$OUT"
@@ -17,7 +18,7 @@ for i in $(seq 1 "$PAIRS"); do
     dom=$((RANDOM % 150 + 20))
     if [ $mode = secured ]; then sec=(--keystore "$KS"); probe=(--keystore "$KS" --identity security_probe)
     else sec=(--insecure); probe=(); fi
-    (sleep 8; "$BIN/security_probe" dump-state --domain $dom --seconds 4 "${probe[@]}" \
+    (sleep 8; "$BIN/security_probe" dump-state --domain $dom --seconds "${PROBE_S:-4}" "${probe[@]}" \
       >/dev/null 2>"$d.probe") &
     python3 "$SRC/deploy/kite-run" --duration "$SECS" --domain-id $dom --out "$d" --bin "$BIN" \
       --quiet "${sec[@]}" 2>/dev/null

@@ -45,11 +45,12 @@ std::string prefix_text(const rtps::GuidPrefix_t& p) {
   return s.str();
 }
 
-// CN of an RFC 2253 subject "O=kite,CN=name" (or "CN=name,O=kite").
+// CN of a certificate subject: the identity token's dds.cert.sn is OpenSSL's one-line
+// form "/CN=name/O=kite" (measured, Fast DDS 2.9.1); RFC 2253 "O=kite,CN=name" works too.
 std::string common_name(const std::string& subject) {
   const auto at = subject.find("CN=");
   if (at == std::string::npos) return {};
-  const auto end = subject.find(',', at);
+  const auto end = subject.find_first_of(",/", at);
   return subject.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
 }
 

@@ -58,6 +58,12 @@ if not s["completed"] or s["crashed"]:
 # Normal spread of this scenario's path error (docs/security.md, unattacked runs).
 if s["path_error_rms_rad"] is None or s["path_error_rms_rad"] > 0.15:
     bad.append(f"path error rms {s['path_error_rms_rad']} above 0.15 rad")
+alarms = s.get("security_alarms", {})
+print(f"monitor: writers seen {alarms.get('writers_seen')}, unexpected {alarms.get('unexpected_writers')}, "
+      f"authentication failures {alarms.get('authentication_failures')}, security errors "
+      f"{alarms.get('security_errors')}")
+if sec.get("enabled") and alarms.get("unexpected_writers") != 0:
+    bad.append(f"the monitor named unexpected writers among our own services: {alarms.get('alarms')}")
 rogue = open(f"{t}/rogue.out").read()
 print("rogue:", rogue.strip().splitlines()[-1] if rogue.strip() else "(no output)")
 if "matched_readers steering/command=0 guidance/heading_command=0 kite/measurement=0" not in rogue:
