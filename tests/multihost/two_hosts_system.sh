@@ -51,8 +51,11 @@ PORT=$((20000 + RANDOM % 20000))
 # Secured (docs/security.md): one keystore for the map, each host gets only its own keys.
 python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" >/dev/null ||
   { echo "FAIL: kite-keystore init"; exit 1; }
+# KITE_MH_INSECURE=1: render without DDS Security (for comparisons).
 for h in A B; do
-  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" --keystore "$OUT/keystore/hosts/$h" ||
+  SEC_ARG=(--keystore "$OUT/keystore/hosts/$h")
+  [ "${KITE_MH_INSECURE:-}" = 1 ] && SEC_ARG=(--insecure)
+  python3 "$SRC/deploy/hosts/render.py" "$MAP" $h --out-dir "$OUT/$h" "${SEC_ARG[@]}" ||
     { echo "FAIL: render $h"; exit 1; }
 done
 declare -A PID_OF
