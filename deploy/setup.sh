@@ -13,6 +13,7 @@ PKGS=(
   python3 python3-matplotlib python3-numpy
   clang-format clang-tidy iproute2 util-linux procps
   libboost-dev chromium
+  openssl libssl-dev tcpdump  # DDS Security: kite-keystore, the keystore checks, the capture test
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -80,9 +80,11 @@ struct ServiceSpec {
   // Optional: adds service-specific options to the parser; the values must be bound to
   // variables that outlive run_service (e.g. captured by the factory).
   std::function<void(CLI::App&)> add_options;
-  // Whether the node creates a DDS participant: then dds.allowed_addresses is also checked
-  // against this host's interfaces (config::check_host_addresses), a config error (exit 2)
-  // naming the address. False for tools that only read the configuration (kite-version).
+  // Whether the node creates a DDS participant (whose identity is `name`): then
+  // dds.allowed_addresses is also checked against this host's interfaces
+  // (config::check_host_addresses) and, with dds.security.enabled, its keystore files are
+  // checked before configure; each a config error (exit 2) naming the address or the file.
+  // False for tools that only read the configuration (kite-version).
   bool uses_dds = true;
 };
 

@@ -6,13 +6,16 @@
 //
 // Outputs: --csv FILE  time series, one row per sim/truth sample (header: see kCsvHeader)
 //          --events FILE  one line per event: "<wall_ns> <kind> <details>", kinds
-//                   mode (steering mode change), health (service state change), start
+//                   mode (steering mode change), health (service state change), start,
+//                   security (DiscoveryWatch: unexpected writer, authentication or
+//                   access-control failure; also in the summary's "security")
 //          --summary FILE  JSON written at exit (see write_summary), and a snapshot of it
 //                   (final: false) once a second, so that a monitor that is killed leaves
 //                   its figures up to the last second behind (deploy/kite-run restarts the
 //                   monitor and merges the summaries of its lives, the gap stated)
 // Runs for --duration seconds (0: until SIGTERM).
 #include "dds/data_waiter.hpp"
+#include "dds/discovery_watch.hpp"
 #include "dds/messages.hpp"
 #include "dds/stamp.hpp"
 #include "model/kinematics.hpp"
@@ -84,7 +87,9 @@ class MonitorNode : public kite::service::Node {
   explicit MonitorNode(const kite::service::ServiceContext& ctx) : log_(ctx.logger) {}
 
   std::string configure(const kite::config::SystemConfig& config) override {
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "monitor");
+    // The security alarm: unexpected writers, authentication and access-control failures.
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "monitor",
+                                            &watch_);
     if (!p) return p.error();
     participant_ = std::move(*p);
     namespace d = kite::dds;
@@ -148,6 +153,7 @@ class MonitorNode : public kite::service::Node {
     take_health();
     take_steering();
     take_truth();
+    take_security();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_snapshot_ >= std::chrono::seconds(1)) {
       // The csv and events up to here, and the summary that covers them.
@@ -175,6 +181,14 @@ class MonitorNode : public kite::service::Node {
     if (events_ == nullptr) return;
     std::fprintf(events_, "%llu %s %s\n", static_cast<unsigned long long>(kite::dds::now_ns()),
                  kind, text.c_str());
+  }
+
+  void take_security() {
+    for (const auto& e : watch_.take_events()) {
+      log_->warn("security alarm: {} {}", e.kind, e.text);
+      event("security", e.kind + " " + e.text);
+      if (security_alarms_.size() < 100) security_alarms_.push_back(e.kind + " " + e.text);
+    }
   }
 
   void take_health() {
@@ -352,6 +366,13 @@ class MonitorNode : public kite::service::Node {
                            {"fault", mode_counts_[kite_msgs::STEERING_FAULT]},
                            {"starting", mode_counts_[kite_msgs::STEERING_STARTING]}};
     j["services"] = svcs;
+    const auto sc = watch_.counts();
+    j["security"] = {{"writers_seen", sc.writers_seen},
+                     {"unexpected_writers", sc.unexpected_writers},
+                     {"unknown_topics", sc.unknown_topics},
+                     {"authentication_failures", sc.authentication_failures},
+                     {"security_errors", sc.security_errors},
+                     {"alarms", security_alarms_}};
     const std::string tmp = g_opt.summary + ".tmp";
     {
       std::ofstream f(tmp);
@@ -372,6 +393,7 @@ class MonitorNode : public kite::service::Node {
   };
 
   std::shared_ptr<spdlog::logger> log_;
+  kite::dds::DiscoveryWatch watch_;  // declared before participant_: outlives it
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>> health_r_;
   std::unique_ptr<kite::dds::SteeringCommandReader> steer_r_;
@@ -387,6 +409,7 @@ class MonitorNode : public kite::service::Node {
   std::chrono::steady_clock::time_point last_snapshot_;
   std::FILE* csv_ = nullptr;
   std::FILE* events_ = nullptr;
+  std::vector<std::string> security_alarms_;
   std::map<std::string, ServiceSeen> services_;
   std::string frames_text_;
   std::vector<double> latency_us_;
