@@ -94,7 +94,7 @@ struct SystemConfig {
   tracking::SmithSettings smith;
   cascade::CascadeSettings cascade;
   dds::DdsSettings dds;
-  viewer::ViewerSettings viewer;  // kite-viewer only (services/viewer)
+  viewer::ViewerSettings viewer;     // kite-viewer only (services/viewer)
   hwlink::LinkSettings acquisition;  // the hardware-link receiver (sensor_acquisition)
 
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
