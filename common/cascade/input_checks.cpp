@@ -37,7 +37,9 @@ std::string state_error(const KiteStateMsg& s) {
   if (!std::isfinite(s.theta_dot) || !std::isfinite(s.phi_dot) || !std::isfinite(s.r_dot)) {
     return "a rate is not finite";
   }
-  if (!in(s.quality, 0.0, 1.0)) return range("quality", s.quality, "in [0, 1]");
+  if (!in(static_cast<double>(s.quality), 0.0, 1.0)) {
+    return range("quality", static_cast<double>(s.quality), "in [0, 1]");
+  }
   if (s.status > kEstimateInvalid) return range("status", s.status, "an ESTIMATE_* value");
   return {};
 }

@@ -694,8 +694,9 @@ void find_duplicates(const YAML::Node& map, const std::string& path,
 void note_sources(const YAML::Node& n, const std::string& path, const std::string& source,
                   std::map<std::string, std::string>* sources) {
   if (n.IsMap() && n.size() > 0) {
-    for (const auto& kv : n)
+    for (const auto& kv : n) {
       note_sources(kv.second, join_key(path, kv.first.Scalar()), source, sources);
+    }
     return;
   }
   // A value replacing a section replaces its leaves' sources too.

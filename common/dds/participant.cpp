@@ -156,9 +156,11 @@ std::string check_security_qos(const fdds::DomainParticipantQos& q, const Securi
                                const std::string& name) {
   if (!sec.enabled) return {};
   const auto& props = q.properties().properties();
-  for (const auto& [k, v] : security_properties(sec, name)) {
+  for (const auto& kv : security_properties(sec, name)) {
+    const std::string& k = kv.first;
+    const std::string& v = kv.second;
     const auto it = std::find_if(props.begin(), props.end(),
-                                 [&](const rtps::Property& p) { return p.name() == k; });
+                                 [&k](const rtps::Property& p) { return p.name() == k; });
     if (it == props.end() || it->value() != v) {
       return "dds.security.enabled is true but the participant's property " + k + " is " +
              (it == props.end() ? std::string("missing") : "'" + it->value() + "'");
