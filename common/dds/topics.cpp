@@ -77,7 +77,8 @@ fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
   if (spec.kind == TopicKind::kPeriodic && q.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
     // A lost sample can only be repaired before the next one replaces it (keep-last 1):
     // announce every period, answer a NACK at once, never block the writer.
-    q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(static_cast<long double>(s.period_s));
+    q.reliable_writer_qos().times.heartbeatPeriod =
+        Duration_t(static_cast<long double>(s.period_s));
     q.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
     q.reliability().max_blocking_time = Duration_t(0, 0);
   }
