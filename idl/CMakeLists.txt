@@ -15,6 +15,7 @@ set(KITE_IDL_FILES
   tracking_limits.idl
   heading_command.idl
   steering_command.idl
+  hold_plan.idl
   sim_truth.idl
   health.idl)
 

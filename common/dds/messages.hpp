@@ -10,6 +10,7 @@
 #include "kite_msgs/headerPubSubTypes.h"
 #include "kite_msgs/heading_commandPubSubTypes.h"
 #include "kite_msgs/healthPubSubTypes.h"
+#include "kite_msgs/hold_planPubSubTypes.h"
 #include "kite_msgs/kite_statePubSubTypes.h"
 #include "kite_msgs/measurementPubSubTypes.h"
 #include "kite_msgs/model_parametersPubSubTypes.h"
@@ -38,6 +39,8 @@ using SteeringCommandWriter =
     Writer<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
 using SteeringCommandReader =
     Reader<kite_msgs::SteeringCommand, kite_msgs::SteeringCommandPubSubType>;
+using HoldPlanWriter = Writer<kite_msgs::HoldPlan, kite_msgs::HoldPlanPubSubType>;
+using HoldPlanReader = Reader<kite_msgs::HoldPlan, kite_msgs::HoldPlanPubSubType>;
 using SimTruthWriter = Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>;
 using SimTruthReader = Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>;
 using HealthWriter = Writer<kite_msgs::Health, kite_msgs::HealthPubSubType>;
@@ -45,8 +48,9 @@ using HealthReader = Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>;
 
 // Bounds of the IDL sequences. fastddsgen 2.3 does NOT enforce them when serialising:
 // producers must stay within them (readers of a bounded type may drop larger samples).
-inline constexpr std::size_t kMaxPathPoints = 4096;  // ReferencePath.points
-inline constexpr std::size_t kMaxHorizon = 128;      // HeadingCommand sequences
-inline constexpr std::size_t kMaxHealthTopics = 16;  // Health.deadlines
+inline constexpr std::size_t kMaxPathPoints = 4096;    // ReferencePath.points
+inline constexpr std::size_t kMaxHorizon = 128;        // HeadingCommand sequences
+inline constexpr std::size_t kMaxHealthTopics = 16;    // Health.deadlines
+inline constexpr std::size_t kMaxHoldPlanPoints = 96;  // HoldPlan.delta
 
 }  // namespace kite::dds

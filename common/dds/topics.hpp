@@ -6,6 +6,7 @@
 // keep-last 1, deadline | | kite/state               | kite_msgs::KiteState       | periodic | " |
 // | guidance/heading_command | kite_msgs::HeadingCommand  | periodic |                 " | |
 // steering/command         | kite_msgs::SteeringCommand | periodic |                 " | |
+// steering/hold_plan       | kite_msgs::HoldPlan        | periodic |                 " | |
 // sim/truth                | kite_msgs::SimTruth        | periodic |                 " | |
 // model/parameters         | kite_msgs::ModelParameters | config   | reliable, transient-local,
 // keep-last 1 | | guidance/reference_path  | kite_msgs::ReferencePath   | config   | " | |
@@ -54,12 +55,14 @@ inline constexpr TopicSpec kHeadingCommand{"guidance/heading_command", "kite_msg
                                            TopicKind::kPeriodic};
 inline constexpr TopicSpec kSteeringCommand{"steering/command", "kite_msgs::SteeringCommand",
                                             TopicKind::kPeriodic};
+inline constexpr TopicSpec kHoldPlan{"steering/hold_plan", "kite_msgs::HoldPlan",
+                                     TopicKind::kPeriodic};
 inline constexpr TopicSpec kSimTruth{"sim/truth", "kite_msgs::SimTruth", TopicKind::kPeriodic};
 inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKind::kHealth};
 
-inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kModelParameters,
-                                           kReferencePath,   kTrackingLimits, kHeadingCommand,
-                                           kSteeringCommand, kSimTruth,       kHealth};
+inline constexpr TopicSpec kAllTopics[] = {
+    kMeasurement,    kKiteState,       kModelParameters, kReferencePath, kTrackingLimits,
+    kHeadingCommand, kSteeringCommand, kHoldPlan,        kSimTruth,      kHealth};
 
 // Looks a topic up by name; nullptr if it is not one of ours.
 const TopicSpec* find_topic(const char* name);

@@ -122,6 +122,12 @@ double SmithPredictor::acting_increment(int periods_ago) const noexcept {
   return (1.0 - part) * at(age) + part * at(age + 1);
 }
 
+double SmithPredictor::applied_increment(int age) const noexcept {
+  const int cap = static_cast<int>(inc_.size());
+  if (age < 0 || age >= cap) return 0.0;
+  return inc_[static_cast<std::size_t>((head_ - age + cap) % cap)];
+}
+
 double SmithPredictor::acting_increments(int n) const noexcept {
   double sum = 0.0;
   for (int p = 0; p < n; ++p) sum += acting_increment(p);

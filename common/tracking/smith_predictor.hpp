@@ -98,6 +98,12 @@ class SmithPredictor {
   // periods_ago = 0 .. n-1.
   double acting_increment(int periods_ago) const noexcept;
 
+  // Heading increment [rad] K_j Ts delta_j of the input applied `age` steps ago (0: the last
+  // step's input), as recorded; 0 beyond the buffer (t_d_max). After a step, ages
+  // 0 .. delay_samples() - 1 are the inputs sent but not yet acting on the model plant
+  // (the hold plan, hold_plan.hpp, starts from them).
+  double applied_increment(int age) const noexcept;
+
   // Clears the input history (plant at rest, delta = 0).
   void reset() noexcept;
 
@@ -109,6 +115,7 @@ class SmithPredictor {
   std::uint64_t saturated_steps() const noexcept { return saturated_; }
   std::uint64_t rejected_inputs() const noexcept { return rejected_; }
   const SmithParams& parameters() const noexcept { return params_; }
+  const SmithSettings& settings() const noexcept { return settings_; }
   double gain_in_use() const noexcept { return c0_; }  // [m/rad] C0 while ramping
 
  private:

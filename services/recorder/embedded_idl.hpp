@@ -24,6 +24,7 @@ inline const char* idl_file_of(const std::string& type_name) {
       {"kite_msgs::TrackingLimits", "tracking_limits.idl"},
       {"kite_msgs::HeadingCommand", "heading_command.idl"},
       {"kite_msgs::SteeringCommand", "steering_command.idl"},
+      {"kite_msgs::HoldPlan", "hold_plan.idl"},
       {"kite_msgs::SimTruth", "sim_truth.idl"},
       {"kite_msgs::Health", "health.idl"},
   };

@@ -216,10 +216,11 @@ const TypeOps* find_type_ops(const std::string& type_name) {
   static const Ops<HeadingCommand, HeadingCommandPubSubType> heading("kite_msgs::HeadingCommand");
   static const Ops<SteeringCommand, SteeringCommandPubSubType> steering(
       "kite_msgs::SteeringCommand");
+  static const Ops<HoldPlan, HoldPlanPubSubType> hold("kite_msgs::HoldPlan");
   static const Ops<SimTruth, SimTruthPubSubType> truth("kite_msgs::SimTruth");
   static const Ops<Health, HealthPubSubType> health("kite_msgs::Health");
   static const TypeOps* const all[] = {&measurement, &state,    &params, &path,  &limits,
-                                       &heading,     &steering, &truth,  &health};
+                                       &heading,     &steering, &hold,   &truth, &health};
   for (const TypeOps* o : all) {
     if (type_name == o->type_name()) return o;
   }
