@@ -175,6 +175,7 @@ sim:  # common/sim/sim_settings.hpp, docs/kite-model.md; a scenario file overrid
     lag_time_constant_s: 0.15
     max_delta_m: 1
     max_rate_mps: 3
+    command_timeout_s: 0.03  # [s] then the actuator follows steering/hold_plan; 0: off
   winch:
     enabled: true
     model: linear

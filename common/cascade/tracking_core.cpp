@@ -135,6 +135,18 @@ void TrackingCore::propagate(PredictedState* p, std::uint64_t to_ns) const noexc
   p->stamp_ns += static_cast<std::uint64_t>(n) * ts_ns;
 }
 
+bool TrackingCore::hold_plan(tracking::HoldPlan* out) const noexcept {
+  if (!have_anchor_) {
+    out->points = 0;
+    return false;
+  }
+  tracking::HoldPlanStart start;
+  start.gamma = gamma_used_;
+  start.gravity_turn = c_gravity_ * std::cos(pred_.theta);
+  start.safe_heading = cascade_.safe_heading_rad;
+  return tracking::compute_hold_plan(smith_, start, out);
+}
+
 const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteStateMsg* state,
                                              const HeadingCommandMsg* command) noexcept {
   const double ts = cascade_.ts;
@@ -220,6 +232,7 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
   const bool real = age < 0.5 * ts;
   predicting_ = !real;
   const double gamma_used = model::wrap_pi(pred_.gamma + blend_);
+  gamma_used_ = gamma_used;
   blend_ = blend_ > 0.0 ? std::max(0.0, blend_ - blend_step_) : std::min(0.0, blend_ + blend_step_);
   if (age > cascade_.state_fault_s) {
     // Sustained outage: the safe mode, neutral steering reached at the rate bound.

@@ -41,6 +41,7 @@
 
 #include "cascade/cascade_settings.hpp"
 #include "cascade/messages.hpp"
+#include "tracking/hold_plan.hpp"
 #include "tracking/smith_predictor.hpp"
 
 #include <string>
@@ -93,6 +94,12 @@ class TrackingCore {
   const PredictedState& predicted() const noexcept { return pred_; }
   double gravity_turn() const noexcept { return c_gravity_; }  // [rad/s] fitted c_g
 
+  // The hold plan of the steering just output (steering/hold_plan): from the heading steered
+  // on this cycle, the predictor's pending inputs and the fitted gravity turn at the
+  // predicted elevation, to the safe heading (tracking/hold_plan.hpp). False (no plan) before
+  // the first usable state. Call after step(); allocation-free.
+  bool hold_plan(tracking::HoldPlan* out) const noexcept;
+
  private:
   bool accept_state(std::uint64_t now_ns, const KiteStateMsg& s, bool count) noexcept;
   bool accept_command(std::uint64_t now_ns, const HeadingCommandMsg& c) noexcept;
@@ -125,6 +132,7 @@ class TrackingCore {
   double gamma_fallback_ = 0.0;   // heading command of the safe fallback while turning
   bool fallback_turning_ = false;
   double last_gamma_cmd_ = 0.0;  // [rad] heading tracked in the previous cycle
+  double gamma_used_ = 0.0;      // [rad] heading steered on in the last step (with the blend)
   SteeringCommandMsg out_;
 };
 

@@ -94,6 +94,7 @@ std::string SimSettings::validate() const {
   c.range("actuator.lag_time_constant_s", actuator.lag_time_constant_s, 0.005, 2.0);
   c.range("actuator.max_delta_m", actuator.max_delta_m, 0.0, 5.0, true);
   c.range("actuator.max_rate_mps", actuator.max_rate_mps, 0.0, 100.0, true);
+  c.range("actuator.command_timeout_s", actuator.command_timeout_s, 0.0, 10.0);
 
   c.one_of("winch.model", winch.model, "linear", "sqrt");
   c.range("winch.force_offset_n", winch.force_offset_n, 0.0, 1e6);

@@ -93,6 +93,10 @@ struct ActuatorSettings {
   double lag_time_constant_s = 0.15;  // [s] first-order lag of the steering response
   double max_delta_m = 1.0;           // [m] |delta| saturation
   double max_rate_mps = 3.0;          // [m/s] |d delta/dt| limit
+  // Silence of steering/command after which the controller follows the latest
+  // steering/hold_plan (sim/command_hold.hpp, docs/hardware-link.md); 0: off, the last
+  // command is held for ever. Default: 3 periods, so one or two lost commands change nothing.
+  double command_timeout_s = 0.03;  // [s]
 };
 
 // Winch: reel-out speed set from the low-pass filtered line force,
@@ -202,6 +206,7 @@ void for_each_field(Settings& s, F&& f) {
   f("actuator.lag_time_constant_s", s.actuator.lag_time_constant_s);
   f("actuator.max_delta_m", s.actuator.max_delta_m);
   f("actuator.max_rate_mps", s.actuator.max_rate_mps);
+  f("actuator.command_timeout_s", s.actuator.command_timeout_s);
   f("winch.enabled", s.winch.enabled);
   f("winch.model", s.winch.model);
   f("winch.force_offset_n", s.winch.force_offset_n);

@@ -52,6 +52,7 @@ sim:
     lag_time_constant_s: 0.15
     max_delta_m: 1.0
     max_rate_mps: 3.0
+    command_timeout_s: 0.03       # then the actuator follows steering/hold_plan; 0: off
   winch:
     enabled: true
     model: linear                # v = 5e-5 (F - 4000 N), clamped to [0, 2] m/s

@@ -1,5 +1,7 @@
 // kite-kite_sim: the plant in real time (README.md). Every 10 ms (absolute ticks, or
-// faster with --rate) it applies the latest steering/command delta, advances the physical
+// faster with --rate) it applies the latest steering/command delta (or, after
+// sim.actuator.command_timeout_s without one, the latest steering/hold_plan: common/sim
+// CommandHold), advances the physical
 // plant (common/sim), sends one hardware-link frame (common/hwlink, docs/hardware-link.md)
 // over UDP to 127.0.0.1:--udp-port and publishes sim/truth.
 #include "dds/messages.hpp"
@@ -7,7 +9,9 @@
 #include "hwlink/frame.hpp"
 #include "service/cli_checks.hpp"
 #include "service/service.hpp"
+#include "sim/command_hold.hpp"
 #include "sim/kite_plant.hpp"
+#include "svc_common/convert.hpp"
 #include "svc_common/health.hpp"
 #include "svc_common/runtime.hpp"
 
@@ -50,6 +54,7 @@ class SimNode : public kite::service::Node {
     std::string err;
     plant_ = kite::sim::KitePlant::create(config.sim, &err);
     if (!plant_) return "sim settings: " + err;
+    hold_.emplace(config.sim.actuator, config.sim.initial.delta_m);
     kite::svc::apply_realtime(g_opt.rt, *log_);
     auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "kite_sim");
     if (!p) return p.error();
@@ -57,6 +62,11 @@ class SimNode : public kite::service::Node {
     auto cmd = kite::dds::SteeringCommandReader::create(*participant_, kite::dds::kSteeringCommand);
     if (!cmd) return cmd.error();
     cmd_ = std::move(*cmd);
+    auto plan = kite::dds::HoldPlanReader::create(
+        *participant_, kite::dds::kHoldPlan, kite::dds::ReaderMode::kLatestBox,
+        [](kite_msgs::HoldPlan& m) { kite::svc::reserve_bounds(m); });
+    if (!plan) return plan.error();
+    plan_ = std::move(*plan);
     auto truth = kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>::create(
         *participant_, kite::dds::kSimTruth);
     if (!truth) return truth.error();
@@ -98,10 +108,31 @@ class SimNode : public kite::service::Node {
                                     wall_period * static_cast<double>(tick_));
     std::this_thread::sleep_until(due);
     health_.cycle_begin();
-    // Actuator input: the latest steering command (held when none arrives).
+    // Actuator input: the latest steering command; when none has come for
+    // command_timeout_s, the latest hold plan (docs/hardware-link.md).
+    const uint64_t now = t0_stamp_ + static_cast<uint64_t>(plant_->time_ns());
     bool fresh = false;
+    if (const auto* p = plan_->latest(&fresh); p != nullptr && fresh) {
+      hold_->set_plan(p->header().stamp_ns(), p->period(), p->delta().data(),
+                      static_cast<int>(p->delta().size()));
+    }
     if (const auto* c = cmd_->latest(&fresh); c != nullptr && fresh) {
-      if (!plant_->set_command(c->delta())) ++rejected_commands_;
+      if (std::isfinite(c->delta())) {
+        hold_->on_command(now, c->delta());
+      } else {
+        ++rejected_commands_;
+      }
+    }
+    plant_->set_command(hold_->output(now));
+    if (hold_->holding() != holding_) {
+      holding_ = hold_->holding();
+      if (holding_) {
+        log_->warn("no steering/command within sim.actuator.command_timeout_s: following {}",
+                   hold_->has_plan() ? "the hold plan" : "no plan: the last command is held");
+      } else {
+        log_->info("steering/command back: following it ({} ticks on the plan so far)",
+                   hold_->stats().hold_ticks);
+      }
     }
     plant_->step(ts_);
     const kite::sim::SensorSample s = plant_->sample();
@@ -221,6 +252,9 @@ class SimNode : public kite::service::Node {
   std::optional<kite::sim::KitePlant> plant_;
   std::unique_ptr<kite::dds::Participant> participant_;
   std::unique_ptr<kite::dds::SteeringCommandReader> cmd_;
+  std::unique_ptr<kite::dds::HoldPlanReader> plan_;
+  std::optional<kite::sim::CommandHold> hold_;
+  bool holding_ = false;
   std::unique_ptr<kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>> truth_w_;
   kite::svc::HealthReporter health_;
   kite_msgs::SimTruth truth_;

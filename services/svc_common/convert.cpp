@@ -1,5 +1,7 @@
 #include "svc_common/convert.hpp"
 
+#include <algorithm>
+
 namespace kite::svc {
 
 void reserve_bounds(kite_msgs::HeadingCommand& m) {
@@ -9,6 +11,7 @@ void reserve_bounds(kite_msgs::HeadingCommand& m) {
   m.du_opt().reserve(128);
 }
 void reserve_bounds(kite_msgs::ReferencePath& m) { m.points().reserve(4096); }
+void reserve_bounds(kite_msgs::HoldPlan& m) { m.delta().reserve(dds::kMaxHoldPlanPoints); }
 
 void to_msg(const kite_msgs::Header& in, cascade::Header* out) {
   out->stamp_ns = in.stamp_ns();
@@ -248,6 +251,16 @@ void to_idl(const cascade::SteeringCommandMsg& in, kite_msgs::SteeringCommand* o
   out->mode(in.mode);
   out->gamma_cmd(in.gamma_cmd);
   out->gamma_predicted(in.gamma_predicted);
+}
+
+void to_idl(const tracking::HoldPlan& in, const kite_msgs::Header& header,
+            kite_msgs::HoldPlan* out) {
+  out->header(header);
+  out->period(in.period_s);
+  const int n = std::min<int>(in.points, static_cast<int>(dds::kMaxHoldPlanPoints));
+  out->delta().assign(in.delta.begin(), in.delta.begin() + std::max(n, 0));
+  out->gamma_start(in.gamma_start);
+  out->gamma_end(in.gamma_end);
 }
 
 }  // namespace kite::svc

@@ -11,11 +11,13 @@
 
 #include "cascade/messages.hpp"
 #include "dds/messages.hpp"
+#include "tracking/hold_plan.hpp"
 
 namespace kite::svc {
 
 void reserve_bounds(kite_msgs::HeadingCommand& m);
 void reserve_bounds(kite_msgs::ReferencePath& m);
+void reserve_bounds(kite_msgs::HoldPlan& m);
 
 void to_msg(const kite_msgs::Header& in, cascade::Header* out);
 void to_idl(const cascade::Header& in, kite_msgs::Header* out);
@@ -45,6 +47,10 @@ void to_msg(const kite_msgs::HeadingCommand& in, const planner::ReferencePath* p
 
 void to_msg(const kite_msgs::SteeringCommand& in, cascade::SteeringCommandMsg* out);
 void to_idl(const cascade::SteeringCommandMsg& in, kite_msgs::SteeringCommand* out);
+// The plan of the steering command `header` (steering/hold_plan); no allocation once the
+// sequence is reserved (reserve_bounds).
+void to_idl(const tracking::HoldPlan& in, const kite_msgs::Header& header,
+            kite_msgs::HoldPlan* out);
 
 }  // namespace kite::svc
 

@@ -4,6 +4,8 @@
 // and on which stamp to step) and kite::cascade::TrackingCore (the ladder of fallbacks).
 // Data-driven from kite/state (the critical path acquisition -> estimator -> tracking loop);
 // it never waits for guidance: it takes the latest guidance/heading_command from a LatestBox.
+// With each steering/command it publishes the hold plan (steering/hold_plan) the actuator
+// follows if the commands stop.
 #include "cascade/tracking_core.hpp"
 #include "cascade/tracking_watchdog.hpp"
 #include "dds/data_waiter.hpp"
@@ -65,6 +67,10 @@ class TrackingNode : public kite::service::Node {
     auto w = d::SteeringCommandWriter::create(*participant_, d::kSteeringCommand);
     if (!w) return w.error();
     steer_w_ = std::move(*w);
+    auto hw = d::HoldPlanWriter::create(*participant_, d::kHoldPlan);
+    if (!hw) return hw.error();
+    hold_w_ = std::move(*hw);
+    kite::svc::reserve_bounds(hold_idl_);
     if (auto e = waiter_.add(*state_r_); !e.empty()) return e;
     if (auto e = health_.configure(*participant_, "tracking_loop"); !e.empty()) return e;
     health_.watch(*state_r_);
@@ -72,6 +78,8 @@ class TrackingNode : public kite::service::Node {
     health_.watch(*cmd_r_);
     auto* sw = steer_w_.get();
     health_.watch_writer(d::kSteeringCommand.name, [sw] { return sw->missed_deadlines(); });
+    auto* hwp = hold_w_.get();
+    health_.watch_writer(d::kHoldPlan.name, [hwp] { return hwp->missed_deadlines(); });
     prev_wall_ = std::chrono::steady_clock::now();
     return {};
   }
@@ -133,6 +141,11 @@ class TrackingNode : public kite::service::Node {
         core_->step(now, have_state_ ? &state_ : nullptr, have_cmd_ ? &cmd_ : nullptr);
     kite::svc::to_idl(out, &steer_);
     steer_w_->write(steer_);
+    // What the actuator steers if this is the last command (docs/hardware-link.md).
+    if (core_->hold_plan(&plan_)) {
+      kite::svc::to_idl(plan_, steer_.header(), &hold_idl_);
+      hold_w_->write(hold_idl_);
+    }
     health_.cycle_end();
     if (out.mode != out_mode_ || steps_ == 0)
       log_->info("mode {}", c::steering_mode_name(out.mode));
@@ -170,6 +183,7 @@ class TrackingNode : public kite::service::Node {
   std::unique_ptr<kite::dds::TrackingLimitsReader> limits_r_;
   std::unique_ptr<kite::dds::ModelParametersReader> params_r_;
   std::unique_ptr<kite::dds::SteeringCommandWriter> steer_w_;
+  std::unique_ptr<kite::dds::HoldPlanWriter> hold_w_;
   kite::dds::DataWaiter waiter_;
   kite::svc::HealthReporter health_;
   kite::svc::PathStore paths_;
@@ -179,6 +193,8 @@ class TrackingNode : public kite::service::Node {
   c::ModelParametersMsg params_;
   c::TrackingLimitsMsg limits_;
   kite_msgs::SteeringCommand steer_;
+  kite::tracking::HoldPlan plan_;
+  kite_msgs::HoldPlan hold_idl_;
   bool have_state_ = false;
   bool have_cmd_ = false;
   std::uint8_t out_mode_ = c::kSteeringFault;
