@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "dds/participant.hpp"
+#include "dds/topics.hpp"
 #include "mcap/idl.hpp"
 #include "mcap/reader.hpp"
 #include "mcap/writer.hpp"
@@ -158,7 +160,7 @@ TEST(Recorder, RecordsEverySampleWithSchemasAndQos) {
   EXPECT_EQ(*seqs.begin(), 0u);
   EXPECT_EQ(*seqs.rbegin(), static_cast<uint64_t>(n - 1));
   // Every registry topic has a channel; every schema is self-contained omgidl.
-  EXPECT_EQ(r.channels().size(), 9u);
+  EXPECT_EQ(r.channels().size(), std::size(kite::dds::kAllTopics));
   for (const auto& [id, s] : r.schemas()) {
     EXPECT_EQ(s.encoding, "omgidl");
     mc::idl::TypeLibrary lib;
