@@ -9,10 +9,10 @@
 // Example (mpc_guidance shell):
 //
 //   using StateReader = kite::dds::Reader<kite_msgs::KiteState, kite_msgs::KiteStatePubSubType>;
-//   using CmdWriter = kite::dds::Writer<kite_msgs::HeadingCommand,
-//   kite_msgs::HeadingCommandPubSubType>; auto state = StateReader::create(participant,
-//   kite::dds::kKiteState, kite::dds::ReaderMode::kWait); auto cmd = CmdWriter::create(participant,
-//   kite::dds::kHeadingCommand); if (!state || !cmd) { ...error()...; return 1; }
+//   using CmdWriter = kite::dds::Writer<kite_msgs::HeadingCommand, kite_msgs::HeadingCommandPubSubType>;
+//   auto state = StateReader::create(participant, kite::dds::kKiteState, kite::dds::ReaderMode::kWait);
+//   auto cmd = CmdWriter::create(participant, kite::dds::kHeadingCommand);
+//   if (!state || !cmd) { ...error()...; return 1; }
 //   kite::dds::DataWaiter waiter;
 //   waiter.add(**state);
 //   kite_msgs::KiteState s;                       // preallocated

@@ -2,8 +2,10 @@
 // layer return it instead of throwing, so a service can print the message and exit
 // non-zero before it runs.
 //
-//   kite::dds::Result<int> parse(...) { if (bad) return kite::dds::Error{"x: must be > 0"}; return
-//   3; } auto r = parse(...); if (!r) { spdlog::error("{}", r.error()); return 1; } use(*r);
+//   kite::dds::Result<int> parse(...) { if (bad) return kite::dds::Error{"x: must be > 0"}; return 3; }
+//   auto r = parse(...);
+//   if (!r) { spdlog::error("{}", r.error()); return 1; }
+//   use(*r);
 #pragma once
 
 #include <cassert>

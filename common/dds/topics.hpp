@@ -3,19 +3,21 @@
 // Writers (who may publish, the permissions documents are generated from it): see the
 // `writers` column of each TopicSpec below.
 //
-// | topic                    | type                       | kind     | QoS |
-// |--------------------------|----------------------------|----------|--------------------------------------|
-// | kite/measurement         | kite_msgs::Measurement     | periodic | best effort, volatile,
-// keep-last 1, deadline | | kite/state               | kite_msgs::KiteState       | periodic | " |
-// | guidance/heading_command | kite_msgs::HeadingCommand  | periodic |                 " | |
-// steering/command         | kite_msgs::SteeringCommand | periodic |                 " | |
-// steering/hold_plan       | kite_msgs::HoldPlan        | periodic |                 " | |
-// sim/truth                | kite_msgs::SimTruth        | periodic |                 " | |
-// model/parameters         | kite_msgs::ModelParameters | config   | reliable, transient-local,
-// keep-last 1 | | guidance/reference_path  | kite_msgs::ReferencePath   | config   | " | |
-// guidance/limits          | kite_msgs::TrackingLimits  | config   |                 " | |
-// system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last
-// 10     |
+// | topic                    | type                       | kind     | QoS                                          |
+// |--------------------------|----------------------------|----------|----------------------------------------------|
+// | kite/measurement         | kite_msgs::Measurement     | periodic | best effort, volatile, keep-last 1, deadline |
+// | kite/state               | kite_msgs::KiteState       | periodic |                      "                       |
+// | guidance/heading_command | kite_msgs::HeadingCommand  | periodic |                      "                       |
+// | steering/command         | kite_msgs::SteeringCommand | periodic |                      "                       |
+// | steering/hold_plan       | kite_msgs::HoldPlan        | periodic |                      "                       |
+// | sim/truth                | kite_msgs::SimTruth        | periodic |                      "                       |
+// | model/parameters         | kite_msgs::ModelParameters | config   | reliable, transient-local, keep-last 1       |
+// | guidance/reference_path  | kite_msgs::ReferencePath   | config   |                      "                       |
+// | guidance/limits          | kite_msgs::TrackingLimits  | config   |                      "                       |
+// | system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last 10             |
+//
+// A periodic topic named in dds.reliable_topics is sent reliable instead (keep-last 1,
+// heartbeat every period; docs/dds.md has the measured comparison).
 //
 // Periodic deadline: readers request DdsSettings::deadline_ms() (16 ms by default for a
 // 10 ms period: 15 ms effective, see settings.hpp), writers offer the same value

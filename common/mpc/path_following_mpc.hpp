@@ -10,10 +10,9 @@
 // QP (10) with chi_i = xi_hat_{k+d+i} - xi*_{l+i}, u_i = gamma_cmd_{k+i} - gamma*_{l+i}:
 //   A_i = df_d/dxi(xi*_{l+i}, gamma*_{l+i}), B_i = df_d/dgamma(...), chi_0 = xi_hat_{k+d} - xi*_l
 //   u_i in [-l_m - gamma*_{l+i}, l_m - gamma*_{l+i}]
-//   u_i - u_{i-1} in [-l_r Ts - dgamma*_i, l_r Ts - dgamma*_i], dgamma*_i = gamma*_{l+i} -
-//   gamma*_{l+i-1} u_{-1} = gamma_cmd_{k-1} - gamma*_{l-1}   (so that u_0 - u_{-1} + dgamma*_0 =
-//   gamma_cmd_k - gamma_cmd_{k-1}) chi_i in [xi_min - xi*_{l+i}, xi_max - xi*_{l+i}] softened by
-//   slacks, i = 1..H
+//   u_i - u_{i-1} in [-l_r Ts - dgamma*_i, l_r Ts - dgamma*_i], dgamma*_i = gamma*_{l+i} - gamma*_{l+i-1}
+//   u_{-1} = gamma_cmd_{k-1} - gamma*_{l-1}   (so that u_0 - u_{-1} + dgamma*_0 = gamma_cmd_k - gamma_cmd_{k-1})
+//   chi_i in [xi_min - xi*_{l+i}, xi_max - xi*_{l+i}] softened by slacks, i = 1..H
 // and gamma_cmd_k = u_0 + gamma*_l. Derivation and the handling of angle wrap: docs/mpc.md.
 //
 // Command history: every step appends its own gamma_cmd_k (and, after missed cycles, repeats
