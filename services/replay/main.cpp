@@ -33,6 +33,7 @@
 #include "replay/compare.hpp"
 #include "replay/schedule.hpp"
 #include "replay/topic_io.hpp"
+#include "service/cli_checks.hpp"
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
 
@@ -43,7 +44,6 @@
 
 #include <algorithm>
 #include <cinttypes>
-#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
@@ -65,20 +65,6 @@ constexpr int kExitDamaged = 3;
 // The exit code a configure()/step() failure maps to (run_service returns 1 for both):
 // kExitConfigError for an option error, kExitDamaged for a damaged recording.
 int g_failure_exit = kite::service::kExitFailure;
-
-// A finite number in [lo, hi] (CLI::Range lets NaN through).
-CLI::Validator finite_in(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& in) -> std::string {
-        double v = 0.0;
-        if (!CLI::detail::lexical_cast(in, v) || !std::isfinite(v) || v < lo || v > hi) {
-          return "value " + in + " not a finite number in [" + CLI::detail::to_string(lo) + " - " +
-                 CLI::detail::to_string(hi) + "]";
-        }
-        return {};
-      },
-      "FLOAT in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
-}
 
 struct ReplayOptions {
   std::string file;
@@ -684,13 +670,13 @@ int main(int argc, char** argv) {
   spec.add_options = [opt](CLI::App& app) {
     app.add_option("file", opt->file, "MCAP recording")->required();
     app.add_option("--rate", opt->rate, "Speed factor (2: twice as fast)")
-        ->check(finite_in(1e-3, 1e3))
+        ->check(kite::cli::finite_range(1e-3, 1e3))
         ->capture_default_str();
     app.add_option("--start", opt->start_s, "[s] start offset from the first message")
-        ->check(finite_in(0.0, 1e7))
+        ->check(kite::cli::finite_range(0.0, 1e7))
         ->capture_default_str();
     app.add_option("--end", opt->end_s, "[s] end offset from the first message (default: end)")
-        ->check(finite_in(0.0, 1e7));
+        ->check(kite::cli::finite_range(0.0, 1e7));
     app.add_option("--topics", opt->topics, "Topics to replay (default: all but the outputs)")
         ->delimiter(',');
     app.add_option("--remap", opt->remaps, "Publish topic FROM as TO (repeatable)")
@@ -705,7 +691,7 @@ int main(int argc, char** argv) {
                    "Input topics that each produce one output (default: periodic inputs)")
         ->delimiter(',');
     app.add_option("--lockstep-timeout-s", opt->lockstep_timeout_s, "[s] wait for one output")
-        ->check(finite_in(1e-3, 3600.0))
+        ->check(kite::cli::finite_range(1e-3, 3600.0))
         ->capture_default_str();
     app.add_option("--settle-us", opt->settle_us,
                    "[us] lockstep pause after a non-trigger input (after its ack if reliable)")
@@ -720,7 +706,7 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     app.add_option("--wait-match-s", opt->wait_match_s,
                    "[s] wait for readers/writers to match (default 2 timed, 10 lockstep)")
-        ->check(finite_in(0.0, 3600.0));
+        ->check(kite::cli::finite_range(0.0, 3600.0));
     kite::svc::add_runtime_options(app, &opt->rt);
     app.add_option("--timing-csv", opt->timing_csv, "Write target/actual write times (timed mode)");
     app.add_option("--spin-us", opt->spin_us,

@@ -15,6 +15,7 @@
 #include "dds/topics.hpp"
 #include "recorder/embedded_idl.hpp"
 #include "replay/topic_io.hpp"
+#include "service/cli_checks.hpp"
 #include "service/service.hpp"
 #include "svc_common/runtime.hpp"
 #include "viewer/server.hpp"
@@ -197,7 +198,7 @@ int main(int argc, char** argv) {
   spec.add_options = [opt](CLI::App& app) {
     app.add_option("--www", opt->www, "directory of the operator page (default: installed/source)");
     app.add_option("--duration-s", opt->duration_s, "[s] stop after this long (0: on signal)")
-        ->check(CLI::Range(0.0, 1e6));
+        ->check(kite::cli::finite_range(0.0, 1e6, "s"));
     app.add_option("--summary", opt->summary, "JSON with the server's counters, written at exit");
     kite::svc::add_runtime_options(app, &opt->rt);
   };
