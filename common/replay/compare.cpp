@@ -100,4 +100,40 @@ CompareResult compare_outputs(const RecordedOutputs& recorded,
   return r;
 }
 
+CompareReport compare_topics(
+    const mcap::McapReader& reader, const std::vector<std::string>& topics,
+    const std::map<std::string, RecordedOutputs>& recorded,
+    const std::map<std::string, std::vector<const std::vector<uint8_t>*>>& replayed,
+    const std::set<uint64_t>& triggered, const std::vector<std::string>& ignore) {
+  CompareReport report;
+  static const RecordedOutputs kNone;
+  static const std::vector<const std::vector<uint8_t>*> kNoSamples;
+  for (const auto& t : topics) {
+    // Decoder for `ignore`: bytes that differ are compared member by member.
+    mcap::ChannelDecoder decoder;
+    CompareOptions co;
+    if (!ignore.empty()) {
+      const auto* ch = reader.channel_by_topic(t);
+      auto sc = ch != nullptr ? reader.schemas().find(ch->schema_id) : reader.schemas().end();
+      if (sc != reader.schemas().end() && decoder.init(sc->second, ch->message_encoding).ok()) {
+        co.ignore = ignore;
+        co.decoder = &decoder;
+      } else {
+        report.warnings.push_back("--compare-ignore: no decodable schema for '" + t + "'");
+      }
+    }
+    auto rec = recorded.find(t);
+    auto rep = replayed.find(t);
+    const CompareResult r =
+        compare_outputs(rec == recorded.end() ? kNone : rec->second,
+                        rep == replayed.end() ? kNoSamples : rep->second, triggered, co);
+    for (const auto& d : r.differences) {
+      if (report.differences.size() >= CompareResult::kMaxDifferences) break;
+      report.differences.push_back(TopicDifference{t, d});
+    }
+    report.total.add(r);
+  }
+  return report;
+}
+
 }  // namespace kite::replay

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "mcap/cdr.hpp"
+#include "mcap/reader.hpp"
 
 namespace kite::replay {
 
@@ -57,5 +58,24 @@ struct CompareResult {
 CompareResult compare_outputs(const RecordedOutputs& recorded,
                               const std::vector<const std::vector<uint8_t>*>& replayed,
                               const std::set<uint64_t>& triggered, const CompareOptions& options);
+
+// --compare over every output topic: `replayed` by topic (arrival order), the decoder of
+// `ignore` from each topic's schema in `reader` (the recording). `differences` are the
+// first kMaxDifferences over all topics; `warnings` name the topics whose schema could
+// not be decoded (then compared byte by byte only).
+struct TopicDifference {
+  std::string topic;
+  Difference difference;
+};
+struct CompareReport {
+  CompareResult total;
+  std::vector<TopicDifference> differences;
+  std::vector<std::string> warnings;
+};
+CompareReport compare_topics(
+    const mcap::McapReader& reader, const std::vector<std::string>& topics,
+    const std::map<std::string, RecordedOutputs>& recorded,
+    const std::map<std::string, std::vector<const std::vector<uint8_t>*>>& replayed,
+    const std::set<uint64_t>& triggered, const std::vector<std::string>& ignore);
 
 }  // namespace kite::replay
