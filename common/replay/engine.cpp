@@ -92,6 +92,37 @@ std::string plan_replay(const mcap::McapReader& reader, const ReplayOptions& o,
   return {};
 }
 
+OpenResult open_recording(mcap::McapReader* reader, const ReplayOptions& o,
+                          const TopicLookup& lookup, Plan* plan,
+                          const std::vector<uint8_t>* bytes) {
+  OpenResult r;
+  auto damaged_or = [&](const mcap::Status& s) {
+    r.damaged = reader->damage_report().damaged();
+    r.error = o.file + ": " +
+              (r.damaged ? "damaged: " + reader->damage_report().describe(reader->channels()) +
+                               "; nothing replayed (--lenient replays what is readable, "
+                               "kite-mcap doctor diagnoses)"
+                         : s.message);
+    return r;
+  };
+  mcap::ReaderOptions ro;
+  ro.allow_partial = o.lenient;
+  const mcap::Status s =
+      bytes != nullptr ? reader->open_bytes(*bytes, ro) : reader->open(o.file, ro);
+  if (!s.ok()) return damaged_or(s);
+  r.error = plan_replay(*reader, o, lookup, plan);
+  if (!r.error.empty()) return r;
+  mcap::VerifyOptions vo;
+  vo.channel_ids = &plan->scanned;
+  if (auto v = reader->verify(vo); !v.ok()) return damaged_or(v);
+  const auto& damage = reader->damage_report();
+  if (damage.total_issues() > 0) {
+    r.warning = o.file + ": " + (damage.damaged() ? "damaged, replaying leniently: " : "") +
+                damage.describe(reader->channels());
+  }
+  return r;
+}
+
 namespace {
 
 // One message of the timed replay, payload in one buffer (decoded before t0).

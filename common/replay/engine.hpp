@@ -90,6 +90,20 @@ struct Plan {
 std::string plan_replay(const mcap::McapReader& reader, const ReplayOptions& o,
                         const TopicLookup& lookup, Plan* plan);
 
+// Opens `o.file` (lenient: allow_partial), plans the replay, then verifies before any
+// DDS entity every chunk and every payload of the replayed and compared channels
+// (McapReader::verify). Strict: damage refuses the replay (damaged, exit 3); lenient:
+// `warning` counts what will be skipped. `bytes`: the file's content instead of reading
+// it (tests).
+struct OpenResult {
+  std::string error;     // empty: ready to replay
+  bool damaged = false;  // the error is damage of the recording (exit 3)
+  std::string warning;   // damage found and tolerated (lenient), to log
+};
+OpenResult open_recording(mcap::McapReader* reader, const ReplayOptions& o,
+                          const TopicLookup& lookup, Plan* plan,
+                          const std::vector<uint8_t>* bytes = nullptr);
+
 enum class WriteStatus { kOk, kUndecodable, kFailed };
 
 // The outside world of the engine: DDS in kite-replay, memory in the tests.

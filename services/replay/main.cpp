@@ -41,23 +41,11 @@ class ReplayNode : public kite::service::Node {
     g_failure_exit = kite::service::kExitConfigError;  // relations CLI ranges cannot express
     if (auto e = rp::check_options(&opt_); !e.empty()) return e;
     g_failure_exit = kite::service::kExitFailure;
-    mc::ReaderOptions ro;
-    ro.allow_partial = opt_.lenient;
-    if (auto s = reader_.open(opt_.file, ro); !s.ok()) return damaged_or(s);
-    if (auto e = rp::plan_replay(reader_, opt_, rp::registry_lookup, &plan_); !e.empty()) return e;
+    const auto r = rp::open_recording(&reader_, opt_, rp::registry_lookup, &plan_);
     for (const auto& w : plan_.warnings) ctx_.logger->warn("{}", w);
-    // The pre-scan, before any DDS entity: every chunk, every payload of the channels
-    // replayed or compared. Strict: damage refuses the replay (exit 3); lenient: counted
-    // here, skipped while replaying.
-    mc::VerifyOptions vo;
-    vo.channel_ids = &plan_.scanned;
-    if (auto s = reader_.verify(vo); !s.ok()) return damaged_or(s);
-    const auto& damage = reader_.damage_report();
-    if (damage.total_issues() > 0) {
-      ctx_.logger->warn("{}: {}{}", opt_.file,
-                        damage.damaged() ? "damaged, replaying leniently: " : "",
-                        damage.describe(reader_.channels()));
-    }
+    if (r.damaged) g_failure_exit = kExitDamaged;
+    if (!r.error.empty()) return r.error;
+    if (!r.warning.empty()) ctx_.logger->warn("{}", r.warning);
     // Before the participant: its threads inherit priority and affinity.
     kite::svc::apply_realtime(o_.rt, *ctx_.logger);
     settings_ = kite::svc::dds_settings(config, o_.rt);  // the config's `dds` section
@@ -117,14 +105,6 @@ class ReplayNode : public kite::service::Node {
   }
 
  private:
-  // A damaged file (strict: exit 3, before any DDS entity) or another read error.
-  std::string damaged_or(const mc::Status& s) {
-    if (!reader_.damage_report().damaged()) return opt_.file + ": " + s.message;
-    g_failure_exit = kExitDamaged;
-    return opt_.file + ": damaged: " + reader_.damage_report().describe(reader_.channels()) +
-           "; nothing replayed (--lenient replays what is readable, kite-mcap doctor diagnoses)";
-  }
-
   // --out and --compare. Returns false if the comparison failed.
   bool finish() {
     const rp::DdsPort::Received samples = port_.received();

@@ -251,6 +251,43 @@ TEST(ReplayPlan, RefusesWhatCannotBeReplayedNamingIt) {
             "--lockstep: no trigger topic among the inputs (see --lockstep-trigger)");
 }
 
+TEST(ReplayOpen, ADamagedRecordingIsRefusedStrictAndReplayedLenientWithAWarning) {
+  std::vector<uint8_t> bytes = make_recording(400);
+  ReplayOptions o;
+  o.file = "rec.mcap";
+  o.topics = {"in"};
+  {
+    mcap::McapReader r;
+    Plan p;
+    const OpenResult intact = open_recording(&r, o, lookup, &p, &bytes);
+    EXPECT_EQ(intact.error, "");
+    EXPECT_FALSE(intact.damaged);
+    EXPECT_EQ(intact.warning, "");
+    EXPECT_EQ(p.inputs.size(), 1u);
+  }
+  bytes.resize(bytes.size() * 2 / 3);  // a killed recorder: no summary, a cut chunk
+  {
+    mcap::McapReader r;
+    Plan p;
+    const OpenResult strict = open_recording(&r, o, lookup, &p, &bytes);
+    EXPECT_TRUE(strict.damaged);
+    EXPECT_EQ(strict.error.rfind("rec.mcap: damaged: ", 0), 0u) << strict.error;
+  }
+  o.lenient = true;
+  mcap::McapReader r;
+  Plan p;
+  const OpenResult lenient = open_recording(&r, o, lookup, &p, &bytes);
+  EXPECT_EQ(lenient.error, "");
+  EXPECT_FALSE(lenient.damaged);
+  EXPECT_NE(lenient.warning.find("damaged, replaying leniently"), std::string::npos)
+      << lenient.warning;
+  FakePort port;
+  const RunResult run = run_replay(r, p, o, port);
+  EXPECT_EQ(run.failure, "");
+  EXPECT_GT(run.counts.at(r.channel_by_topic("in")->id).written, 0u);
+  EXPECT_LT(run.counts.at(r.channel_by_topic("in")->id).written, 400u);
+}
+
 TEST(ReplayRunLockstep, ConfigAtStartThenEachTriggerWaitsForTheOutputs) {
   ReplayOptions o;
   o.lockstep = true;
