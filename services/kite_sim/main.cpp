@@ -14,19 +14,14 @@
 #include "sim/kite_plant.hpp"
 #include "svc_common/convert.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/loopback_udp.hpp"
 #include "svc_common/runtime.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <optional>
 #include <string>
@@ -87,21 +82,8 @@ class SimNode : public kite::service::Node {
     health_.watch(*cmd_);
     kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>* tw = truth_w_.get();
     health_.watch_writer(kite::dds::kSimTruth.name, [tw] { return tw->missed_deadlines(); });
-    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd_ < 0) return "socket() failed";
-    // Bound to loopback (ephemeral port) before the first sendto, which would otherwise
-    // bind it to 0.0.0.0: every UDP socket of the project stays on an allowed address.
-    sockaddr_in local{};
-    local.sin_family = AF_INET;
-    local.sin_port = 0;
-    local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof(local)) != 0) {
-      return std::string("bind(127.0.0.1) of the hardware-link socket failed: ") +
-             std::strerror(errno);
-    }
-    dest_.sin_family = AF_INET;
-    dest_.sin_port = htons(static_cast<uint16_t>(g_opt.udp_port));
-    dest_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    // Bound to loopback before the first frame (svc_common/loopback_udp.hpp).
+    if (auto e = udp_.open(g_opt.udp_port); !e.empty()) return e;
     return {};
   }
 
@@ -151,21 +133,7 @@ class SimNode : public kite::service::Node {
     const uint64_t stamp = t0_stamp_ + static_cast<uint64_t>(s.stamp_ns);
     send_frame(kite::hwlink::to_frame(s, t0_stamp_));
     const kite::sim::Truth t = plant_->truth();
-    truth_.header().stamp_ns(stamp);
-    truth_.header().seq(s.sequence);
-    truth_.sim_time(t.t_s());
-    truth_.theta(t.theta_rad);
-    truth_.phi(t.phi_rad);
-    truth_.r(t.r_m);
-    truth_.gamma(t.gamma_rad);
-    truth_.v(t.v_theta_phi);
-    truth_.p_GK_G_x(t.p_GK_G.x());
-    truth_.p_GK_G_y(t.p_GK_G.y());
-    truth_.p_GK_G_z(t.p_GK_G.z());
-    truth_.k_effective(t.K_eff);
-    truth_.t_d_effective(t.t_d_eff);
-    truth_.tether_force(t.tether_force_n);
-    truth_.delta_applied(t.delta_applied_m);
+    kite::svc::to_idl(t, stamp, s.sequence, &truth_);
     truth_w_->write(truth_);
     health_.cycle_end();
     if (t.crashed && !crash_logged_) {
@@ -179,18 +147,14 @@ class SimNode : public kite::service::Node {
 
   void deactivate() override {
     health_.stopping(truth_.header());
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
+    udp_.close();
   }
 
  private:
-  void send_raw(const uint8_t* data, size_t n) {
-    sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&dest_), sizeof(dest_));
-  }
   // One good frame per tick, and the injected faults around it (hwlink::FaultInjector).
   void send_frame(const kite::hwlink::Frame& f) {
     const auto& t = injector_->apply(tick_, f);
-    for (size_t i = 0; i < t.n; ++i) send_raw(t.out[i].bytes.data(), t.out[i].size);
+    for (size_t i = 0; i < t.n; ++i) udp_.send(t.out[i].bytes.data(), t.out[i].size);
     if (t.what != nullptr) log_->info("injected: {}, seq {}", t.what, t.seq);
   }
 
@@ -205,8 +169,7 @@ class SimNode : public kite::service::Node {
   std::unique_ptr<kite::dds::Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>> truth_w_;
   kite::svc::HealthReporter health_;
   kite_msgs::SimTruth truth_;
-  int fd_ = -1;
-  sockaddr_in dest_{};
+  kite::svc::LoopbackUdpSender udp_;
   Clock::time_point t0_wall_;
   uint64_t t0_stamp_ = 0;
   int64_t tick_ = 0;

@@ -12,18 +12,13 @@
 #include "service/service.hpp"
 #include "svc_common/convert.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/loopback_udp.hpp"
 #include "svc_common/runtime.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <array>
-#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <optional>
@@ -46,16 +41,7 @@ class AcquisitionNode : public kite::service::Node {
     validator_.emplace(kite::hwlink::RangeLimits{}, link);
     reject_log_.emplace(static_cast<uint64_t>(link.log_interval_s * 1e9));
     kite::svc::apply_realtime(g_opt.rt, *log_);
-    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-    if (fd_ < 0) return std::string("socket(): ") + std::strerror(errno);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<uint16_t>(g_opt.udp_port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) {
-      return "cannot bind 127.0.0.1:" + std::to_string(g_opt.udp_port) + ": " +
-             std::strerror(errno);
-    }
+    if (auto e = udp_.open(g_opt.udp_port); !e.empty()) return e;
     auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt),
                                             "sensor_acquisition");
     if (!p) return p.error();
@@ -76,11 +62,9 @@ class AcquisitionNode : public kite::service::Node {
   }
 
   kite::service::StepResult step() override {
-    pollfd pfd{fd_, POLLIN, 0};
-    const int rc = poll(&pfd, 1, 100);  // bounded: a stop request is seen within 100 ms
-    if (rc > 0) {
+    if (udp_.wait(100)) {  // bounded: a stop request is seen within 100 ms
       for (;;) {
-        const ssize_t n = recv(fd_, buf_.data(), buf_.size(), 0);
+        const long n = udp_.receive(buf_.data(), buf_.size());
         if (n < 0) break;  // EAGAIN: drained
         health_.cycle_begin();
         handle(static_cast<size_t>(n), now_ns());
@@ -94,8 +78,7 @@ class AcquisitionNode : public kite::service::Node {
 
   void deactivate() override {
     health_.stopping(msg_.header());
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
+    udp_.close();
   }
 
  private:
@@ -166,7 +149,7 @@ class AcquisitionNode : public kite::service::Node {
   }
 
   std::shared_ptr<spdlog::logger> log_;
-  int fd_ = -1;
+  kite::svc::LoopbackUdpReceiver udp_;
   std::array<uint8_t, 2048> buf_{};
   static constexpr size_t kEpochEvent = kite::hwlink::kRejectCount;  // log slot: new epoch
   std::optional<kite::hwlink::Validator> validator_;

@@ -263,4 +263,22 @@ void to_idl(const tracking::HoldPlan& in, const kite_msgs::Header& header,
   out->gamma_end(in.gamma_end);
 }
 
+void to_idl(const sim::Truth& in, uint64_t stamp_ns, uint64_t seq, kite_msgs::SimTruth* out) {
+  out->header().stamp_ns(stamp_ns);
+  out->header().seq(seq);
+  out->sim_time(in.t_s());
+  out->theta(in.theta_rad);
+  out->phi(in.phi_rad);
+  out->r(in.r_m);
+  out->gamma(in.gamma_rad);
+  out->v(in.v_theta_phi);
+  out->p_GK_G_x(in.p_GK_G.x());
+  out->p_GK_G_y(in.p_GK_G.y());
+  out->p_GK_G_z(in.p_GK_G.z());
+  out->k_effective(in.K_eff);
+  out->t_d_effective(in.t_d_eff);
+  out->tether_force(in.tether_force_n);
+  out->delta_applied(in.delta_applied_m);
+}
+
 }  // namespace kite::svc

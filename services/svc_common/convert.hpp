@@ -11,6 +11,7 @@
 
 #include "cascade/messages.hpp"
 #include "dds/messages.hpp"
+#include "sim/kite_plant.hpp"
 #include "tracking/hold_plan.hpp"
 
 namespace kite::svc {
@@ -51,6 +52,10 @@ void to_idl(const cascade::SteeringCommandMsg& in, kite_msgs::SteeringCommand* o
 // sequence is reserved (reserve_bounds).
 void to_idl(const tracking::HoldPlan& in, const kite_msgs::Header& header,
             kite_msgs::HoldPlan* out);
+
+// The simulator's truth as sim/truth (idl/sim_truth.idl): header.stamp_ns = `stamp_ns`
+// (the sample's stamp on the system clock), header.seq = `seq` (the frame's sequence).
+void to_idl(const sim::Truth& in, uint64_t stamp_ns, uint64_t seq, kite_msgs::SimTruth* out);
 
 }  // namespace kite::svc
 
