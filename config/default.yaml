@@ -231,6 +231,9 @@ dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds
   max_initial_peers_range: 32     # participants per address reachable by unicast discovery, 1..120
   lease_duration_s: 3.0           # a silent participant is dropped after this, 0.5..60 s
   announcement_period_s: 1.0      # participant announcements, < lease_duration_s
+  # SO_RCVBUF of the DDS UDP sockets; the secured start-up burst overflowed the OS default
+  # (docs/security.md). Capped by the kernel at net.core.rmem_max. 0 (OS default) or 65536..67108864.
+  socket_receive_buffer_bytes: 4194304
   # DEADLINE of the 100 Hz topics (period timing.ts_s), applied in whole ms: 16 ms requested
   # fires after (15, 16] ms of silence: one missing sample is detected, jitter up to 5 ms is
   # not. Must satisfy ts_s < deadline_s - 1 ms and deadline_s < 2 ts_s. --deadline-ms overrides.

@@ -241,6 +241,10 @@ void bind(ConfigReader& r, const std::string& prefix, dds::DdsSettings* c) {
   r.get(k("lease_duration_s"), &c->lease_duration_s, Range<double>::closed(0.5, 60.0), "s");
   r.get(k("announcement_period_s"), &c->announcement_period_s, Range<double>::closed(0.05, 60.0),
         "s");
+  std::int64_t rcvbuf = c->socket_receive_buffer_bytes;
+  if (r.get(k("socket_receive_buffer_bytes"), &rcvbuf, Range<std::int64_t>{0, 67108864}, "B")) {
+    c->socket_receive_buffer_bytes = static_cast<std::uint32_t>(rcvbuf);  // 1..65535: validate()
+  }
   r.get(k("deadline_s"), &c->deadline_s, Range<double>::open(0.0, 2.0), "s");
   r.get(k("reliable_topics"), &c->reliable_topics, SizeRange{0, 8});  // Participant::create
   auto& ds = c->discovery_server;

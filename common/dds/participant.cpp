@@ -87,6 +87,7 @@ fdds::DomainParticipantQos build_participant_qos(const DdsSettings& s, const std
   auto udp = std::make_shared<UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = s.allowed_addresses;
   udp->maxInitialPeersRange = s.max_initial_peers_range;
+  udp->receiveBufferSize = s.socket_receive_buffer_bytes;  // 0: the OS default
   t.user_transports.push_back(udp);
 
   auto& w = q.wire_protocol();

@@ -56,6 +56,12 @@ std::string DdsSettings::validate() const {
       << ": allowed range 0.05 s .. lease_duration_s (" << lease_duration_s << " s), exclusive";
     return e.str();
   }
+  if (socket_receive_buffer_bytes != 0 &&
+      (socket_receive_buffer_bytes < 65536 || socket_receive_buffer_bytes > 67108864)) {
+    e << "dds.socket_receive_buffer_bytes = " << socket_receive_buffer_bytes
+      << ": allowed 0 (OS default) or 65536..67108864 B";
+    return e.str();
+  }
   if (!(period_s >= 0.001 && period_s <= 1.0)) {
     e << "dds.period_s = " << period_s << ": allowed range 0.001..1 s";
     return e.str();

@@ -53,6 +53,14 @@ struct DdsSettings {
   double lease_duration_s =
       3.0;  // [s] participant lease: a dead peer is dropped after this, 0.5..60
   double announcement_period_s = 1.0;  // [s] participant announcement period, < lease_duration_s
+  // SO_RCVBUF of every DDS UDP socket (UDPv4 descriptor receiveBufferSize). The OS default
+  // (net.core.rmem_default, 208 KiB) overflowed at start in the secured two-host system test:
+  // the DDS Security handshakes and encrypted discovery of seven participants arrive in a
+  // burst while the receiving processes run at real-time priority on one CPU (RcvbufErrors
+  // 60-2300 per run, docs/security.md). The kernel caps the value at net.core.rmem_max (a
+  // global sysctl, read-only inside a network namespace; 4 MiB on Linux >= 6.16, 208 KiB on
+  // older kernels: deploy/setup.sh raises it). 0: the OS default. 0 or 65536..67108864.
+  uint32_t socket_receive_buffer_bytes = 4194304;  // [B]
   // Periodic (100 Hz) topics: nominal period and the DEADLINE requested by readers and
   // offered by writers, rounded to whole milliseconds. Fast DDS 2.9 re-arms its deadline
   // timer with the remaining time truncated to whole ms, so a requested D ms fires after

@@ -17,13 +17,11 @@ if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
   # (77) until the kite-* executables are built and bind the `dds` config section.
   add_test(NAME multihost_system
            COMMAND ${_mh}/two_hosts_system.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 20)
-  # Unsecured for now: secured, the DDS Security handshakes at start overflow receive buffers
-  # of the estimator and the acquisition (RcvbufErrors, 60-600 per run, none once flying)
-  # and a cross-host kite/state deadline was missed without a late writer in 1 of 2 runs
-  # (2026-12-21). Run tests/multihost/two_hosts_system.sh by hand to fly it secured; issue 13
-  # stays open on this.
-  set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 90 SKIP_RETURN_CODE 77
-                       ENVIRONMENT KITE_MH_INSECURE=1)
+  # Secured (docs/security.md). Until 2026-12-21 it ran with KITE_MH_INSECURE=1: the DDS
+  # Security handshakes and encrypted discovery at start overflowed the OS-default receive
+  # buffers of the discovery (metatraffic) sockets; dds.socket_receive_buffer_bytes (4 MiB)
+  # fixed that (docs/security.md, "Start-up burst").
+  set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 90 SKIP_RETURN_CODE 77)
 endif()
 
 # Host maps and systemd units: render every host of every shipped map, verify the units.

@@ -17,8 +17,8 @@
 #    kite/measurement) missed too within the same health period, or the machine itself
 #    stalled then (kite-bench-wakeup --log beside the run: a SCHED_FIFO 46 thread per CPU
 #    held off for over 5 ms: the reader's process could not run either), and no UDP
-#    datagram was dropped in either namespace (InErrors, RcvbufErrors): the network adds
-#    none;
+#    datagram was dropped in either namespace (UDP InErrors, which include RcvbufErrors;
+#    a failure names the sockets that dropped, sampled every 0.5 s): the network adds none;
 #  - the samples crossed the veth (B's UDP InDatagrams; /dev/shm is shared by the
 #    namespaces, so SHM alone would not prove the network path);
 #  - every UDP socket of each namespace is on its host's address or its own loopback.
@@ -51,7 +51,7 @@ PORT=$((20000 + RANDOM % 20000))
 # Secured (docs/security.md): one keystore for the map, each host gets only its own keys.
 python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" >/dev/null ||
   { echo "FAIL: kite-keystore init"; exit 1; }
-# KITE_MH_INSECURE=1: render without DDS Security (for comparisons).
+# KITE_MH_INSECURE=1: render without DDS Security (for comparisons only; CTest runs secured).
 for h in A B; do
   SEC_ARG=(--keystore "$OUT/keystore/hosts/$h")
   [ "${KITE_MH_INSECURE:-}" = 1 ] && SEC_ARG=(--insecure)
@@ -98,8 +98,18 @@ if [ -x "$BIN/kite-bench-wakeup" ]; then
   "$BIN/kite-bench-wakeup" --seconds $((SECS + 6)) --log "$OUT/probe.log" > "$OUT/probe.txt" 2>&1 &
   PROBE_PID=$!
 fi
-udp_errors() {  # InErrors + RcvbufErrors of a namespace
-  awk '/^Udp: [0-9]/ { print $4 + $6 }' "/proc/$1/net/snmp"
+udp_errors() {  # InErrors of a namespace (it includes RcvbufErrors: one drop counts once)
+  awk '/^Udp: [0-9]/ { print $4 }' "/proc/$1/net/snmp"
+}
+# Which sockets dropped (the drops column of /proc/net/udp, sampled every 0.5 s while the
+# services hold them): per socket its port and owner, so a failure names the receiver.
+drops_report() {  # drops_report HOST NSPID
+  awk 'NR > 1 && $NF > 0 { split($2, a, ":"); split($5, q, ":"); print a[1], a[2], q[2], $10, $NF }' \
+    "/proc/$2/net/udp" | while read -r hexaddr hexport rxq inode n; do
+    owner=$(find /proc/[0-9]*/fd -lname "socket:\[$inode\]" 2>/dev/null | head -1 | cut -d/ -f3)
+    echo "host $1: UDP socket $hexaddr:$((16#$hexport)) dropped $n datagram(s), $((16#$rxq)) B queued" \
+      "(owner: $(cat /proc/$owner/comm 2>/dev/null || echo gone))"
+  done
 }
 udp_err_a0=$(udp_errors "$NS_A")
 udp_err_b0=$(udp_errors "$NS_B")
@@ -120,7 +130,10 @@ check_ns "host B" "$NS_B" "$ADDR_B,127.0.0.1"
 udp_in_b0=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
 # Fly until the monitor ends; any other process ending early fails the run.
 end=$(( $(date +%s) + SECS + 10 ))
-while kill -0 "${PID_OF[monitor]}" 2>/dev/null && [ "$(date +%s)" -lt $end ]; do sleep 0.5; done
+while kill -0 "${PID_OF[monitor]}" 2>/dev/null && [ "$(date +%s)" -lt $end ]; do
+  { drops_report A "$NS_A"; drops_report B "$NS_B"; } > "$OUT/drops.new" && mv "$OUT/drops.new" "$OUT/drops.txt"
+  sleep 0.5
+done
 for s in $SERVICES_A path_planner mpc_guidance; do
   kill -0 "${PID_OF[$s]}" 2>/dev/null || die "$s ended early: $(tail -3 "$OUT/$s.log")"
 done
@@ -130,12 +143,15 @@ for s in $SERVICES_A $SERVICES_B; do
   [ $rc -eq 0 ] || die "$s exit $rc: $(tail -3 "$OUT/$s.log")"
 done
 udp_in_b=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
-udp_err=$(( $(udp_errors "$NS_A") - udp_err_a0 + $(udp_errors "$NS_B") - udp_err_b0 ))
+udp_err_a=$(( $(udp_errors "$NS_A") - udp_err_a0 ))
+udp_err_b=$(( $(udp_errors "$NS_B") - udp_err_b0 ))
+udp_err=$((udp_err_a + udp_err_b))
+echo "UDP InErrors: host A $udp_err_a, host B $udp_err_b (DDS domain $DOMAIN: ports from $((7400 + 250 * DOMAIN)); sensor link port $PORT)" >> "$OUT/drops.txt"
 [ -n "$PROBE_PID" ] && wait "$PROBE_PID"  # it ends by itself (it writes its log then)
 [ -s "$OUT/monitor.json" ] || { die "no monitor summary"; exit 1; }
 grep -h "warn" "$OUT"/*.log | grep -i "refused" | sort -u | head -3
 python3 - "$OUT/monitor.json" "$SECS" "$((udp_in_b - udp_in_b0))" "$OUT/events.log" "$udp_err" \
-  "$OUT/probe.log" <<'PY' || fail=1
+  "$OUT/probe.log" "$OUT/drops.txt" <<'PY' || fail=1
 import json, math, os, sys
 m = json.load(open(sys.argv[1]))
 secs, udp_in, udp_err = float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[5])
@@ -199,8 +215,10 @@ for reader, topic, writer in cross:
         bad.append(f"{reader}: {len(unexplained)} missed deadline(s) on cross-host topic {topic} "
                    "without a late writer or clock: the network path lost or delayed samples")
 print("cross-host deadline misses:", json.dumps(seen))
-print(f"probe stalls over 5 ms: {len(stalls)}; UDP datagrams dropped (InErrors + RcvbufErrors, A and B): {udp_err}")
-if udp_err != 0: bad.append(f"{udp_err} UDP datagrams dropped in the namespaces: the network path lost samples")
+print(f"probe stalls over 5 ms: {len(stalls)}; UDP datagrams dropped (InErrors, A and B): {udp_err}")
+if udp_err != 0:
+    bad.append(f"{udp_err} UDP datagrams dropped in the namespaces: the network path lost samples")
+    print(open(sys.argv[7]).read(), end="")
 # kite/state, steering/command to B and heading commands from B: >= 2 samples per cycle
 # crossed into B's namespace by UDP.
 print(f"host B UDP datagrams received during the flight: {udp_in}")

@@ -50,6 +50,17 @@ TEST(QosCheck, AcceptsMultiAddressAndDiscoveryServerProfiles) {
   EXPECT_NE(check_participant_qos(q, kLoopback), "");
 }
 
+// The secured start-up burst overflowed the OS-default SO_RCVBUF (docs/security.md): the
+// UDP descriptor carries dds.socket_receive_buffer_bytes (0: the OS default).
+TEST(QosCheck, UdpReceiveBufferFromSettings) {
+  DdsSettings s;
+  EXPECT_EQ(udp_transport(build_participant_qos(s, "t")).receiveBufferSize, 4194304u);
+  s.socket_receive_buffer_bytes = 0;
+  EXPECT_EQ(udp_transport(build_participant_qos(s, "t")).receiveBufferSize, 0u);
+  s.socket_receive_buffer_bytes = 1048576;
+  EXPECT_EQ(udp_transport(build_participant_qos(s, "t")).receiveBufferSize, 1048576u);
+}
+
 TEST(QosCheck, RefusesBuiltinTransports) {
   auto q = build_participant_qos(DdsSettings{}, "t");
   q.transport().use_builtin_transports = true;

@@ -25,6 +25,18 @@ TEST(DdsSettings, DeadlineMustDetectOneMissingSample) {
   EXPECT_EQ(s.validate(), "");
 }
 
+TEST(DdsSettings, SocketReceiveBufferRange) {
+  DdsSettings s;
+  for (uint32_t ok : {0u, 65536u, 4194304u, 67108864u}) {
+    s.socket_receive_buffer_bytes = ok;
+    EXPECT_EQ(s.validate(), "") << ok;
+  }
+  for (uint32_t bad : {1u, 65535u, 67108865u}) {
+    s.socket_receive_buffer_bytes = bad;
+    EXPECT_NE(s.validate().find("dds.socket_receive_buffer_bytes"), std::string::npos) << bad;
+  }
+}
+
 TEST(DdsSettings, AddressesAreUnicastIpv4) {
   DdsSettings s;
   for (const char* bad : {"0.0.0.0", "239.255.0.1", "255.255.255.255", "localhost", "::1", ""}) {
