@@ -7,6 +7,7 @@
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/log/Log.hpp>
 
 #include <atomic>
@@ -82,8 +83,8 @@ DiscoveryWatch::~DiscoveryWatch() {
 }
 
 void DiscoveryWatch::add(const std::string& kind, const std::string& text) {
+  if (kind == "security-error") ++security_errors_;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (kind == "security-error") ++counts_.security_errors;
   if (events_.size() < 10000) events_.push_back({kind, text});
 }
 
@@ -104,22 +105,22 @@ void DiscoveryWatch::onParticipantAuthentication(fdds::DomainParticipant*,
   if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
   std::ostringstream s;
   s << "participant " << info.guid << " failed authentication";
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++counts_.authentication_failures;
-  }
+  ++authentication_failures_;
   add("authentication", s.str());
 }
 
-void DiscoveryWatch::on_publisher_discovery(fdds::DomainParticipant*,
+void DiscoveryWatch::on_publisher_discovery(fdds::DomainParticipant* self,
                                             rtps::WriterDiscoveryInfo&& info) {
   if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+  // Fast DDS 2.9 also reports the participant's own writers here (measured: every service
+  // counted exactly its own writers as "?" identity); they are not discovered, skip them.
+  if (self != nullptr && info.info.guid().guidPrefix == self->guid().guidPrefix) return;
   const std::string topic = info.info.topicName().to_string();
   const std::string type = info.info.typeName().to_string();
   std::string identity;
   {
+    ++writers_seen_;
     std::lock_guard<std::mutex> lock(mutex_);
-    ++counts_.writers_seen;
     const auto it = identities_.find(prefix_text(info.info.guid().guidPrefix));
     identity = it != identities_.end() ? it->second : "?";
   }
@@ -128,10 +129,7 @@ void DiscoveryWatch::on_publisher_discovery(fdds::DomainParticipant*,
   std::ostringstream s;
   s << why << ", writer " << info.info.guid();
   const bool unknown = find_topic(topic.c_str()) == nullptr;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++(unknown ? counts_.unknown_topics : counts_.unexpected_writers);
-  }
+  ++(unknown ? unknown_topics_ : unexpected_writers_);
   add(unknown ? "unknown-topic" : "unexpected-writer", s.str());
 }
 
@@ -142,9 +140,14 @@ std::vector<SecurityEvent> DiscoveryWatch::take_events() {
   return out;
 }
 
-SecurityCounts DiscoveryWatch::counts() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return counts_;
+SecurityCounts DiscoveryWatch::counts() const noexcept {
+  SecurityCounts c;
+  c.writers_seen = writers_seen_.load(std::memory_order_relaxed);
+  c.unexpected_writers = unexpected_writers_.load(std::memory_order_relaxed);
+  c.unknown_topics = unknown_topics_.load(std::memory_order_relaxed);
+  c.authentication_failures = authentication_failures_.load(std::memory_order_relaxed);
+  c.security_errors = security_errors_.load(std::memory_order_relaxed);
+  return c;
 }
 
 }  // namespace kite::dds

@@ -14,6 +14,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -57,14 +58,19 @@ class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener 
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 
   std::vector<SecurityEvent> take_events();
-  SecurityCounts counts() const;
+  // Lock-free (atomic counters): safe in a 10 ms loop (HealthReporter::poll).
+  SecurityCounts counts() const noexcept;
 
   void add(const std::string& kind, const std::string& text);  // also used by the log consumer
 
  private:
   mutable std::mutex mutex_;
   std::vector<SecurityEvent> events_;
-  SecurityCounts counts_;
+  std::atomic<uint64_t> writers_seen_{0};
+  std::atomic<uint64_t> unexpected_writers_{0};
+  std::atomic<uint64_t> unknown_topics_{0};
+  std::atomic<uint64_t> authentication_failures_{0};
+  std::atomic<uint64_t> security_errors_{0};
   // Participant GUID prefix (text) -> identity (certificate CN, else participant name).
   std::map<std::string, std::string> identities_;
 };

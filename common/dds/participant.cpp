@@ -295,9 +295,16 @@ Participant::Participant(const DdsSettings& s, std::string name, fdds::DomainPar
 
 Result<std::unique_ptr<Participant>> Participant::create(
     const DdsSettings& s, const std::string& name, fdds::DomainParticipantListener* listener) {
+  std::unique_ptr<DiscoveryWatch> own;
+  if (listener == nullptr) {
+    own = std::make_unique<DiscoveryWatch>();
+    listener = own.get();
+  }
   auto p = create_participant(s, name, listener);
   if (!p) return Error{p.error()};
   std::unique_ptr<Participant> out(new Participant(s, name, *p));
+  out->watch_ = dynamic_cast<DiscoveryWatch*>(listener);
+  out->own_watch_ = std::move(own);
   out->publisher_ = (*p)->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   out->subscriber_ = (*p)->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (out->publisher_ == nullptr || out->subscriber_ == nullptr) {

@@ -23,6 +23,7 @@
 //   // ... destroy readers/writers before the Participant (declare the Participant first).
 #pragma once
 
+#include "dds/discovery_watch.hpp"
 #include "dds/result.hpp"
 #include "dds/settings.hpp"
 #include "dds/topics.hpp"
@@ -82,7 +83,8 @@ std::string check_participant_qos(const fdds::DomainParticipantQos& qos,
 // with destroy_participant). Create participants after the allowed interfaces are up:
 // Fast DDS reads the whitelist once and silently never communicates otherwise.
 // `listener` (optional, outlives the participant): discovery callbacks only, e.g. the
-// monitor's DiscoveryWatch (discovery_watch.hpp).
+// monitor's DiscoveryWatch (discovery_watch.hpp). Participant::create without one gives the
+// participant its own DiscoveryWatch (the security counters of system/health).
 Result<fdds::DomainParticipant*> create_participant(
     const DdsSettings& settings, const std::string& name,
     fdds::DomainParticipantListener* listener = nullptr);
@@ -106,6 +108,9 @@ class Participant {
   fdds::Subscriber* subscriber() const { return subscriber_; }
   const DdsSettings& settings() const { return settings_; }
   const std::string& name() const { return name_; }
+  // The DiscoveryWatch of this participant (its own, or the listener given to create() when
+  // that is one); nullptr when another listener was given.
+  DiscoveryWatch* discovery_watch() const { return watch_; }
 
   // The topic `spec` with type `type` (registered on first use). Refuses a type whose
   // name differs from spec.type_name, so a topic can never carry the wrong type.
@@ -116,6 +121,8 @@ class Participant {
   DdsSettings settings_;
   std::string name_;
   fdds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<DiscoveryWatch> own_watch_;  // destroyed after participant_ (~Participant)
+  DiscoveryWatch* watch_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;

@@ -219,6 +219,26 @@ class MonitorNode : public kite::service::Node {
         v = std::max<uint64_t>(v, d.missed_deadlines());
       }
       if (svc == "sensor_acquisition") frames_text_ = s.text;
+      s.security_enabled = h.security_enabled();
+      if (h.unexpected_writers() > s.unexpected_writers ||
+          h.unknown_topic_writers() > s.unknown_topic_writers ||
+          h.authentication_failures() > s.authentication_failures ||
+          h.security_errors() > s.security_errors) {
+        // Another participant's own alarm (its DiscoveryWatch), beside the monitor's.
+        const std::string t =
+            svc + " unexpected_writers " + std::to_string(h.unexpected_writers()) +
+            " unknown_topic_writers " + std::to_string(h.unknown_topic_writers()) +
+            " authentication_failures " + std::to_string(h.authentication_failures()) +
+            " security_errors " + std::to_string(h.security_errors());
+        log_->warn("security alarm (system/health): {}", t);
+        event("security", "health " + t);
+      }
+      s.unexpected_writers = std::max<uint64_t>(s.unexpected_writers, h.unexpected_writers());
+      s.unknown_topic_writers =
+          std::max<uint64_t>(s.unknown_topic_writers, h.unknown_topic_writers());
+      s.authentication_failures =
+          std::max<uint64_t>(s.authentication_failures, h.authentication_failures());
+      s.security_errors = std::max<uint64_t>(s.security_errors, h.security_errors());
     }
   }
 
@@ -346,7 +366,13 @@ class MonitorNode : public kite::service::Node {
                     {"cycle_p99_us", s.cycle_p99_us},
                     {"cycle_max_us", s.cycle_max_us},
                     {"rejected_inputs", s.rejected_inputs},
-                    {"deadlines", s.deadlines}};
+                    {"deadlines", s.deadlines},
+                    {"security",
+                     {{"enabled", s.security_enabled},
+                      {"unexpected_writers", s.unexpected_writers},
+                      {"unknown_topic_writers", s.unknown_topic_writers},
+                      {"authentication_failures", s.authentication_failures},
+                      {"security_errors", s.security_errors}}}};
     }
     j["deadline_missed"] = dl;
     j["frames_rejected"] = frames;
@@ -390,6 +416,10 @@ class MonitorNode : public kite::service::Node {
     uint64_t rejected_inputs = 0;
     uint32_t cycle_p50_us = 0, cycle_p99_us = 0, cycle_max_us = 0;
     std::map<std::string, uint64_t> deadlines;
+    // system/health "security (issue 13)" block: maxima seen.
+    bool security_enabled = false;
+    uint64_t unexpected_writers = 0, unknown_topic_writers = 0, authentication_failures = 0,
+             security_errors = 0;
   };
 
   std::shared_ptr<spdlog::logger> log_;

@@ -36,6 +36,8 @@ std::string HealthReporter::configure(dds::Participant& p, const std::string& se
   writer_ = std::move(*w);
   msg_.service(service);
   msg_.deadlines().reserve(16);
+  msg_.security_enabled(p.settings().security.enabled);
+  watch_ = p.discovery_watch();
   next_ = std::chrono::steady_clock::now();
   return {};
 }
@@ -81,6 +83,13 @@ void HealthReporter::poll(std::uint8_t state, const kite_msgs::Header& latest,
   msg_.cycle_time_max_us(mx);
   msg_.rejected_inputs(rejected_inputs);
   msg_.rejected_frames(rejected_frames);
+  if (watch_ != nullptr) {
+    const dds::SecurityCounts c = watch_->counts();  // atomics: no lock in the loop
+    msg_.unexpected_writers(c.unexpected_writers);
+    msg_.unknown_topic_writers(c.unknown_topics);
+    msg_.authentication_failures(c.authentication_failures);
+    msg_.security_errors(c.security_errors);
+  }
   msg_.text(text.size() > 255 ? text.substr(0, 255) : text);
   writer_->write(msg_);
 }

@@ -81,6 +81,7 @@ class HealthReporter {
   CycleStats stats_;
   std::uint64_t cycles_ = 0;
   kite_msgs::Health msg_;
+  const dds::DiscoveryWatch* watch_ = nullptr;  // the participant's (security counters)
   std::uint8_t last_state_ = 255;
 };
 

@@ -64,6 +64,20 @@ print(f"monitor: writers seen {alarms.get('writers_seen')}, unexpected {alarms.g
       f"{alarms.get('security_errors')}")
 if sec.get("enabled") and alarms.get("unexpected_writers") != 0:
     bad.append(f"the monitor named unexpected writers among our own services: {alarms.get('alarms')}")
+# Each service's own DiscoveryWatch on system/health ("security (issue 13)" block): on, and no
+# unexpected writer among our own; with --insecure the rogue's 3 writers show up there.
+svcs = s.get("services", {})
+for n in ("kite_sim", "sensor_acquisition", "estimator", "tracking_loop", "path_planner",
+          "mpc_guidance"):
+    h = (svcs.get(n) or {}).get("security")
+    if h is None:
+        bad.append(f"{n}: no security block in its system/health reports")
+        continue
+    print(f"{n} system/health security: {h}")
+    if bool(h.get("enabled")) != bool(sec.get("enabled")):
+        bad.append(f"{n}: system/health says security_enabled {h.get('enabled')}")
+    if sec.get("enabled") and h.get("unexpected_writers") != 0:
+        bad.append(f"{n}: {h.get('unexpected_writers')} unexpected writers on system/health")
 rogue = open(f"{t}/rogue.out").read()
 print("rogue:", rogue.strip().splitlines()[-1] if rogue.strip() else "(no output)")
 if "matched_readers steering/command=0 guidance/heading_command=0 kite/measurement=0" not in rogue:
