@@ -3,6 +3,10 @@
 //   --allowed A,B,...                   DdsSettings::allowed_addresses
 //   --discovery-server [ADDR:]PORT      DdsSettings::discovery_server (client of server id 0;
 //                                       ADDR defaults to the settings' address, 127.0.0.1)
+//   --keystore DIR [--identity NAME]    DdsSettings::security: DDS Security on, the keystore of
+//                                       deploy/security/kite-keystore (NAME: an identity made
+//                                       with --test-identity NAME; default the program's name)
+// KITE_DDS_KEYSTORE / KITE_DDS_IDENTITY: the same from the environment (the option wins).
 #pragma once
 
 #include "dds/settings.hpp"
@@ -40,13 +44,23 @@ inline std::vector<std::string> arg_list(int argc, char** argv, const char* name
   return out;
 }
 
-// Applies --allowed LIST, --discovery-server ADDRESS:PORT and the flags --shm (add the SHM
-// transport) and --data-sharing (both off by default, DdsSettings) to the settings.
+// Applies --allowed LIST, --discovery-server ADDRESS:PORT, --keystore DIR [--identity NAME]
+// and the flags --shm (add the SHM transport) and --data-sharing (both off by default,
+// DdsSettings) to the settings.
 inline void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s) {
   if (auto a = arg_list(argc, argv, "--allowed"); !a.empty()) s.allowed_addresses = a;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--shm") == 0) s.shared_memory = true;
     if (std::strcmp(argv[i], "--data-sharing") == 0) s.data_sharing = true;
+  }
+  const char* ks = arg_str(argc, argv, "--keystore");
+  if (ks == nullptr) ks = std::getenv("KITE_DDS_KEYSTORE");
+  if (ks != nullptr && *ks != '\0') {
+    s.security.enabled = true;
+    s.security.keystore = ks;
+    const char* id = arg_str(argc, argv, "--identity");
+    if (id == nullptr) id = std::getenv("KITE_DDS_IDENTITY");
+    if (id != nullptr) s.security.identity = id;
   }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--discovery-server") != 0) continue;

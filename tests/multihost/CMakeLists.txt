@@ -13,6 +13,10 @@ if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
              COMMAND ${_mh}/two_hosts.sh ${_case} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
     set_tests_properties(multihost_${_case} PROPERTIES LABELS integration TIMEOUT 60)
   endforeach()
+  # The DDS test programs secured (--keystore): the keystore is made first.
+  add_test(NAME multihost_initial_peers_secured
+           COMMAND ${_mh}/two_hosts.sh initial_peers_secured ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  set_tests_properties(multihost_initial_peers_secured PROPERTIES LABELS integration TIMEOUT 110)
   # The real services across the two hosts (system_map.yaml), 20 s of flight; skipped
   # (77) until the kite-* executables are built and bind the `dds` config section.
   add_test(NAME multihost_system

@@ -20,6 +20,9 @@
 #                       ~400 samples, deadline misses, then rediscovery and resumption.
 #   discovery_server    lists with 127.0.0.1 as deployed; server on A (deploy/discovery/kite-discovery-server on
 #                       10.231.0.1:11811), writer on A and reader on B as its clients.
+#   initial_peers_secured  initial_peers_loopback with DDS Security: a keystore
+#                       (kite-keystore init --test-identity dds_test_writer/_reader) and
+#                       both programs given --keystore (tests/dds/net_args.hpp).
 # Checks: exit codes, samples, deadline misses explained by late samples (tests/dds
 # logic), the participant's own socket check, and from outside every UDP socket of each
 # namespace (/proc/<pid>/net/udp) on that host's allowed addresses, no udp6; B's UDP
@@ -29,6 +32,8 @@ set -u
 CASE=$1
 BIN=$2
 SRC=$3
+# The keystore (two EC CAs, two identities, signed documents) takes seconds on a loaded machine.
+[ "$CASE" = initial_peers_secured ] && export KITE_MH_TIMEOUT=${KITE_MH_TIMEOUT:-100}
 . "$(dirname "$(readlink -f "$0")")/netns_pair.sh"
 
 # The deadline logic of tests/dds/two_process_test.cpp: every miss while streaming must be
@@ -51,6 +56,14 @@ ALLOWED="$ADDR_A,$ADDR_B"
 # The deployed form (deploy/hosts/render.py): 127.0.0.1 plus all host addresses, the same
 # list on both hosts (loopback for the sensor link and local tools).
 LOOP=""
+SEC=()
+if [ "$CASE" = initial_peers_secured ]; then
+  python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" \
+    --test-identity dds_test_writer --test-identity dds_test_reader >/dev/null ||
+    { echo "FAIL: kite-keystore init"; exit 1; }
+  SEC=(--keystore "$OUT/keystore")
+  CASE=initial_peers_loopback
+fi
 if [ "$CASE" = initial_peers_loopback ] || [ "$CASE" = discovery_server ]; then
   ALLOWED="127.0.0.1,$ALLOWED"
   LOOP=",127.0.0.1"
@@ -60,8 +73,8 @@ DOMAIN=$((40 + RANDOM % 150))
 COUNT=500
 case "$CASE" in
   initial_peers | discovery_server)
-    NET_A=(--allowed "$ALLOWED")
-    NET_B=(--allowed "$ALLOWED")
+    NET_A=(--allowed "$ALLOWED" "${SEC[@]}")
+    NET_B=(--allowed "$ALLOWED" "${SEC[@]}")
     if [ "$CASE" = discovery_server ]; then
       TMPDIR="$OUT" inA "$SRC/deploy/discovery/kite-discovery-server" --listen $ADDR_A --port 11811 --id 0 \
         --allowed "$ALLOWED" > "$OUT/ds.out" 2>&1 &
@@ -75,6 +88,13 @@ case "$CASE" in
       --timeout-ms 30000 > "$OUT/r.out" 2> "$OUT/r.err" &
     R=$!
     PIDS="$PIDS $R"
+    U=""
+    if [ ${#SEC[@]} -gt 0 ]; then  # negative control: a reader without credentials on B
+      inB "$BIN/dds_test_reader" --domain $DOMAIN --allowed "$ALLOWED" --timeout-ms 12000 \
+        > "$OUT/u.out" 2> "$OUT/u.err" &
+      U=$!
+      PIDS="$PIDS $U"
+    fi
     sleep 0.3
     inA "$BIN/dds_test_writer" --domain $DOMAIN "${NET_A[@]}" --rt-priority 20 --count $COUNT \
       --wait-match-ms 10000 > "$OUT/w.out" 2> "$OUT/w.err" &
@@ -99,6 +119,12 @@ case "$CASE" in
     [ $rrc -eq 0 ] || die "reader exit $rrc"
     grep -q '^socket_check=ok' "$OUT/w.out" || die "writer socket check"
     check_stream "$OUT/r.out" $COUNT $((COUNT * 9 / 10))
+    if [ -n "$U" ]; then
+      wait $U
+      echo "reader without credentials: $(tr '\n' ' ' < "$OUT/u.out" | cut -c1-200)"
+      grep -q '^writer_matched=1' "$OUT/u.out" && die "a reader without credentials matched the secured writer"
+      grep -q '^received=0$' "$OUT/u.out" || die "the reader without credentials did not report received=0"
+    fi
     ;;
   excluded_whitelist)
     # Refused before any entity: 0.0.0.0 in the list.
