@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <mutex>
@@ -138,7 +139,8 @@ class TypedWriter final : public SampleWriter {
     return prepare(data, size) && write_prepared();
   }
   bool prepare(const uint8_t* data, size_t size) override {
-    if (size > payload_.max_size) payload_.reserve(static_cast<uint32_t>(size));
+    const size_t room = std::max<size_t>(size, type_.m_typeSize);
+    if (room > payload_.max_size) payload_.reserve(static_cast<uint32_t>(room));
     std::memcpy(payload_.data, data, size);
     payload_.length = static_cast<uint32_t>(size);
     payload_.pos = 0;
@@ -146,16 +148,31 @@ class TypedWriter final : public SampleWriter {
     try {
       ok = type_.deserialize(&payload_, &sample_);
     } catch (const std::exception& e) {
+      // A recording made before fields were appended at the end of the type (the project
+      // only extends types at the end, e.g. Health's "security (issue 13)" block): its
+      // payload is shorter than the layout; read it with the appended fields zero.
+      if (size < type_.m_typeSize && zero_extended_retry(size)) return true;
       error_ = "'" + name_ + "': payload of " + std::to_string(size) +
                " bytes does not deserialize as " + writer_->spec().type_name + ": " + e.what();
       return false;
     }
+    if (!ok && size < type_.m_typeSize && zero_extended_retry(size)) return true;  // see above
     if (!ok) {
       error_ = "'" + name_ + "': payload of " + std::to_string(size) +
                " bytes does not deserialize as " + writer_->spec().type_name;
       return false;
     }
     return true;
+  }
+  bool zero_extended_retry(size_t size) {
+    std::memset(payload_.data + size, 0, type_.m_typeSize - size);
+    payload_.length = type_.m_typeSize;
+    payload_.pos = 0;
+    try {
+      return type_.deserialize(&payload_, &sample_);
+    } catch (const std::exception&) {
+      return false;
+    }
   }
   bool write_prepared() override {
     if (!writer_->write_as_is(sample_)) {
