@@ -15,11 +15,7 @@ const Complex kJ(0.0, 1.0);
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-std::string range_error(const char* field, double value, const char* range) {
-  std::ostringstream os;
-  os << field << " = " << value << " is out of range: allowed " << range;
-  return os.str();
-}
+using param::range_error;
 
 // Grid points plus the weight kinks that lie inside [w_min, w_max], sorted.
 std::vector<double> frequency_grid(const GridSettings& g, const std::vector<double>& extra) {
@@ -159,13 +155,7 @@ SearchResult bisect_largest(const std::function<Peak(double)>& peak_at, double x
 std::string RobustSettings::validate(bool check_c0) const {
   if (!std::isfinite(K) || K == 0.0) return range_error("K", K, "finite and non-zero [rad/(s m)]");
   if (!finite_positive(t_d) || t_d > 10.0) return range_error("t_d", t_d, "(0, 10] s");
-  if (!std::isfinite(dK_rel) || dK_rel < 0.0 || dK_rel >= 1.0) {
-    return range_error("dK_rel", dK_rel, "[0, 1)");
-  }
-  if (!std::isfinite(dtd_rel) || dtd_rel < 0.0 || dtd_rel >= 1.0) {
-    return range_error("dtd_rel", dtd_rel, "[0, 1)");
-  }
-  if (!finite_positive(b_e)) return range_error("b_e", b_e, "(0, inf) rad");
+  if (std::string e = param::check(*this); !e.empty()) return e;
   if (!finite_positive(l_m) || l_m >= kPi) return range_error("l_m", l_m, "(0, pi) rad");
   if (check_c0) {
     if (!std::isfinite(C0) || C0 == 0.0) return range_error("C0", C0, "finite and non-zero m/rad");

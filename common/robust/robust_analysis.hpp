@@ -18,6 +18,8 @@
 // Pure functions; allocation only in `curves` and the searches (they are not on the 10 ms path).
 #pragma once
 
+#include "param/param.hpp"
+
 #include <complex>
 #include <string>
 #include <vector>
@@ -35,10 +37,20 @@ struct RobustSettings {
   double dtd_rel = 0.2;  // [-] largest relative delay deviation, delta t_d = dtd_rel t_d
   double b_e = 0.8;      // [rad] largest allowed shifted tracking error
   double l_m = 2.5;      // [rad] bound on |gamma_cmd|
-  // Empty when fine, else names the field and its allowed range. `check_c0` = false skips
-  // the C0 checks (searches over C0 start from any value).
+  // Empty when fine, else names the field and its allowed range (the declared ranges of
+  // for_each_param, then K, t_d, l_m, C0). `check_c0` = false skips the C0 checks (searches
+  // over C0 start from any value).
   std::string validate(bool check_c0 = true) const;
 };
+
+// The keys of section `robust` (config/default.yaml). K and t_d are cascade.initial, l_m is
+// mpc.lm_rad, C0 is computed online (section 4): not keys of their own.
+template <class F>
+void for_each_param(RobustSettings& s, F&& f) {
+  f(param::closed_open("dk_rel", 0.0, 1.0), s.dK_rel);
+  f(param::closed_open("dtd_rel", 0.0, 1.0), s.dtd_rel);
+  f(param::open("be_rad", 0.0, 3.14159265358979323846, "rad"), s.b_e);
+}
 
 // Frequency grid of all suprema over w: `points` log-spaced points in [w_min, w_max], plus the
 // kinks of the weights (w = l_r/l_m of W_p, w = pi/delta t_d of W_m); then the `refine_peaks`
