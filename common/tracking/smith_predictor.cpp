@@ -10,11 +10,7 @@
 namespace kite::tracking {
 namespace {
 
-std::string range_error(const char* field, double value, const char* range) {
-  std::ostringstream os;
-  os << field << " = " << value << " is out of range: allowed " << range;
-  return os.str();
-}
+using param::range_error;
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -24,19 +20,8 @@ int samples(double t, double ts) { return static_cast<int>(std::lround(t / ts));
 
 std::string SmithSettings::validate() const {
   if (!finite_positive(ts) || ts > 1.0) return range_error("ts", ts, "(0, 1] s");
-  if (!std::isfinite(t_d_max) || t_d_max < 0.0 || t_d_max / ts > 100000.0) {
-    return range_error("t_d_max", t_d_max, "[0, 1e5 ts] s");
-  }
-  if (!finite_positive(delta_max)) return range_error("delta_max", delta_max, "(0, inf) m");
-  if (!std::isfinite(delta_rate_max) || delta_rate_max < 0.0) {
-    return range_error("delta_rate_max", delta_rate_max, "[0, inf) m/s, 0 = no rate limit");
-  }
-  if (!std::isfinite(delay_slew_rate) || delay_slew_rate < 0.0) {
-    return range_error("delay_slew_rate", delay_slew_rate, "[0, inf) s/s, 0 = at once");
-  }
-  if (!std::isfinite(gain_ramp_time) || gain_ramp_time < 0.0 || gain_ramp_time > 600.0) {
-    return range_error("gain_ramp_time", gain_ramp_time, "[0, 600] s");
-  }
+  if (std::string e = param::check(*this); !e.empty()) return e;
+  if (t_d_max / ts > 100000.0) return range_error("t_d_max", t_d_max, "<= 1e5 ts s");
   return {};
 }
 

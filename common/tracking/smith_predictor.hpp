@@ -40,6 +40,8 @@
 // then moves towards neutral (0) within the rate limit, and the buffer records it.
 #pragma once
 
+#include "param/param.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -54,8 +56,20 @@ struct SmithSettings {
   double delta_rate_max = 0.0;   // [m/s] |delta_k - delta_{k-1}| <= delta_rate_max Ts; 0 = off
   double gain_ramp_time = 0.5;   // [s] time over which a new C0 is ramped in; 0 = at once
   double delay_slew_rate = 0.2;  // [s/s] rate at which the delay in use follows t_d; 0 = at once
-  std::string validate() const;  // empty when fine, else names the field and its range
+  // Empty when fine, else names the field and its range (the declared ranges of
+  // for_each_param, then ts and the buffer bound t_d_max <= 1e5 ts).
+  std::string validate() const;
 };
+
+// The keys of section `smith` (config/default.yaml); ts is timing.ts_s.
+template <class F>
+void for_each_param(SmithSettings& s, F&& f) {
+  f(param::positive("t_d_max", "s"), s.t_d_max);
+  f(param::positive("delta_max", "m"), s.delta_max);
+  f(param::non_negative("delta_rate_max", "m/s"), s.delta_rate_max);
+  f(param::closed("gain_ramp_time", 0.0, 600.0, "s"), s.gain_ramp_time);
+  f(param::non_negative("delay_slew_rate", "s/s"), s.delay_slew_rate);
+}
 
 struct SmithParams {
   double K = -2.0;    // [rad/(s m)]
