@@ -14,11 +14,7 @@ constexpr double kClosureTol = 1e-9;  // [rad]
 
 bool finite(double x) { return std::isfinite(x); }
 
-std::string range_error(const char* field, double value, const char* range) {
-  std::ostringstream os;
-  os << field << " = " << value << " is out of range: allowed " << range;
-  return os.str();
-}
+using param::range_error;
 
 std::string validate_params(const model::ModelParams& p) {
   if (!finite(p.v) || p.v <= 0.0) return range_error("params.v", p.v, "(0, inf) m/s");
@@ -227,33 +223,17 @@ const ShapeCache::Entry& ShapeCache::insert(Entry e) {
 
 std::string PlannerSettings::validate() const {
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "(0, 1] s");
-  if (!finite(omega) || omega <= 0.0) return range_error("omega", omega, "(0, inf) rad/s");
+  if (std::string e = param::check(*this); !e.empty()) return e;
   if (!finite(l_m) || l_m <= 0.5 * kPi || l_m >= kPi) {
     return range_error("l_m", l_m, "(pi/2, pi) rad");
   }
-  if (!finite(harmonic3) || std::abs(harmonic3) > 0.3) {
-    return range_error("harmonic3", harmonic3, "[-0.3, 0.3]");
-  }
-  if (!finite(theta_min) || theta_min < 0.0 || theta_min >= 0.5 * kPi) {
-    return range_error("theta_min", theta_min, "[0, pi/2) rad");
-  }
-  if (!finite(theta_max) || theta_max <= theta_min || theta_max >= 0.5 * kPi) {
-    return range_error("theta_max", theta_max, "(theta_min, pi/2) rad");
-  }
-  if (!finite(theta_c) || theta_c <= theta_min || theta_c >= theta_max) {
+  if (theta_max <= theta_min) return range_error("theta_max", theta_max, "> theta_min");
+  if (theta_c <= theta_min || theta_c >= theta_max) {
     return range_error("theta_c", theta_c, "(theta_min, theta_max) rad");
   }
-  if (!finite(phi_min) || phi_min < -kPi) {
-    return range_error("phi_min", phi_min, "[-pi, phi_max) rad");
-  }
-  if (!finite(phi_max) || phi_max <= phi_min || phi_max > kPi) {
-    return range_error("phi_max", phi_max, "(phi_min, pi] rad");
-  }
-  if (!finite(phi_c) || phi_c <= phi_min || phi_c >= phi_max) {
+  if (phi_max <= phi_min) return range_error("phi_max", phi_max, "> phi_min");
+  if (phi_c <= phi_min || phi_c >= phi_max) {
     return range_error("phi_c", phi_c, "(phi_min, phi_max) rad");
-  }
-  if (max_points < 8 || max_points > 10000000) {
-    return range_error("max_points", max_points, "[8, 1e7]");
   }
   const double n = 2.0 * kPi / (omega * ts);
   if (n < 8.0 || n > max_points) {

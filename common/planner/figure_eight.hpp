@@ -27,6 +27,8 @@
 // determine it. Units: rad, rad/s, s.
 #pragma once
 
+#include "param/param.hpp"
+
 #include "model/kinematics.hpp"
 #include "planner/reference_path.hpp"
 
@@ -37,10 +39,14 @@ namespace kite::planner {
 
 class ShapeCache;  // below: headings kept across re-plans
 
+// Points of a path in one guidance/reference_path message (idl/reference_path.idl,
+// dds::kMaxPathPoints): the config's bound on planner.max_points.
+inline constexpr int kMaxMessagePoints = 4096;
+
 struct PlannerSettings {
   double omega = 0.35;           // [rad/s] requested cycle frequency omega*; the plan realises
                                  // omega = 2 pi/(N ts) with N the nearest even integer
-  double theta_c = 0.45;         // [rad] elevation of the crossing point of the eight
+  double theta_c = 0.5;          // [rad] elevation of the crossing point of the eight
   double phi_c = 0.0;            // [rad] azimuth of the symmetry axis (wind direction = 0)
   double harmonic3 = 0.0;        // [-] b3 of gamma* = A (cos x + b3 cos 3x), in [-0.3, 0.3];
                                  // b3 < 0 flattens the eight; b3 > 0 needs l_m > 2.5
@@ -50,9 +56,27 @@ struct PlannerSettings {
   double theta_max = 1.3;        // [rad]
   double phi_min = -1.2;         // [rad] the path must stay within [phi_min, phi_max]
   double phi_max = 1.2;          // [rad]
-  int max_points = 200000;       // [-] largest N accepted (memory of the MPC's reference)
-  std::string validate() const;  // empty when fine, else names the field and its range
+  int max_points = kMaxMessagePoints;  // [-] largest N accepted (memory of the MPC's
+                                      // reference); larger only for paths not sent over DDS
+  // Empty when fine, else names the field and its range (the declared ranges of
+  // for_each_param, then ts, l_m and the rules between fields).
+  std::string validate() const;
 };
+
+// The keys of section `planner` (config/default.yaml); ts is timing.ts_s, l_m is mpc.lm_rad.
+template <class F>
+void for_each_param(PlannerSettings& s, F&& f) {
+  constexpr double kPi = 3.14159265358979323846;
+  f(param::positive("omega", "rad/s"), s.omega);
+  f(param::open("theta_c", 0.0, kPi / 2, "rad"), s.theta_c);
+  f(param::closed("phi_c", -kPi, kPi, "rad"), s.phi_c);
+  f(param::closed("harmonic3", -0.3, 0.3), s.harmonic3);
+  f(param::closed_open("theta_min", 0.0, kPi / 2, "rad"), s.theta_min);
+  f(param::closed_open("theta_max", 0.0, kPi / 2, "rad"), s.theta_max);
+  f(param::closed("phi_min", -kPi, kPi, "rad"), s.phi_min);
+  f(param::closed("phi_max", -kPi, kPi, "rad"), s.phi_max);
+  f(param::closed("max_points", 8, 1e7, "points"), s.max_points);
+}
 
 struct PlanResult {
   bool ok = false;

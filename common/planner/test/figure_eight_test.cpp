@@ -74,6 +74,7 @@ TEST(Planner, SymmetricLobesAndCrossingAtCentre) {
 TEST(Planner, AmplitudeIsFirstZeroOfBesselJ0) {
   PlannerSettings s;
   s.omega = 0.1;  // many points: the discrete mean is close to the integral
+  s.max_points = 200000;  // more than one DDS message holds (kMaxMessagePoints)
   model::ModelParams p = params();
   p.r = 1000.0;  // keeps the slow figure small
   const PlanResult r = plan(s, p, kNoRateLimit);
@@ -116,6 +117,7 @@ TEST(Planner, RefusesTooFastForRateBound) {
 TEST(Planner, RefusesPathLeavingBounds) {
   PlannerSettings s;
   s.omega = 0.05;  // a huge figure
+  s.max_points = 200000;
   const PlanResult r = plan(s, params(), kNoRateLimit);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(r.error.find("bounds") != std::string::npos ||
