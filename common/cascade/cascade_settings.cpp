@@ -1,6 +1,7 @@
 #include "cascade/cascade_settings.hpp"
 
 #include "cascade/input_checks.hpp"
+#include "param/param.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -8,11 +9,7 @@
 namespace kite::cascade {
 namespace {
 
-std::string range_error(const char* field, double v, const char* range) {
-  std::ostringstream os;
-  os << field << " = " << v << ": must be " << range;
-  return os.str();
-}
+using param::range_error;  // the one "<key> = <value>: must be <range>" (param/param.hpp)
 
 }  // namespace
 
