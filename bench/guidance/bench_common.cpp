@@ -88,7 +88,15 @@ BenchSetup make_setup() {
   s.params = model::ModelParams{-2.0, 0.6, 25.0, 150.0};
   s.settings = mpc::MpcSettings();
   s.settings.l_r = 0.99;
+  // The workload of the figures in docs/qp-solver.md: the soft bounds and the crossing
+  // elevation the struct defaults had before they became the shipped config's
+  // (mpc 0.2/+-1.4, planner theta_c 0.5, theta_min 0.2).
+  s.settings.theta_min = 0.1;
+  s.settings.phi_min = -1.2;
+  s.settings.phi_max = 1.2;
   planner::PlannerSettings ps;
+  ps.theta_c = 0.45;
+  ps.theta_min = 0.1;
   ps.ts = s.settings.ts;
   ps.l_m = s.settings.l_m;
   const planner::PlanResult r = planner::plan(ps, s.params, s.settings.l_r);

@@ -7,50 +7,19 @@ constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c) {
-  r.get(join_key(prefix, "ts_s"), &c->ts_s, Range<double>::open_closed(0.0, 1.0), "s");
+  bind_params(r, prefix, c);
 }
 
-void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c) {
-  const auto positive = Range<double>::greater_than(0.0);
-  r.get(join_key(prefix, "horizon"), &c->horizon, Range<int>{1, 128}, "steps");
-  r.get(join_key(prefix, "q_diag"), &c->q_diag, positive, "1/rad^2");
-  r.get(join_key(prefix, "qh_scale"), &c->qh_scale, positive);
-  r.get(join_key(prefix, "r"), &c->r, positive, "1/rad^2");
-  r.get(join_key(prefix, "s_scale"), &c->s_scale, positive);
-  r.get(join_key(prefix, "sh_scale"), &c->sh_scale, positive);
-  r.get(join_key(prefix, "lm_rad"), &c->lm_rad, Range<double>::open(0.0, kPi), "rad");
-
-  const std::string tmin = join_key(prefix, "theta_min_rad");
-  const std::string tmax = join_key(prefix, "theta_max_rad");
-  const std::string pmin = join_key(prefix, "phi_min_rad");
-  const std::string pmax = join_key(prefix, "phi_max_rad");
-  const auto theta_range = Range<double>::closed_open(0.0, kPi / 2);
-  const auto phi_range = Range<double>::closed(-kPi, kPi);
-  // Each bound is read even when its partner failed, so that all errors are reported.
-  const bool tmin_ok = r.get(tmin, &c->theta_min_rad, theta_range, "rad");
-  const bool tmax_ok = r.get(tmax, &c->theta_max_rad, theta_range, "rad");
-  const bool pmin_ok = r.get(pmin, &c->phi_min_rad, phi_range, "rad");
-  const bool pmax_ok = r.get(pmax, &c->phi_max_rad, phi_range, "rad");
-  r.get(join_key(prefix, "ipm_max_iterations"), &c->ipm_max_iterations, Range<int>{1, 1000});
-  r.get(join_key(prefix, "ipm_tol_gap"), &c->ipm_tol_gap, Range<double>::open(0.0, 1.0));
-  r.get(join_key(prefix, "ipm_warm_start"), &c->ipm_warm_start);
-  const bool t_ok = tmin_ok && tmax_ok;
-  const bool p_ok = pmin_ok && pmax_ok;
-  if (t_ok && !(c->theta_min_rad < c->theta_max_rad)) {
-    r.add_error(tmax, format_number(c->theta_max_rad),
-                "must be greater than " + tmin + " = " + format_number(c->theta_min_rad));
-  }
-  if (p_ok && !(c->phi_min_rad < c->phi_max_rad)) {
-    r.add_error(pmax, format_number(c->phi_max_rad),
-                "must be greater than " + pmin + " = " + format_number(c->phi_min_rad));
-  }
+// The declared sections: the ranges of for_each_param, then the library's own validate()
+// for the rules between fields (its messages name the keys).
+void bind(ConfigReader& r, const std::string& prefix, mpc::MpcSettings* c) {
+  bind_params(r, prefix, c);
+  r.add_validation(prefix, c->validate());
 }
 
-void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c) {
-  const auto rel = Range<double>::closed_open(0.0, 1.0);
-  r.get(join_key(prefix, "dk_rel"), &c->dk_rel, rel);
-  r.get(join_key(prefix, "dtd_rel"), &c->dtd_rel, rel);
-  r.get(join_key(prefix, "be_rad"), &c->be_rad, Range<double>::open(0.0, kPi), "rad");
+void bind(ConfigReader& r, const std::string& prefix, robust::RobustSettings* c) {
+  bind_params(r, prefix, c);
+  r.add_validation(prefix, c->validate(/*check_c0=*/false));
 }
 
 // --- The cores' settings structs, bound 1:1 (key = field name). -------------------------
@@ -148,26 +117,17 @@ void bind(ConfigReader& r, const std::string& prefix, estimation::IdentifierSett
 }
 
 void bind(ConfigReader& r, const std::string& prefix, planner::PlannerSettings* c) {
-  auto k = [&](const char* name) { return join_key(prefix, name); };
-  r.get(k("omega"), &c->omega, kPositive, "rad/s");
-  r.get(k("theta_c"), &c->theta_c, Range<double>::open(0.0, kPi / 2), "rad");
-  r.get(k("phi_c"), &c->phi_c, Range<double>::closed(-kPi, kPi), "rad");
-  r.get(k("harmonic3"), &c->harmonic3, Range<double>::closed(-0.3, 0.3));
-  r.get(k("theta_min"), &c->theta_min, Range<double>::closed_open(0.0, kPi / 2), "rad");
-  r.get(k("theta_max"), &c->theta_max, Range<double>::closed_open(0.0, kPi / 2), "rad");
-  r.get(k("phi_min"), &c->phi_min, Range<double>::closed(-kPi, kPi), "rad");
-  r.get(k("phi_max"), &c->phi_max, Range<double>::closed(-kPi, kPi), "rad");
-  r.get(k("max_points"), &c->max_points, Range<int>{8, 4096}, "points");
+  bind_params(r, prefix, c);
+  if (c->max_points > planner::kMaxMessagePoints) {  // the path travels in one DDS message
+    r.add_error(join_key(prefix, "max_points"), std::to_string(c->max_points),
+                "out of range, allowed [8, " + std::to_string(planner::kMaxMessagePoints) +
+                    "] points (the bound of idl/reference_path.idl)");
+  }
   r.add_validation(prefix, c->validate());
 }
 
 void bind(ConfigReader& r, const std::string& prefix, tracking::SmithSettings* c) {
-  auto k = [&](const char* name) { return join_key(prefix, name); };
-  r.get(k("t_d_max"), &c->t_d_max, kPositive, "s");
-  r.get(k("delta_max"), &c->delta_max, kPositive, "m");
-  r.get(k("delta_rate_max"), &c->delta_rate_max, kNonNegative, "m/s");
-  r.get(k("gain_ramp_time"), &c->gain_ramp_time, kNonNegative, "s");
-  r.get(k("delay_slew_rate"), &c->delay_slew_rate, kNonNegative, "s/s");
+  bind_params(r, prefix, c);
   r.add_validation(prefix, c->validate());
 }
 
@@ -293,76 +253,20 @@ void bind(ConfigReader& r, const std::string& prefix, viewer::ViewerSettings* c)
         Range<double>::closed(L::kJsonRateMin, L::kJsonRateMax), "Hz");
 }
 
-mpc::MpcSettings SystemConfig::mpc_settings() const {
-  mpc::MpcSettings s;
-  s.ts = timing.ts_s;
-  s.horizon = mpc.horizon;
-  s.q = model::Vec2(mpc.q_diag[0], mpc.q_diag[1]);
-  const auto qh = mpc.qh_diag();
-  const auto sd = mpc.s_diag();
-  const auto sh = mpc.sh_diag();
-  s.q_terminal = model::Vec2(qh[0], qh[1]);
-  s.r = mpc.r;
-  s.s = model::Vec2(sd[0], sd[1]);
-  s.s_terminal = model::Vec2(sh[0], sh[1]);
-  s.l_m = mpc.lm_rad;
-  s.theta_min = mpc.theta_min_rad;
-  s.theta_max = mpc.theta_max_rad;
-  s.phi_min = mpc.phi_min_rad;
-  s.phi_max = mpc.phi_max_rad;
-  s.ipm.max_iterations = mpc.ipm_max_iterations;
-  s.ipm.tol_gap = mpc.ipm_tol_gap;
-  s.ipm.warm_start = mpc.ipm_warm_start;
-  return s;
-}
-
-robust::RobustSettings SystemConfig::robust_settings() const {
-  robust::RobustSettings s;
-  s.K = cascade.initial.K;
-  s.t_d = cascade.initial.t_d;
-  s.dK_rel = robust.dk_rel;
-  s.dtd_rel = robust.dtd_rel;
-  s.b_e = robust.be_rad;
-  s.l_m = mpc.lm_rad;
-  return s;
-}
-
-planner::PlannerSettings SystemConfig::planner_settings() const {
-  planner::PlannerSettings s = planner;
-  s.ts = timing.ts_s;
-  s.l_m = mpc.lm_rad;
-  return s;
-}
-
-tracking::SmithSettings SystemConfig::smith_settings() const {
-  tracking::SmithSettings s = smith;
-  s.ts = timing.ts_s;
-  return s;
-}
-
-estimation::IdentifierSettings SystemConfig::identifier_settings() const {
-  estimation::IdentifierSettings s = identifier;
-  s.ts = timing.ts_s;
-  s.initial = cascade.initial;
-  return s;
-}
-
-cascade::CascadeSettings SystemConfig::cascade_settings() const {
-  cascade::CascadeSettings s = cascade;
-  s.ts = timing.ts_s;
-  return s;
-}
-
-dds::DdsSettings SystemConfig::dds_settings() const {
-  dds::DdsSettings s = dds;
-  s.period_s = timing.ts_s;
-  return s;
-}
-
-hwlink::LinkSettings SystemConfig::link_settings() const {
-  hwlink::LinkSettings s = acquisition;
-  s.frame_period_s = timing.ts_s;
-  return s;
+void SystemConfig::resolve_shared() {
+  const double ts = timing.ts_s;
+  mpc.ts = ts;
+  planner.ts = ts;
+  smith.ts = ts;
+  identifier.ts = ts;
+  cascade.ts = ts;
+  dds.period_s = ts;
+  acquisition.frame_period_s = ts;
+  planner.l_m = mpc.l_m;
+  robust.l_m = mpc.l_m;
+  identifier.initial = cascade.initial;
+  robust.K = cascade.initial.K;
+  robust.t_d = cascade.initial.t_d;
 }
 
 namespace {
@@ -383,6 +287,38 @@ void bind(ConfigReader& r, const std::string& prefix, hwlink::LinkSettings* c) {
   hwlink::for_each_setting(*c, LinkBinder{r, prefix});
 }
 
+namespace {
+
+// planner.theta_max <= mpc.theta_max_rad, planner.phi_min >= mpc.phi_min_rad and
+// planner.phi_max <= mpc.phi_max_rad, reported on the planner key. Not the elevation floor:
+// the shipped mpc.theta_min_rad (0.2) is above planner.theta_min (0.1) on purpose, the soft
+// bound lifting the kite where the path dips below it (mpc/mpc_settings.hpp).
+void check_planner_inside_mpc(ConfigReader& r, const std::string& prefix, const SystemConfig& c) {
+  struct Pair {
+    const char* planner_key;
+    double planner;
+    const char* mpc_key;
+    double mpc;
+    bool lower;  // true: planner >= mpc
+  };
+  const Pair pairs[] = {
+      {"theta_max", c.planner.theta_max, "theta_max_rad", c.mpc.theta_max, false},
+      {"phi_min", c.planner.phi_min, "phi_min_rad", c.mpc.phi_min, true},
+      {"phi_max", c.planner.phi_max, "phi_max_rad", c.mpc.phi_max, false},
+  };
+  for (const Pair& p : pairs) {
+    const bool ok = p.lower ? p.planner >= p.mpc : p.planner <= p.mpc;
+    if (ok) continue;
+    const std::string mpc_key = join_key(join_key(prefix, "mpc"), p.mpc_key);
+    r.add_error(join_key(join_key(prefix, "planner"), p.planner_key), format_number(p.planner),
+                std::string("must be ") + (p.lower ? ">= " : "<= ") + mpc_key + " = " +
+                    format_number(p.mpc) +
+                    ": the planned path must lie inside the MPC's soft bounds");
+  }
+}
+
+}  // namespace
+
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "timing"), &c->timing);
   config::bind(r, join_key(prefix, "mpc"), &c->mpc);
@@ -393,6 +329,7 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "planner"), &c->planner);
   config::bind(r, join_key(prefix, "smith"), &c->smith);
   config::bind(r, join_key(prefix, "cascade"), &c->cascade);
+  c->resolve_shared();  // timing.ts_s, mpc.lm_rad, cascade.initial into every core
   const std::size_t errors_before_dds = r.errors().size();
   config::bind(r, join_key(prefix, "dds"), &c->dds);
   config::bind(r, join_key(prefix, "viewer"), &c->viewer);
@@ -404,8 +341,10 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   if (r.errors().size() == errors_before_link) {
     r.add_validation(join_key(prefix, "acquisition"), c->link_settings().validate());
   }
-  // Cross-section rules: the planner's path must lie inside the MPC's soft bounds' range and
-  // the Smith predictor must hold the longest identified delay.
+  // Cross-section rules: the planner's bounds inside the MPC's soft bounds (but the
+  // elevation floor, see check_planner_inside_mpc) and the Smith predictor must hold the
+  // longest identified delay.
+  check_planner_inside_mpc(r, prefix, *c);
   if (c->identifier.delay_max > c->smith.t_d_max) {
     r.add_error(join_key(prefix, "identifier.delay_max"), format_number(c->identifier.delay_max),
                 "must be <= smith.t_d_max = " + format_number(c->smith.t_d_max));

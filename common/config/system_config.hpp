@@ -2,19 +2,19 @@
 // the paper's defaults, bound from config/default.yaml (+ --set overrides) and validated
 // once at start-up, before any DDS entity exists.
 //
-// Adding a section (e.g. the simulator) is one struct + one bind function:
-//   1. `struct SimConfig { double wind_mps = 10.0; ... };` (or reuse a core's settings struct)
-//   2. `void bind(ConfigReader& r, const std::string& prefix, SimConfig* c);` in a .cpp next
-//      to this file, with r.get(join_key(prefix, "wind_mps"), &c->wind_mps, range, "m/s")
-//      per field and r.add_validation(prefix, c->validate()) for cross-field rules;
-//   3. a member `SimConfig sim;` in SystemConfig and one line in bind(..., SystemConfig*);
-//   4. the keys with their defaults in config/default.yaml.
+// Adding a key to a declared section (mpc, robust, planner, smith, timing) is one line in
+// the library's for_each_param (param/param.hpp: key, range, unit; the default is the
+// field's initialiser) plus its default in config/default.yaml: the binder
+// (bind_params) and the library's validate() both derive from it.
+// Adding a section: the core's settings struct with a for_each_param beside it, a member in
+// SystemConfig, one bind line in bind(..., SystemConfig*), its keys in config/default.yaml.
 // Keys name their unit (ts_s, lm_rad); the unit of each range is printed in errors.
 #pragma once
 
 #include "cascade/cascade_settings.hpp"
 #include "config/config_reader.hpp"
 #include "config/host_addresses.hpp"
+#include "config/param_binder.hpp"
 #include "dds/settings.hpp"
 #include "estimation/identifier.hpp"
 #include "estimation/state_estimator.hpp"
@@ -38,55 +38,23 @@ struct TimingConfig {
   double ts_s = 0.01;  // [s] control period T_s (paper section 4)
 };
 
-// Path-following MPC, paper eq. (10) and section 4.
-struct MpcConfig {
-  int horizon = 30;                    // [steps] H, at most 128 (kite::mpc::kMaxHorizon)
-  std::array<double, 2> q_diag{1, 2};  // [1/rad^2] Q = diag(q_theta, q_phi)
-  double qh_scale = 5.0;               // [-] Q_H = qh_scale * Q
-  double r = 5.0e-3;                   // [1/rad^2] R on the heading input
-  double s_scale = 1.0e5;              // [-] S = s_scale * Q (soft state bound slack)
-  double sh_scale = 1.0e5;             // [-] S_H = sh_scale * Q_H
-  double lm_rad = 2.5;                 // [rad] l_m, |gamma_cmd| <= l_m < pi
-  // Soft bounds xi_min, xi_max of the line angles. Not given in the paper: the values of
-  // kite::mpc::MpcSettings.
-  double theta_min_rad = 0.2;  // [rad] elevation, keeps the kite off the ground
-  double theta_max_rad = 1.3;  // [rad]
-  double phi_min_rad = -1.4;   // [rad] azimuth
-  double phi_max_rad = 1.4;    // [rad]
-  // Interior-point solver of (10) (kite::qp::IpmSettings via kite::mpc::MpcSettings::ipm).
-  int ipm_max_iterations = 30;  // [-]
-  double ipm_tol_gap = 1e-10;   // [-] mean complementarity at exit
-  bool ipm_warm_start = false;  // start from the shifted previous solution
+template <class F>
+void for_each_param(TimingConfig& s, F&& f) {
+  f(param::open_closed("ts_s", 0.0, 1.0, "s"), s.ts_s);
+}
 
-  std::array<double, 2> qh_diag() const { return {qh_scale * q_diag[0], qh_scale * q_diag[1]}; }
-  std::array<double, 2> s_diag() const { return {s_scale * q_diag[0], s_scale * q_diag[1]}; }
-  std::array<double, 2> sh_diag() const {
-    const auto qh = qh_diag();
-    return {sh_scale * qh[0], sh_scale * qh[1]};
-  }
-};
-
-// Robust tracking limits of the Smith predictor, paper section 2.2 and appendix A.
-// l_m is shared with the MPC (mpc.lm_rad): the performance weight W_p uses the same bound.
-// C0 and l_r are not configured: they are computed online from K and t_d (section 4).
-struct RobustConfig {
-  double dk_rel = 0.2;   // [-] delta K / |K|, relative uncertainty of the steering gain
-  double dtd_rel = 0.2;  // [-] delta t_d / t_d, relative uncertainty of the dead time
-  double be_rad = 0.8;   // [rad] b_e, largest allowed shifted tracking error
-};
-
-// The cores' own settings structs are bound directly, key = field name (no second copy of a
-// parameter): sim (kite::sim::SimSettings, the scenario files), estimator, identifier,
-// planner, smith, cascade. Shared quantities have one key only: the control period is
-// timing.ts_s (copied into every core's ts), l_m is mpc.lm_rad (planner, robust), the
-// identifier's initial parameters are cascade.initial, the DDS period of the 100 Hz topics
-// is timing.ts_s (kite::dds::DdsSettings, section `dds`: the network confinement, discovery
-// and deadline of every participant, docs/dds.md). MpcConfig above stays the one copy of
-// the MPC parameters; mpc_settings() expands it into kite::mpc::MpcSettings.
+// The cores' own settings structs are bound directly (no second copy of a parameter): mpc,
+// robust, planner and smith from their declarations (for_each_param beside each struct,
+// config/param_binder.hpp); sim (kite::sim::SimSettings, the scenario files), estimator,
+// identifier, cascade by their bind functions below, key = field name. Shared quantities
+// have one key only and are copied into every core by resolve_shared(), once, at the end
+// of bind(): the control period timing.ts_s (every core's ts, dds.period_s,
+// acquisition.frame_period_s), l_m = mpc.lm_rad (planner, robust), the initial parameters
+// cascade.initial (identifier, robust K and t_d).
 struct SystemConfig {
   TimingConfig timing;
-  MpcConfig mpc;
-  RobustConfig robust;
+  mpc::MpcSettings mpc;           // section `mpc`: the keys of mpc::for_each_param
+  robust::RobustSettings robust;  // section `robust`: the keys of robust::for_each_param
   sim::SimSettings sim;
   estimation::EstimatorSettings estimator;
   estimation::IdentifierSettings identifier;
@@ -97,22 +65,27 @@ struct SystemConfig {
   viewer::ViewerSettings viewer;     // kite-viewer only (services/viewer)
   hwlink::LinkSettings acquisition;  // the hardware-link receiver (sensor_acquisition)
 
+  SystemConfig() { resolve_shared(); }
+  // Copies the shared keys (timing.ts_s, mpc.lm_rad, cascade.initial) into every core's
+  // settings: the one place they are resolved.
+  void resolve_shared();
+
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
-  mpc::MpcSettings mpc_settings() const;
-  robust::RobustSettings robust_settings() const;
-  planner::PlannerSettings planner_settings() const;
-  tracking::SmithSettings smith_settings() const;
-  estimation::IdentifierSettings identifier_settings() const;
-  cascade::CascadeSettings cascade_settings() const;
+  const mpc::MpcSettings& mpc_settings() const { return mpc; }
+  const robust::RobustSettings& robust_settings() const { return robust; }
+  const planner::PlannerSettings& planner_settings() const { return planner; }
+  const tracking::SmithSettings& smith_settings() const { return smith; }
+  const estimation::IdentifierSettings& identifier_settings() const { return identifier; }
+  const cascade::CascadeSettings& cascade_settings() const { return cascade; }
   // The participant settings of every service (period_s = timing.ts_s).
-  dds::DdsSettings dds_settings() const;
+  const dds::DdsSettings& dds_settings() const { return dds; }
   // The link receiver's settings (frame_period_s = timing.ts_s).
-  hwlink::LinkSettings link_settings() const;
+  const hwlink::LinkSettings& link_settings() const { return acquisition; }
 };
 
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c);
-void bind(ConfigReader& r, const std::string& prefix, MpcConfig* c);
-void bind(ConfigReader& r, const std::string& prefix, RobustConfig* c);
+void bind(ConfigReader& r, const std::string& prefix, mpc::MpcSettings* c);
+void bind(ConfigReader& r, const std::string& prefix, robust::RobustSettings* c);
 void bind(ConfigReader& r, const std::string& prefix, sim::SimSettings* c);
 void bind(ConfigReader& r, const std::string& prefix, estimation::EstimatorSettings* c);
 void bind(ConfigReader& r, const std::string& prefix, estimation::IdentifierSettings* c);

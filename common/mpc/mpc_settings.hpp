@@ -1,10 +1,13 @@
 // Settings of the path-following guidance (paper section 3, eq. 10) and its delay
 // compensation (section 3.1). Plain struct with the paper's defaults (section 4) and a
-// validate() naming the offending field.
+// validate() naming the offending field. The configured keys (section `mpc` of
+// config/default.yaml), with their units and ranges, are declared once in
+// for_each_param() below; validate() checks the same ranges.
 #pragma once
 
 #include "model/kinematics.hpp"
-#include "qp/riccati_ipm.hpp"
+#include "param/param.hpp"
+#include "qp/ipm_settings.hpp"
 
 #include <string>
 
@@ -19,23 +22,29 @@ struct MpcSettings {
 
   // Cost weights of (10), paper section 4. Q, QH, S, SH diagonal on chi = (theta, phi)
   // deviations [rad]; R on u [rad]. The cost has no 1/2 factor, as in the paper.
-  model::Vec2 q = model::Vec2(1.0, 2.0);            // Q = diag(1, 2)
-  model::Vec2 q_terminal = model::Vec2(5.0, 10.0);  // QH = 5 Q
-  double r = 5e-3;                                  // R
-  model::Vec2 s = model::Vec2(1e5, 2e5);            // S = 1e5 Q   (quadratic slack weight)
-  model::Vec2 s_terminal = model::Vec2(5e5, 1e6);   // SH = 1e5 QH
+  model::Vec2 q = model::Vec2(1.0, 2.0);  // [1/rad^2] Q = diag(1, 2)
+  double qh_scale = 5.0;                  // [-] QH = qh_scale Q
+  double r = 5e-3;                        // [1/rad^2] R
+  double s_scale = 1e5;                   // [-] S = s_scale Q   (quadratic slack weight)
+  double sh_scale = 1e5;                  // [-] SH = sh_scale QH
+  model::Vec2 q_terminal() const { return qh_scale * q; }
+  model::Vec2 s() const { return s_scale * q; }
+  model::Vec2 s_terminal() const { return sh_scale * q_terminal(); }
   double s_linear = 0.0;  // [1/rad] optional linear slack weight (0 = paper: quadratic only)
 
   // Command limits (section 3.2): |gamma_cmd| <= l_m, |d gamma_cmd / dt| <= l_r.
   double l_m = 2.5;   // [rad], l_m < pi
   double l_r = 0.99;  // [rad/s], paper Fig. 5/6 value; normally set online via set_limits
 
-  // Soft position bounds xi_min <= xi <= xi_max [rad] (section 3.2). Same defaults as
-  // planner::PlannerSettings, so that every planned path lies inside them.
-  double theta_min = 0.1;
-  double theta_max = 1.3;
-  double phi_min = -1.2;
-  double phi_max = 1.2;
+  // Soft position bounds xi_min <= xi <= xi_max [rad] (section 3.2); the paper does not
+  // give them. planner::PlannerSettings' theta_max, phi_min and phi_max must lie inside
+  // them (checked across sections by the config, config/system_config.cpp). The elevation
+  // floor is the exception: theta_min 0.2 here is above the planner's 0.1, and the shipped
+  // paper path dips to 0.179 rad, so there the soft bound lifts the kite above the path.
+  double theta_min = 0.2;  // [rad] elevation, keeps the kite off the ground
+  double theta_max = 1.3;  // [rad]
+  double phi_min = -1.4;   // [rad] azimuth
+  double phi_max = 1.4;    // [rad]
 
   // Lobe-aware closest reference point search (see docs/mpc.md).
   int search_back = 25;          // [steps] window behind l_prev + elapsed
@@ -84,8 +93,30 @@ struct MpcSettings {
   bool delay_compensation = true;   // false: d = 0, the MPC starts from xi_k
   bool reference_residual = false;  // true: c_i = f_d(xi*_i, gamma*_i) - xi*_{i+1} in the QP
 
-  // Empty when valid, else "<field> = <value>: must be <range>".
+  // Empty when valid, else "<field> = <value>: must be <range>" (the declared ranges of
+  // for_each_param, then the rules between fields and the fields that are not keys).
   std::string validate() const;
 };
+
+// The keys of section `mpc` (config/default.yaml): f(spec, field) per configured field.
+// ts is timing.ts_s; l_r is set online (set_limits); the other fields keep their defaults.
+template <class F>
+void for_each_param(MpcSettings& s, F&& f) {
+  constexpr double kPi = 3.14159265358979323846;
+  f(param::closed("horizon", 1, kMaxHorizon, "steps"), s.horizon);
+  f(param::positive("q_diag", "1/rad^2"), s.q);
+  f(param::positive("qh_scale"), s.qh_scale);
+  f(param::positive("r", "1/rad^2"), s.r);
+  f(param::positive("s_scale"), s.s_scale);
+  f(param::positive("sh_scale"), s.sh_scale);
+  f(param::open("lm_rad", 0.0, kPi, "rad"), s.l_m);
+  f(param::closed_open("theta_min_rad", 0.0, kPi / 2, "rad"), s.theta_min);
+  f(param::closed_open("theta_max_rad", 0.0, kPi / 2, "rad"), s.theta_max);
+  f(param::closed("phi_min_rad", -kPi, kPi, "rad"), s.phi_min);
+  f(param::closed("phi_max_rad", -kPi, kPi, "rad"), s.phi_max);
+  f(param::closed("ipm_max_iterations", 1, 1000), s.ipm.max_iterations);
+  f(param::open("ipm_tol_gap", 0.0, 1.0), s.ipm.tol_gap);
+  f(param::flag("ipm_warm_start"), s.ipm.warm_start);
+}
 
 }  // namespace kite::mpc

@@ -71,11 +71,11 @@ std::string PathFollowingMpc::configure(const MpcSettings& settings, int max_del
   // Constant parts of (10).
   for (int i = 0; i <= h; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    qp_.Q[k] = i < h ? settings.q : settings.q_terminal;
+    qp_.Q[k] = i < h ? settings.q : settings.q_terminal();
     qp_.q[k].setZero();
     qp_.R[k].setConstant(settings.r);
     qp_.r[k].setZero();
-    qp_.S[k] = i < h ? settings.s : settings.s_terminal;
+    qp_.S[k] = i < h ? settings.s() : settings.s_terminal();
     qp_.s[k].setConstant(settings.s_linear);
     qp_.c[k].setZero();
   }
@@ -366,7 +366,7 @@ void PathFollowingMpc::build_bounds() noexcept {
 void PathFollowingMpc::solve_unconstrained() noexcept {
   // Time-varying LQ by the Riccati recursion, value V_i(x) = x'P x + 2 p'x + const.
   const int h = settings_.horizon;
-  model::Mat2 P = settings_.q_terminal.asDiagonal();
+  model::Mat2 P = settings_.q_terminal().asDiagonal();
   Vec2 p = Vec2::Zero();
   for (int i = h - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);

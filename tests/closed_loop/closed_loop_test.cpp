@@ -48,7 +48,7 @@ TEST(ClosedLoop, SixtySecondsOfFigureEightsAtConstantLineLength) {
   EXPECT_EQ(s.fallback_cycles, 0);
   // Command bounds at every cycle in which the guidance commanded: |rate| <= l_r, |gamma| <= l_m.
   const double ts = c.timing.ts_s;
-  const double l_m = c.mpc.lm_rad;
+  const double l_m = c.mpc.l_m;
   int checked = 0;
   const auto& rec = f.records();
   ASSERT_EQ(rec.size(), 6000U);

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <set>
 #include <string>
 
 namespace kite::config {
@@ -15,16 +18,16 @@ TEST(SystemConfig, DefaultYamlIsValidAndHoldsThePaperValues) {
   const SystemConfig& c = l.config;
   EXPECT_EQ(c.timing.ts_s, 0.01);
   EXPECT_EQ(c.mpc.horizon, 30);
-  EXPECT_EQ(c.mpc.q_diag[0], 1.0);
-  EXPECT_EQ(c.mpc.q_diag[1], 2.0);
-  EXPECT_EQ(c.mpc.qh_diag()[1], 10.0);  // Q_H = 5 Q
+  EXPECT_EQ(c.mpc.q[0], 1.0);
+  EXPECT_EQ(c.mpc.q[1], 2.0);
+  EXPECT_EQ(c.mpc.q_terminal()[1], 10.0);  // Q_H = 5 Q
   EXPECT_EQ(c.mpc.r, 5.0e-3);
-  EXPECT_EQ(c.mpc.s_diag()[1], 2.0e5);   // S = 1e5 Q
-  EXPECT_EQ(c.mpc.sh_diag()[0], 5.0e5);  // S_H = 1e5 Q_H
-  EXPECT_EQ(c.mpc.lm_rad, 2.5);
-  EXPECT_EQ(c.robust.dk_rel, 0.2);
+  EXPECT_EQ(c.mpc.s()[1], 2.0e5);           // S = 1e5 Q
+  EXPECT_EQ(c.mpc.s_terminal()[0], 5.0e5);  // S_H = 1e5 Q_H
+  EXPECT_EQ(c.mpc.l_m, 2.5);
+  EXPECT_EQ(c.robust.dK_rel, 0.2);
   EXPECT_EQ(c.robust.dtd_rel, 0.2);
-  EXPECT_EQ(c.robust.be_rad, 0.8);
+  EXPECT_EQ(c.robust.b_e, 0.8);
 }
 
 TEST(SystemConfig, YamlAndStructDefaultsAgree) {
@@ -34,15 +37,15 @@ TEST(SystemConfig, YamlAndStructDefaultsAgree) {
   for (const auto& v : l.values) EXPECT_EQ(v.source, "file") << v.key << " missing in default.yaml";
   const SystemConfig d;
   EXPECT_EQ(l.config.timing.ts_s, d.timing.ts_s);
-  EXPECT_EQ(l.config.mpc.theta_max_rad, d.mpc.theta_max_rad);
-  EXPECT_EQ(l.config.robust.be_rad, d.robust.be_rad);
+  EXPECT_EQ(l.config.mpc.theta_max, d.mpc.theta_max);
+  EXPECT_EQ(l.config.robust.b_e, d.robust.b_e);
 }
 
 TEST(SystemConfig, OverridesApply) {
   const auto l = load_system_config(kDefault, {"mpc.horizon=40", "robust.be_rad=0.5"});
   ASSERT_TRUE(l.ok()) << format_errors(l.errors);
   EXPECT_EQ(l.config.mpc.horizon, 40);
-  EXPECT_EQ(l.config.robust.be_rad, 0.5);
+  EXPECT_EQ(l.config.robust.b_e, 0.5);
 }
 
 TEST(SystemConfig, AllErrorsReportedAtOnce) {
@@ -57,11 +60,67 @@ TEST(SystemConfig, AllErrorsReportedAtOnce) {
 }
 
 TEST(SystemConfig, CrossFieldChecks) {
+  // mpc.validate() (theta_max_rad > theta_min_rad) and the cross-section rule (the planner's
+  // bounds inside the MPC's), both reported.
   const auto b = load_system_config(kDefault, {"mpc.theta_min_rad=1.5"});
-  ASSERT_EQ(b.errors.size(), 1u);
-  EXPECT_EQ(b.errors[0].key, "mpc.theta_max_rad");
+  ASSERT_EQ(b.errors.size(), 1u) << format_errors(b.errors);
+  EXPECT_EQ(b.errors[0].key, "mpc");
+  EXPECT_NE(b.errors[0].message.find("mpc.theta_max_rad = 1.3: must be > mpc.theta_min_rad = 1.5"),
+            std::string::npos)
+      << b.errors[0].message;
   const auto c = load_system_config(kDefault, {"mpc.phi_min_rad=1.4"});
-  ASSERT_EQ(c.errors.size(), 1u);
+  ASSERT_EQ(c.errors.size(), 2u) << format_errors(c.errors);
+  EXPECT_EQ(c.errors[1].key, "planner.phi_min");
+}
+
+TEST(SystemConfig, PlannerBoundsInsideTheMpcSoftBounds) {
+  // The shipped defaults satisfy the rule announced in mpc_settings.hpp.
+  EXPECT_TRUE(load_system_config(kDefault, {}).ok());
+  const auto l = load_system_config(kDefault, {"planner.theta_max=1.4", "mpc.phi_max_rad=1.0"});
+  ASSERT_EQ(l.errors.size(), 2u) << format_errors(l.errors);
+  EXPECT_EQ(l.errors[0].key, "planner.theta_max");
+  EXPECT_NE(l.errors[0].message.find("<= mpc.theta_max_rad = 1.3"), std::string::npos);
+  EXPECT_EQ(l.errors[1].key, "planner.phi_max");
+  EXPECT_NE(l.errors[1].message.find("<= mpc.phi_max_rad = 1"), std::string::npos);
+}
+
+TEST(SystemConfig, SharedKeysResolvedOnce) {
+  const auto l = load_system_config(kDefault, {"timing.ts_s=0.02", "mpc.lm_rad=2.0",
+                                               "cascade.initial.K=-3", "dds.deadline_s=0.03"});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  const SystemConfig& c = l.config;
+  for (double ts : {c.mpc.ts, c.planner.ts, c.smith.ts, c.identifier.ts, c.cascade.ts,
+                    c.dds.period_s, c.acquisition.frame_period_s}) {
+    EXPECT_EQ(ts, 0.02);
+  }
+  EXPECT_EQ(c.planner.l_m, 2.0);
+  EXPECT_EQ(c.robust.l_m, 2.0);
+  EXPECT_EQ(c.identifier.initial.K, -3.0);
+  EXPECT_EQ(c.robust.K, -3.0);
+}
+
+TEST(SystemConfig, StructDefaultsAreTheShippedDefaults) {
+  // One default per key: binding an empty file gives what config/default.yaml says, except
+  // for the keys listed here (struct defaults used by the libraries' own tests; the config
+  // value is the truth in flight). The list can only shrink.
+  const std::map<std::string, std::string> known = {
+      {"smith.delta_max", "0.5: tracking_test's responses"},
+      {"smith.delta_rate_max", "0: tracking_test's responses"}};
+  const std::string empty = ::testing::TempDir() + "/empty.yaml";
+  { std::ofstream(empty) << "{}\n"; }
+  const auto d = load_system_config(empty, {});
+  const auto f = load_system_config(kDefault, {});
+  ASSERT_TRUE(f.ok()) << format_errors(f.errors);
+  std::map<std::string, std::string> defaults;
+  for (const auto& v : d.values) defaults[v.key] = v.value;
+  std::set<std::string> seen;
+  for (const auto& v : f.values) {
+    if (defaults[v.key] == v.value) continue;
+    seen.insert(v.key);
+    EXPECT_EQ(known.count(v.key), 1u)
+        << v.key << ": default.yaml " << v.value << ", struct " << defaults[v.key];
+  }
+  for (const auto& k : known) EXPECT_EQ(seen.count(k.first), 1u) << k.first << " now agrees";
 }
 
 TEST(SystemConfig, DdsSectionDefaultsAreTheLoopbackProfile) {

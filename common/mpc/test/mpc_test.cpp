@@ -78,8 +78,8 @@ std::vector<bool> solvers() {
 TEST(MpcSettings, DefaultsValidAndErrorsNameField) {
   MpcSettings s;
   EXPECT_EQ(s.validate(), "");
-  s.l_m = 3.5;
-  EXPECT_NE(s.validate().find("l_m"), std::string::npos);
+  s.l_m = 3.5;  // key mpc.lm_rad (mpc::for_each_param)
+  EXPECT_NE(s.validate().find("mpc.lm_rad = 3.5"), std::string::npos) << s.validate();
   s = MpcSettings();
   s.horizon = 0;
   EXPECT_NE(s.validate().find("horizon"), std::string::npos);
