@@ -96,8 +96,8 @@ inline std::string format_number(double v) {
 inline std::string describe(const Spec& s) {
   std::string out;
   if (has_min(s) && has_max(s)) {
-    out = std::string(s.min_open ? "(" : "[") + format_number(s.min) + ", " +
-          format_number(s.max) + (s.max_open ? ")" : "]");
+    out = std::string(s.min_open ? "(" : "[") + format_number(s.min) + ", " + format_number(s.max) +
+          (s.max_open ? ")" : "]");
   } else if (has_min(s)) {
     out = std::string(s.min_open ? "> " : ">= ") + format_number(s.min);
   } else if (has_max(s)) {
@@ -130,10 +130,12 @@ struct Checker {
   const char* prefix;
   std::string* error;
   void operator()(const Spec& s, double& v) const {
-    if (error->empty() && !contains(s, v)) *error = range_error(join(prefix, s.key), v, describe(s));
+    if (error->empty() && !contains(s, v))
+      *error = range_error(join(prefix, s.key), v, describe(s));
   }
   void operator()(const Spec& s, int& v) const {
-    if (error->empty() && !contains(s, v)) *error = range_error(join(prefix, s.key), v, describe(s));
+    if (error->empty() && !contains(s, v))
+      *error = range_error(join(prefix, s.key), v, describe(s));
   }
   void operator()(const Spec&, bool&) const {}
   void operator()(const Spec&, std::string&) const {}
@@ -143,8 +145,8 @@ struct Checker {
   void operator()(const Spec& s, V& v) const {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
       if (error->empty() && !contains(s, v[i])) {
-        *error = range_error(join(prefix, s.key) + "[" + std::to_string(i) + "]", v[i],
-                             describe(s));
+        *error =
+            range_error(join(prefix, s.key) + "[" + std::to_string(i) + "]", v[i], describe(s));
       }
     }
   }

@@ -56,11 +56,8 @@ struct PlannerSettings {
   double theta_max = 1.3;        // [rad]
   double phi_min = -1.2;         // [rad] the path must stay within [phi_min, phi_max]
   double phi_max = 1.2;          // [rad]
-  int max_points = kMaxMessagePoints;  // [-] largest N accepted (memory of the MPC's
-                                      // reference); larger only for paths not sent over DDS
-  // Empty when fine, else names the field and its range (the declared ranges of
-  // for_each_param, then ts, l_m and the rules between fields).
-  std::string validate() const;
+  int max_points = 4096;         // [-] largest N accepted: kMaxMessagePoints, one DDS message
+  std::string validate() const;  // empty when fine, else names the field and its range
 };
 
 // The keys of section `planner` (config/default.yaml); ts is timing.ts_s, l_m is mpc.lm_rad.

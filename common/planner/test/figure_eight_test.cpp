@@ -73,7 +73,7 @@ TEST(Planner, SymmetricLobesAndCrossingAtCentre) {
 
 TEST(Planner, AmplitudeIsFirstZeroOfBesselJ0) {
   PlannerSettings s;
-  s.omega = 0.1;  // many points: the discrete mean is close to the integral
+  s.omega = 0.1;          // many points: the discrete mean is close to the integral
   s.max_points = 200000;  // more than one DDS message holds (kMaxMessagePoints)
   model::ModelParams p = params();
   p.r = 1000.0;  // keeps the slow figure small
