@@ -9,7 +9,7 @@ if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
 endif()
 
 kite_library(NAME kite_service SOURCES service.cpp
-             DEPS kite_config spdlog::spdlog CLI11::CLI11 Threads::Threads)
+             DEPS kite_system_config spdlog::spdlog CLI11::CLI11 Threads::Threads)
 set_source_files_properties(service.cpp PROPERTIES COMPILE_DEFINITIONS
   "KITE_VERSION=\"${PROJECT_VERSION}\";KITE_GIT_DESCRIBE=\"${_kite_git}\";KITE_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 kite_test(NAME service_test SOURCES test/rate_limited_log_test.cpp DEPS kite_service LABELS unit)

@@ -3,5 +3,5 @@
 # settings taken from the system config). Never linked by a core library.
 add_library(kite_svc STATIC convert.cpp health.cpp runtime.cpp core_settings.cpp)
 target_include_directories(kite_svc PUBLIC ${CMAKE_SOURCE_DIR}/services)
-target_link_libraries(kite_svc PUBLIC kite_dds kite_cascade kite_service kite_config kite_sim
+target_link_libraries(kite_svc PUBLIC kite_dds kite_cascade kite_service kite_system_config kite_sim
                       kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_warnings)
