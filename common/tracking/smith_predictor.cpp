@@ -12,18 +12,9 @@ namespace {
 
 using param::range_error;
 
-bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
-
 int samples(double t, double ts) { return static_cast<int>(std::lround(t / ts)); }
 
 }  // namespace
-
-std::string SmithSettings::validate() const {
-  if (!finite_positive(ts) || ts > 1.0) return range_error("ts", ts, "(0, 1] s");
-  if (std::string e = param::check(*this); !e.empty()) return e;
-  if (t_d_max / ts > 100000.0) return range_error("t_d_max", t_d_max, "<= 1e5 ts s");
-  return {};
-}
 
 std::string SmithParams::validate(const SmithSettings& s) const {
   if (!std::isfinite(K) || K == 0.0) return range_error("K", K, "finite, non-zero rad/(s m)");
