@@ -1,5 +1,5 @@
 # kite_estimation: state estimator (eq. 2) and online identifier of eq. (3a).
-kite_library(NAME kite_estimation SOURCES state_estimator.cpp identifier.cpp
+kite_library(NAME kite_estimation SOURCES estimation_settings.cpp state_estimator.cpp identifier.cpp
              DEPS kite_model Eigen3::Eigen)
 kite_test(NAME estimation_test SOURCES test/state_estimator_test.cpp test/identifier_test.cpp test/gap_test.cpp
           DEPS kite_estimation LABELS unit)

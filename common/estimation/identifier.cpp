@@ -51,44 +51,6 @@ const char* to_string(RejectReason r) {
   return "unknown";
 }
 
-std::string IdentifierSettings::validate() const {
-  std::ostringstream e;
-  auto positive = [&e](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) e << name << " must be finite and > 0 (got " << v << "); ";
-  };
-  positive("ts", ts);
-  positive("delay_min", delay_min);
-  positive("window_min_s", window_min_s);
-  positive("increment_horizon_s", increment_horizon_s);
-  positive("min_chord_rate", min_chord_rate);
-  positive("k_abs_max", k_abs_max);
-  if (!(delay_max > delay_min + 2.0 * ts)) {
-    e << "delay_max must exceed delay_min by at least 2 ts (got " << delay_max << "); ";
-  }
-  if (!(window_max_s >= window_min_s && window_max_s <= 600.0)) {
-    e << "window_max_s must be in [window_min_s, 600] (got " << window_max_s << "); ";
-  }
-  if (chord_half_span < 1 || chord_half_span > 100) {
-    e << "chord_half_span must be in [1, 100] (got " << chord_half_span << "); ";
-  }
-  if (!(crossing_hysteresis >= 0.0 && crossing_hysteresis < 0.5)) {
-    e << "crossing_hysteresis must be in [0, 0.5) (got " << crossing_hysteresis << "); ";
-  }
-  if (!std::isfinite(center_azimuth) || std::abs(center_azimuth) > 1.6) {
-    e << "center_azimuth must be in [-1.6, 1.6] (got " << center_azimuth << "); ";
-  }
-  if (!(fallback_period_s >= 0.0)) e << "fallback_period_s must be >= 0 (0 disables); ";
-  if (!(min_delta_std >= 0.0)) e << "min_delta_std must be >= 0; ";
-  if (!(min_speed >= 0.0)) e << "min_speed must be >= 0; ";
-  if (!(min_r2 >= 0.0 && min_r2 <= 1.0)) e << "min_r2 must be in [0, 1]; ";
-  if (!(max_sharpness > 0.0 && max_sharpness <= 1.0)) e << "max_sharpness must be in (0, 1]; ";
-  if (!(k_abs_min >= 0.0 && k_abs_min < k_abs_max)) e << "k_abs_min must be in [0, k_abs_max); ";
-  if (!(initial.t_d > 0.0 && initial.v > 0.0 && initial.r > 0.0 && std::isfinite(initial.K))) {
-    e << "initial parameters must have t_d, v, r > 0 and a finite K; ";
-  }
-  return e.str();
-}
-
 OnlineIdentifier::OnlineIdentifier(const IdentifierSettings& settings) : settings_(settings) {
   const auto& s = settings_;
   lag_ = std::max(1, static_cast<int>(std::lround(s.increment_horizon_s / s.ts)));

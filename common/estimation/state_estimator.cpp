@@ -76,35 +76,6 @@ const char* to_string(EstimateStatus s) {
   return "unknown";
 }
 
-std::string EstimatorSettings::validate() const {
-  std::ostringstream e;
-  auto positive = [&e](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) e << name << " must be finite and > 0 (got " << v << "); ";
-  };
-  positive("sigma_theta", sigma_theta);
-  positive("sigma_phi", sigma_phi);
-  positive("sigma_r", sigma_r);
-  positive("q_angle", q_angle);
-  positive("q_r", q_r);
-  positive("max_gap_s", max_gap_s);
-  positive("omega_full", omega_full);
-  positive("q_turn", q_turn);
-  positive("q_speed", q_speed);
-  positive("q_position", q_position);
-  positive("turn_nis_limit", turn_nis_limit);
-  positive("q_bridge", q_bridge);
-  if (!(theta_min < theta_max)) e << "theta_min must be < theta_max; ";
-  if (!(phi_min < phi_max)) e << "phi_min must be < phi_max; ";
-  if (!(r_min < r_max) || !(r_min > 0.0)) e << "r_min must be in (0, r_max); ";
-  if (!(innovation_gate >= 0.0)) e << "innovation_gate must be >= 0 (0 disables); ";
-  if (max_consecutive_outliers < 1) e << "max_consecutive_outliers must be >= 1; ";
-  if (!(omega_hold >= 0.0 && omega_hold < omega_full)) {
-    e << "omega_hold must be in [0, omega_full); ";
-  }
-  if (converge_samples < 1) e << "converge_samples must be >= 1; ";
-  return e.str();
-}
-
 StateEstimator::StateEstimator(const EstimatorSettings& settings) : settings_(settings) {}
 
 void StateEstimator::reset() noexcept {
