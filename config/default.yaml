@@ -125,6 +125,9 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
   stamp_resync_samples: 5  # [-] consistent samples that re-anchor the clock (a real jump)
   safe_heading_rad: 0
   safe_heading_rate: 0.5
+  min_elevation_rad: 0.1  # [rad] ground protection: below the predicted lowest elevation, steer to the zenith (0: off)
+  ground_release_rad: 0.05  # [rad] released when the prediction is back above min + this
+  ground_turn_authority: 0.5  # [-] the turn up is predicted at this x |K| x smith.delta_max
   excitation_m: 0.08      # [m] PRBS steering dither for the identifier (0: off; not in the paper)
   excitation_bit_s: 0.3   # [s] its bit time
 

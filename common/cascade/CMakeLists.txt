@@ -12,3 +12,5 @@ kite_test(NAME tracking_watchdog_test SOURCES test/tracking_watchdog_test.cpp DE
 kite_test(NAME tracking_ladder_test SOURCES test/tracking_ladder_test.cpp DEPS kite_cascade
           LABELS unit)
 kite_test(NAME input_trust_test SOURCES test/input_trust_test.cpp DEPS kite_cascade LABELS unit)
+kite_test(NAME ground_protection_test SOURCES test/ground_protection_test.cpp DEPS kite_cascade
+          LABELS unit)

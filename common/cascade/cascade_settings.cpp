@@ -78,6 +78,16 @@ std::string CascadeSettings::validate() const {
   if (!finite(safe_heading_rad) || std::fabs(safe_heading_rad) > 1.5) {
     return range_error("safe_heading_rad", safe_heading_rad, "in [-1.5, 1.5] rad (upwards)");
   }
+  if (!finite(min_elevation_rad) || min_elevation_rad < 0.0 || min_elevation_rad > 1.0) {
+    return range_error("min_elevation_rad", min_elevation_rad, "in [0, 1] rad (0: off)");
+  }
+  if (!finite(ground_release_rad) || ground_release_rad < 0.0 || ground_release_rad > 0.5) {
+    return range_error("ground_release_rad", ground_release_rad, "in [0, 0.5] rad");
+  }
+  if (!finite(ground_turn_authority) || ground_turn_authority <= 0.0 ||
+      ground_turn_authority > 1.0) {
+    return range_error("ground_turn_authority", ground_turn_authority, "in (0, 1]");
+  }
   if (!finite(safe_heading_rate) || safe_heading_rate <= 0.0 || safe_heading_rate > 10.0) {
     return range_error("safe_heading_rate", safe_heading_rate, "in (0, 10] rad/s");
   }

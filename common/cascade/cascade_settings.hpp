@@ -67,7 +67,20 @@ struct CascadeSettings {
   double gravity_turn_tau_s = 2.0;  // [s]
   double command_future_s = 0.05;   // [s] heading command stamped later than now by more: invalid
   double safe_heading_rad = 0.0;    // [rad] heading of the safe fallback (0 = zenith)
-  double safe_heading_rate = 0.5;   // [rad/s] rate at which the fallback turns to it
+  // Ground protection (docs/mpc.md "Ground protection"), a rule of the tracking loop with
+  // priority over path following: every cycle with a usable state (NORMAL and FALLBACK) it
+  // predicts the lowest elevation the kite reaches if it starts turning towards the zenith
+  // now: theta - (v/r) [max(0, -cos gamma) t_d + (1 - sin|gamma|)/w_up] (the second term for
+  // |gamma| > pi/2 only; eq. 3b with the dead time t_d of eq. 3a, then a turn at w_up =
+  // ground_turn_authority x |K| x delta_max). Below min_elevation_rad it steers towards the
+  // zenith the short way (counted in TrackingCounters::ground_protect) until the prediction
+  // is back above min_elevation_rad + ground_release_rad. The MPC's soft bound
+  // (mpc.theta_min_rad) and the planner's path bound (planner.theta_min) lie above it
+  // (SystemConfig cross-check). 0 disables the rule.
+  double min_elevation_rad = 0.1;      // [rad]
+  double ground_release_rad = 0.05;    // [rad] hysteresis of the release
+  double ground_turn_authority = 0.5;  // [-] in (0, 1]: part of |K| delta_max assumed for w_up
+  double safe_heading_rate = 0.5;      // [rad/s] rate at which the fallback turns to it
   // Stamp gate of the tracking loop's clock (TrackingWatchdog): a kite/state or
   // kite/measurement stamped more than stamp_future_s ahead of the clock (the last step's
   // stamp plus the wall time since) is rejected; stamp_resync_samples consecutive samples

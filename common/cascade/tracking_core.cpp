@@ -147,6 +147,16 @@ bool TrackingCore::hold_plan(tracking::HoldPlan* out) const noexcept {
   return tracking::compute_hold_plan(smith_, start, out);
 }
 
+double predicted_lowest_elevation(double theta, double gamma, double gamma_start, double v_over_r,
+                                  double wait, double w_up) noexcept {
+  constexpr double kHalfPi = 1.5707963267948966;
+  const double a = std::fabs(model::wrap_pi(gamma_start));
+  const double sink = std::max(0.0, -std::cos(gamma)) + std::max(0.0, -std::cos(a));
+  double loss = 0.5 * sink * std::max(wait, 0.0);
+  if (a > kHalfPi) loss += (1.0 - std::sin(a)) / w_up;
+  return theta - v_over_r * loss;
+}
+
 const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteStateMsg* state,
                                              const HeadingCommandMsg* command) noexcept {
   const double ts = cascade_.ts;
@@ -281,6 +291,49 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
     const double step = cascade_.safe_heading_rate * ts;
     gamma_fallback_ = model::wrap_pi(gamma_fallback_ + std::clamp(e, -step, step));
     gamma_cmd = gamma_fallback_;
+  }
+  // Ground protection: priority over the command (header).
+  if (cascade_.min_elevation_rad > 0.0) {
+    const double vr = anchor_r_ > 0.0 ? std::max(anchor_v_, 0.0) / anchor_r_ : 0.0;
+    const double w_up = std::max(
+        cascade_.ground_turn_authority * std::fabs(params_.K) * smith_settings_.delta_max, 1e-3);
+    // The heading once the inputs sent have acted (the sum the Smith predictor adds, eq. 5).
+    double pending = 0.0;
+    for (int i = 0; i < smith_.delay_samples(); ++i) pending += smith_.applied_increment(i);
+    // The actuator's ramp to the full turn up (delta of the sign that turns gamma towards
+    // 0: K delta gamma < 0), the last input acting meanwhile.
+    const double last = smith_.last_delta();
+    const double d_up = -std::copysign(smith_settings_.delta_max, params_.K * gamma_used);
+    const double ramp = smith_settings_.delta_rate_max > 0.0
+                            ? std::fabs(d_up - last) / smith_settings_.delta_rate_max
+                            : 0.0;
+    const double g_start = gamma_used + pending + 0.5 * params_.K * last * ramp;
+    const double lowest =
+        predicted_lowest_elevation(pred_.theta, gamma_used, g_start, vr, params_.t_d + ramp, w_up);
+    const double zenith = cascade_.safe_heading_rad;
+    if (lowest < cascade_.min_elevation_rad) {
+      if (!ground_protecting_) {
+        // The direction of the turn up is latched: the short way from the heading the turn
+        // begins with (a kite heading straight down would otherwise flip between the two).
+        ground_turn_dir_ = model::wrap_pi(zenith - g_start) >= 0.0 ? 1.0 : -1.0;
+      }
+      ground_protecting_ = true;
+    } else if (lowest > cascade_.min_elevation_rad + cascade_.ground_release_rad) {
+      ground_protecting_ = false;
+    }
+    if (ground_protecting_) {
+      ++counters_.ground_protect;
+      // Towards the zenith from the Smith prediction (the error the predictor sees stays
+      // below pi: never the long way): the short way when it agrees with the latched
+      // direction or is small, else on in the latched direction.
+      const double g_hat = gamma_used + pending;
+      const double e = model::wrap_pi(zenith - g_hat);
+      const double step = (e * ground_turn_dir_ >= 0.0 || std::fabs(e) < 1.0)
+                              ? std::clamp(e, -2.0, 2.0)
+                              : 2.0 * ground_turn_dir_;
+      gamma_cmd = model::wrap_pi(g_hat + step);
+      fallback_turning_ = false;
+    }
   }
   if (bridged) ++counters_.bridged;
   if (!real && !bridged) ++counters_.predicted_fallback;

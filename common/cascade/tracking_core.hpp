@@ -33,6 +33,12 @@
 // dither included); every delta passes its saturation (l_m = delta_max) and rate bound;
 // when a real state returns after a bridged/predicted cycle, the difference between the
 // prediction and the state is blended out linearly over resume_blend_s.
+// Ground protection (priority over the command, NORMAL and FALLBACK alike): when
+// predicted_lowest_elevation() of the state steered on falls below min_elevation_rad, the
+// heading command is replaced by one towards the zenith (at most 2 rad from the Smith
+// prediction, so the predictor's wrapped error never points the long way), in the direction
+// latched when the rule engages (the short way from the heading the turn begins with), until
+// the prediction is back above min_elevation_rad + ground_release_rad (counted).
 // The identification dither (excitation) is added inside the Smith limit, on real or bridged
 // state only.
 // set_limits (C0), set_params (K, t_d) take effect without a bump (SmithPredictor).
@@ -60,6 +66,7 @@ struct TrackingCounters {
   std::uint64_t command_invalid = 0;     // heading command with valid = false or no plan
   std::uint64_t command_nonfinite = 0;   // heading command with a non-finite plan sample
   std::uint64_t command_future = 0;      // heading command stamped > command_future_s ahead
+  std::uint64_t ground_protect = 0;      // cycles steered to the zenith by ground protection
   std::uint64_t rejected() const {
     return state_nonfinite + state_range + state_future + command_nonfinite + command_future;
   }
@@ -73,6 +80,18 @@ struct PredictedState {
   double gamma = 0.0;          // [rad] heading, the Smith predictor's gamma_measured input
   double age_s = 0.0;          // [s] since the last usable state
 };
+
+// Ground protection (CascadeSettings::min_elevation_rad): the lowest elevation [rad] the kite
+// reaches from elevation `theta` with heading `gamma` now (0 = towards the zenith) when the
+// turn towards the zenith begins after `wait` [s] with the heading `gamma_start` and goes on
+// at the turn rate `w_up` [rad/s] (eq. 3b: theta_dot = (v/r) cos gamma, v/r [rad/s]; sink(g)
+// = max(0, -cos g), the heading taken linear over the wait):
+//   theta - (v/r) [wait (sink(gamma) + sink(gamma_start))/2 + (1 - sin|gamma_start|)/w_up],
+// the last term only for |gamma_start| > pi/2. The core waits t_d (the inputs already sent,
+// whose effect the Smith predictor's sum gives, eq. 5) plus the actuator's ramp to the full
+// turn up at smith.delta_rate_max, during which the last input goes on acting.
+double predicted_lowest_elevation(double theta, double gamma, double gamma_start, double v_over_r,
+                                  double wait, double w_up) noexcept;
 
 // "NORMAL", "FALLBACK", "FAULT", "STARTING" (SteeringCommandMsg::mode).
 const char* steering_mode_name(std::uint8_t mode) noexcept;
@@ -93,6 +112,7 @@ class TrackingCore {
   const TrackingCounters& counters() const noexcept { return counters_; }
   const PredictedState& predicted() const noexcept { return pred_; }
   double gravity_turn() const noexcept { return c_gravity_; }  // [rad/s] fitted c_g
+  bool ground_protecting() const noexcept { return ground_protecting_; }
 
   // The hold plan of the steering just output (steering/hold_plan): from the heading steered
   // on this cycle, the predictor's pending inputs and the fitted gravity turn at the
@@ -131,8 +151,10 @@ class TrackingCore {
   double blend_step_ = 0.0;       // [rad] per cycle
   double gamma_fallback_ = 0.0;   // heading command of the safe fallback while turning
   bool fallback_turning_ = false;
-  double last_gamma_cmd_ = 0.0;  // [rad] heading tracked in the previous cycle
-  double gamma_used_ = 0.0;      // [rad] heading steered on in the last step (with the blend)
+  bool ground_protecting_ = false;  // the ground protection steers (hysteresis state)
+  double ground_turn_dir_ = 1.0;    // its latched turn direction (+1: gamma increasing)
+  double last_gamma_cmd_ = 0.0;     // [rad] heading tracked in the previous cycle
+  double gamma_used_ = 0.0;         // [rad] heading steered on in the last step (with the blend)
   SteeringCommandMsg out_;
 };
 

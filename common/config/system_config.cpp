@@ -196,6 +196,10 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get(k("stamp_resync_samples"), &c->stamp_resync_samples, Range<int>{2, 1000}, "samples");
   r.get(k("safe_heading_rad"), &c->safe_heading_rad, Range<double>::closed(-1.5, 1.5), "rad");
   r.get(k("safe_heading_rate"), &c->safe_heading_rate, kPositive, "rad/s");
+  r.get(k("min_elevation_rad"), &c->min_elevation_rad, Range<double>::closed(0.0, 1.0), "rad");
+  r.get(k("ground_release_rad"), &c->ground_release_rad, Range<double>::closed(0.0, 0.5), "rad");
+  r.get(k("ground_turn_authority"), &c->ground_turn_authority,
+        Range<double>::open_closed(0.0, 1.0));
   r.get(k("excitation_m"), &c->excitation_m, Range<double>::closed(0.0, 0.2), "m");
   r.get(k("excitation_bit_s"), &c->excitation_bit_s, kPositive, "s");
   r.add_validation(prefix, c->validate());

@@ -317,6 +317,7 @@ bool Flight::step() {
   prev_cmd_ = cmd.gamma_cmd;
   if (sc.mode == cascade::kSteeringFallback) ++summary_.fallback_cycles;
   if (sc.mode == cascade::kSteeringFault) ++summary_.fault_cycles;
+  summary_.ground_protect_cycles = static_cast<int>(tracking_->counters().ground_protect);
   // Azimuth crossings of the centre (hysteresis 0.05 rad), each direction.
   const int side = tr.phi_rad > 0.05 ? 1 : (tr.phi_rad < -0.05 ? -1 : side_);
   if (side_ != 0 && side != side_) {

@@ -119,6 +119,7 @@ struct Summary {
   int identifications_accepted = 0, identifications_rejected = 0, path_updates = 0;
   int azimuth_crossings_pos = 0, azimuth_crossings_neg = 0;  // true phi through 0, each direction
   int fallback_cycles = 0, fault_cycles = 0, solver_failures = 0;
+  int ground_protect_cycles = 0;  // cycles steered to the zenith by the ground protection
   double r_start_m = 0.0, r_end_m = 0.0;
   double l_r_min = 0.0, l_r_max = 0.0;
   double mean_K_eff = 0.0, mean_t_d_eff = 0.0;

@@ -36,6 +36,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["azimuth_crossings_neg"] = s.azimuth_crossings_neg;
   j["fallback_cycles"] = s.fallback_cycles;
   j["fault_cycles"] = s.fault_cycles;
+  j["ground_protect_cycles"] = s.ground_protect_cycles;
   j["solver_failures"] = s.solver_failures;
   j["r_start_m"] = s.r_start_m;
   j["r_end_m"] = s.r_end_m;
