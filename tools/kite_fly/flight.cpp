@@ -236,6 +236,7 @@ bool Flight::step() {
     last_attempt_count_ = attempts;
     const auto& pe = estimator_->identifier().parameters();
     if (pe.last_attempt_accepted) {
+      if (summary_.identifications_accepted == 0) summary_.first_identification_s = time_s();
       ++summary_.identifications_accepted;
     } else {
       ++summary_.identifications_rejected;
@@ -301,7 +302,10 @@ bool Flight::step() {
       ++bound_violations_;
     }
   }
-  min_elev_ = std::min(min_elev_, tr.theta_rad);
+  if (tr.theta_rad < min_elev_) {
+    min_elev_ = tr.theta_rad;
+    min_elev_t_ = t;
+  }
   const bool cmd_ok = cmd.valid && sc.mode == cascade::kSteeringNormal;
   if (cmd_ok) {
     max_abs_cmd_ = std::max(max_abs_cmd_, std::fabs(cmd.gamma_cmd));
@@ -405,6 +409,7 @@ const Summary& Flight::summary() {
   s.path_error_rms_m = std::sqrt(err_m_sq_ / n);
   s.path_error_max_rad = err_max_;
   s.min_elevation_rad = min_elev_;
+  s.min_elevation_t_s = min_elev_t_;
   s.state_bound_violation_fraction = static_cast<double>(bound_violations_) / n;
   s.max_cmd_rate_over_lr = max_rate_ratio_;
   s.max_abs_gamma_cmd = max_abs_cmd_;

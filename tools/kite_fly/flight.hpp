@@ -108,6 +108,7 @@ struct Summary {
       0.0;  // duration / CPU time (what the machine's load does not change)
   double path_error_rms_rad = 0.0, path_error_max_rad = 0.0, path_error_rms_m = 0.0;
   double min_elevation_rad = 0.0;
+  double min_elevation_t_s = 0.0;  // [s] when the true elevation was lowest
   double state_bound_violation_fraction = 0.0;
   double max_cmd_rate_over_lr = 0.0;  // max |gamma_cmd rate| / l_r (l_r of (9))
   double max_abs_gamma_cmd = 0.0;
@@ -117,6 +118,9 @@ struct Summary {
   bool crashed = false;
   // Extra figures.
   int identifications_accepted = 0, identifications_rejected = 0, path_updates = 0;
+  // [s] time of the first accepted identification (the end of the start on cascade.initial);
+  // -1 when none was accepted.
+  double first_identification_s = -1.0;
   int azimuth_crossings_pos = 0, azimuth_crossings_neg = 0;  // true phi through 0, each direction
   int fallback_cycles = 0, fault_cycles = 0, solver_failures = 0;
   double r_start_m = 0.0, r_end_m = 0.0;
@@ -184,6 +188,7 @@ class Flight {
   double err_sq_ = 0.0, err_m_sq_ = 0.0, err_max_ = 0.0;
   long eval_cycles_ = 0, bound_violations_ = 0;
   double min_elev_ = 1e9;
+  double min_elev_t_ = 0.0;
   double max_rate_ratio_ = 0.0, max_abs_cmd_ = 0.0;
   double prev_cmd_ = 0.0;
   bool prev_cmd_ok_ = false;

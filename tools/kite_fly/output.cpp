@@ -19,6 +19,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["path_error_max_rad"] = s.path_error_max_rad;
   j["path_error_rms_m"] = s.path_error_rms_m;
   j["min_elevation_rad"] = s.min_elevation_rad;
+  j["min_elevation_t_s"] = s.min_elevation_t_s;
   j["state_bound_violation_fraction"] = s.state_bound_violation_fraction;
   j["max_cmd_rate_over_lr"] = s.max_cmd_rate_over_lr;
   j["max_abs_gamma_cmd"] = s.max_abs_gamma_cmd;
@@ -31,6 +32,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["crashed"] = s.crashed;
   j["identifications_accepted"] = s.identifications_accepted;
   j["identifications_rejected"] = s.identifications_rejected;
+  j["first_identification_s"] = s.first_identification_s;
   j["path_updates"] = s.path_updates;
   j["azimuth_crossings_pos"] = s.azimuth_crossings_pos;
   j["azimuth_crossings_neg"] = s.azimuth_crossings_neg;
