@@ -48,14 +48,14 @@ QUICK_LENGTHS = [150]
 MODE_NAMES = {0: "normal", 1: "fallback", 2: "fault", 3: "starting"}
 
 
-def flight_overrides(wind, gusts, length, seed, winch, extra):
+def flight_overrides(wind, gusts, length, seed, winch, extra, initial_r=None):
     g = "true" if gusts else "false"
     sets = [
         f"sim.wind.speed_mps={wind}",
         f"sim.wind.gusts.enabled={g}",
         f"sim.wind.turbulence.enabled={g}",
         f"sim.initial.r_m={length}",
-        f"cascade.initial.r={length}",
+        f"cascade.initial.r={length if initial_r is None else initial_r}",
         f"sim.winch.enabled={'true' if winch else 'false'}",
         f"sim.seed={seed}",
     ]
@@ -90,17 +90,22 @@ def first_accepted_identification(path):
 
 
 def run_flight(job):
-    kite_fly, config, scenario, wind, gusts, length, seed, winch, extra, duration = job
+    kite_fly, config, scenario, wind, gusts, length, seed, winch, extra, duration, init_r = job
     out = tempfile.mkdtemp(prefix="envelope-")
     try:
         cmd = [kite_fly, "--config", config, "--scenario", scenario, "--out", out, "--quiet",
                "--snapshots", "1"]
         if duration > 0:
             cmd += ["--duration", str(duration)]
-        for s in flight_overrides(wind, gusts, length, seed, winch, extra):
+        for s in flight_overrides(wind, gusts, length, seed, winch, extra, init_r):
             cmd += ["--set", s]
         p = subprocess.run(cmd, capture_output=True, text=True)
         rec = {"wind_mps": wind, "gusts": gusts, "length_m": length, "seed": seed}
+        if p.returncode == 1:
+            # A core refused the configuration at setup (e.g. no initial path): an outcome of
+            # the cell, counted as "refused", not a flight.
+            rec["refused"] = p.stderr.strip()[-400:]
+            return rec
         if p.returncode != 0:
             rec["error"] = f"exit {p.returncode}: {p.stderr.strip()[-400:]}"
             return rec
@@ -151,7 +156,9 @@ def aggregate(flights, winds, gust_opts, lengths):
         for w in winds:
             for L in lengths:
                 fl = [f for f in flights if f["wind_mps"] == w and f["gusts"] == g
-                      and f["length_m"] == L and "error" not in f]
+                      and f["length_m"] == L and "error" not in f and "refused" not in f]
+                refused = [f for f in flights if f["wind_mps"] == w and f["gusts"] == g
+                           and f["length_m"] == L and "refused" in f]
                 errors = [f for f in flights if f["wind_mps"] == w and f["gusts"] == g
                           and f["length_m"] == L and "error" in f]
                 ok = [f for f in fl if not f["crashed"]]
@@ -161,6 +168,8 @@ def aggregate(flights, winds, gust_opts, lengths):
                 c = {
                     "wind_mps": w, "gusts": g, "length_m": L, "flights": len(fl),
                     "run_errors": len(errors),
+                    "refused": len(refused),
+                    "refused_reason": refused[0]["refused"] if refused else "",
                     "crashes": sum(1 for f in fl if f["crashed"]),
                     "crashed_seeds": [f["seed"] for f in fl if f["crashed"]],
                     "min_elevation_rad": min((f["min_elevation_rad"] for f in fl), default=None),
@@ -193,6 +202,14 @@ def fmt(x, nd=3):
     return str(x)
 
 
+def crash_cell(c):
+    s = f"{c['crashes']}/{c['flights']}"
+    if c.get("refused"):
+        s = (f"{s} (+{c['refused']} refused)" if c["flights"]
+             else f"refused {c['refused']}/{c['refused']}")
+    return s
+
+
 def markdown(cells, meta):
     lines = [
         f"Envelope study ({meta['label']}): {meta['flights']} flights ({meta['duration_s']}), "
@@ -207,7 +224,7 @@ def markdown(cells, meta):
     for c in cells:
         lines.append(
             f"| {'yes' if c['gusts'] else 'no'} | {c['wind_mps']} | {c['length_m']} "
-            f"| {c['crashes']}/{c['flights']} | {','.join(map(str, c['crashed_seeds'])) or '-'} "
+            f"| {crash_cell(c)} | {','.join(map(str, c['crashed_seeds'])) or '-'} "
             f"| {fmt(c['min_elevation_rad'])} | {fmt(c['min_elevation_median_rad'])} "
             f"| {fmt(c['path_error_rms_median_rad'], 4)} / {fmt(c['path_error_rms_max_rad'], 4)} "
             f"| {fmt(c['K_error_rel_rms_median'], 2)} | {fmt(c['td_error_rel_rms_median'], 2)} "
@@ -215,7 +232,11 @@ def markdown(cells, meta):
             f"| {c['fallback_cycles_total']} ({c['flights_with_fallback']}) |")
     tot = sum(c["crashes"] for c in cells)
     n = sum(c["flights"] for c in cells)
+    nref = sum(c.get("refused", 0) for c in cells)
+    reasons = sorted({c["refused_reason"].splitlines()[-1] for c in cells if c.get("refused")})
     lines += ["", f"Total: {tot} crashes in {n} flights."
+              + (f" {nref} runs refused at setup (kite-fly exit 1, no flight): "
+                 + "; ".join(f"`{r}`" for r in reasons) + "." if nref else "")
               + (f" {sum(c['run_errors'] for c in cells)} runs failed." if any(
                   c["run_errors"] for c in cells) else ""),
               "",
@@ -245,13 +266,29 @@ def main():
     ap.add_argument("--duration", type=float, default=0.0,
                     help="flight duration [s] (0: the scenario's, 120 s for gusty)")
     ap.add_argument("--winch", action="store_true", help="winch on (default off)")
+    ap.add_argument("--initial-r", type=float,
+                    help="cascade.initial.r [m] for every flight (default: the cell's line "
+                         "length)")
     ap.add_argument("--set", action="append", default=[], dest="extra",
                     help="extra kite-fly --set key=value for every flight (repeatable)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default=os.path.join(HERE, "results", "envelope"),
                     help="output prefix: PREFIX.json, PREFIX.csv, PREFIX.md")
     ap.add_argument("--label", default="", help="label written into the table")
+    ap.add_argument("--from-json", help="re-aggregate the flights of an earlier PREFIX.json "
+                                        "(no flights run)")
     a = ap.parse_args()
+    if a.from_json:
+        with open(a.from_json) as f:
+            d = json.load(f)
+        for fl in d["flights"]:
+            if fl.get("error", "").startswith("exit 1: "):  # older classification
+                fl["refused"] = fl.pop("error")[len("exit 1: "):]
+        meta = d["meta"]
+        if a.label:
+            meta["label"] = a.label
+        cells = aggregate(d["flights"], meta["winds_mps"], meta["gusts"], meta["lengths_m"])
+        return write_results(a.out, meta, cells, d["flights"])
 
     kite_fly = os.path.join(a.bin, "kite-fly")
     if not os.access(kite_fly, os.X_OK):
@@ -272,7 +309,7 @@ def main():
     seeds = a.seeds or (3 if a.quick else 10)
     gust_opts = {"both": [False, True], "on": [True], "off": [False]}[a.gusts]
 
-    jobs = [(kite_fly, config, scenario, w, g, L, s, a.winch, a.extra, a.duration)
+    jobs = [(kite_fly, config, scenario, w, g, L, s, a.winch, a.extra, a.duration, a.initial_r)
             for g in gust_opts for w in winds for L in lengths for s in range(1, seeds + 1)]
     t0 = time.time()
     flights = []
@@ -292,15 +329,19 @@ def main():
         "overrides_per_flight": [x.replace("=true", "=G").replace("=false", "=G")
                                  if "gusts" in x or "turbulence" in x else x
                                  for x in flight_overrides("W", True, "L", "S", a.winch,
-                                                           a.extra)],
+                                                           a.extra, a.initial_r)],
         "wall_s": round(time.time() - t0, 1), "jobs": a.jobs,
     }
-    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
-    with open(a.out + ".json", "w") as f:
+    return write_results(a.out, meta, cells, flights)
+
+
+def write_results(out, meta, cells, flights):
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    with open(out + ".json", "w") as f:
         json.dump({"meta": meta, "cells": cells, "flights": flights}, f, indent=1)
         f.write("\n")
     keys = [k for k in cells[0].keys()]
-    with open(a.out + ".csv", "w", newline="") as f:
+    with open(out + ".csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for c in cells:
@@ -308,7 +349,7 @@ def main():
             row["crashed_seeds"] = " ".join(map(str, c["crashed_seeds"]))
             w.writerow(row)
     md = markdown(cells, meta)
-    with open(a.out + ".md", "w") as f:
+    with open(out + ".md", "w") as f:
         f.write(md)
     sys.stdout.write(md)
     bad = [f for f in flights if "error" in f]
