@@ -104,12 +104,21 @@ cascade:  # common/cascade/cascade_settings.hpp (docs/results.md)
     t_d: 0.55  # [s] typical fitted delay (t_d_eff 0.46..0.61 s on the paper scenario)
     v: 32  # [m/s] typical v_theta_phi
     r: 124  # [m] line length at the start of the paper scenario
+  # Cautious start: until the first accepted identification, C0 and l_r from the robust
+  # analysis over the whole plausible range (nominal = the middle), not robust.dk_rel around
+  # `initial` (docs/planner.md "Cautious start"). false: the paper's start on `initial`.
+  cautious_start: false  # off: at the shipped range l_r of (9) is 0.3 rad/s, no eight fits (docs/planner.md)
+  plausible_K_min: -5  # [rad/(s m)] K_eff over the envelope: -0.4..-5.6 (6..20 m/s)
+  plausible_K_max: -1
+  plausible_t_d_min: 0.4  # [s]
+  plausible_t_d_max: 0.85
   c0_policy: robust_stability_max  # robust_stability_max | maximise_lr
   c0_margin: 0.5  # [-] C0 = margin x the largest robustly stable C0 (the maximum leaves l_r ~ 0)
   l_r_max: 3
   l_r_min: 0.2
   path_rate_fraction: 0.8  # [-] the path turns at <= this x l_r: room for the MPC to correct
   path_width_rad: 1.2  # [rad] azimuth width of the eight (0: planner.omega)
+  path_lift_margin_rad: 0.05  # [rad] a path below planner.theta_min is lifted to this above it
   rate_bound: true  # false: ablation without the l_r bound
   adapt: true  # false: ablation with frozen parameters
   min_quality: 0

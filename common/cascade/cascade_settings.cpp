@@ -30,6 +30,17 @@ std::string CascadeSettings::validate() const {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(ts) || ts <= 0.0 || ts > 1.0) return range_error("ts", ts, "in (0, 1] s");
   if (auto e = model_params_error(initial, "initial."); !e.empty()) return e;
+  if (!finite(plausible_K_min) || !finite(plausible_K_max) || plausible_K_min >= plausible_K_max ||
+      plausible_K_min * plausible_K_max <= 0.0 || std::fabs(plausible_K_min) > 100.0 ||
+      std::fabs(plausible_K_max) > 100.0) {
+    return range_error("plausible_K_min", plausible_K_min,
+                       "below plausible_K_max, both of one sign, |K| <= 100 rad/(s m)");
+  }
+  if (!finite(plausible_t_d_min) || !finite(plausible_t_d_max) || plausible_t_d_min <= 0.0 ||
+      plausible_t_d_min >= plausible_t_d_max || plausible_t_d_max > 5.0) {
+    return range_error("plausible_t_d_min", plausible_t_d_min,
+                       "in (0, plausible_t_d_max), plausible_t_d_max <= 5 s");
+  }
   if (!finite(c0_margin) || c0_margin <= 0.0 || c0_margin > 1.0) {
     return range_error("c0_margin", c0_margin, "in (0, 1]");
   }
@@ -44,6 +55,9 @@ std::string CascadeSettings::validate() const {
   }
   if (!finite(path_width_rad) || path_width_rad < 0.0 || path_width_rad > 3.0) {
     return range_error("path_width_rad", path_width_rad, "in [0, 3] rad (0: planner.omega)");
+  }
+  if (!finite(path_lift_margin_rad) || path_lift_margin_rad < 0.0 || path_lift_margin_rad > 0.5) {
+    return range_error("path_lift_margin_rad", path_lift_margin_rad, "in [0, 0.5] rad");
   }
   if (!finite(min_quality) || min_quality < 0.0 || min_quality > 1.0) {
     return range_error("min_quality", min_quality, "in [0, 1]");
@@ -98,6 +112,27 @@ std::string CascadeSettings::validate() const {
     return range_error("excitation_bit_s", excitation_bit_s, "in [ts, 10] s");
   }
   return {};
+}
+
+CautiousModel cautious_model(const CascadeSettings& s) noexcept {
+  CautiousModel m;
+  m.K = 0.5 * (s.plausible_K_min + s.plausible_K_max);
+  m.t_d = 0.5 * (s.plausible_t_d_min + s.plausible_t_d_max);
+  m.dK_rel = m.K != 0.0 ? 0.5 * (s.plausible_K_max - s.plausible_K_min) / std::fabs(m.K) : 0.0;
+  m.dtd_rel = m.t_d > 0.0 ? 0.5 * (s.plausible_t_d_max - s.plausible_t_d_min) / m.t_d : 0.0;
+  m.K_weakest = std::fabs(s.plausible_K_min) < std::fabs(s.plausible_K_max) ? s.plausible_K_min
+                                                                            : s.plausible_K_max;
+  return m;
+}
+
+model::ModelParams start_parameters(const CascadeSettings& s) noexcept {
+  model::ModelParams p = s.initial;
+  if (s.cautious_start) {
+    const CautiousModel m = cautious_model(s);
+    p.K = m.K;
+    p.t_d = m.t_d;
+  }
+  return p;
 }
 
 double excitation(const CascadeSettings& s, std::uint64_t stamp_ns) noexcept {

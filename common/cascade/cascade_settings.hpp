@@ -26,6 +26,25 @@ struct CascadeSettings {
   // length at the start of the paper scenario.
   model::ModelParams initial{-2.3, 0.55, 32.0, 124.0};
 
+  // Cautious start (docs/planner.md "Cautious start"): until the first identification is
+  // accepted (ModelParametersMsg::valid false), the model is not trusted: the planner's
+  // robust analysis (section 2.2, appendix A) covers the whole plausible range
+  // K in [plausible_K_min, plausible_K_max], t_d in [plausible_t_d_min, plausible_t_d_max]
+  // (cautious_model(): the nominal model is the middle of each range, dK_rel and dtd_rel its
+  // half-widths relative to it), instead of robust.dk_rel/dtd_rel around `initial`; the
+  // initial parameters of the cascade (the Smith predictor, the MPC, the path) take that
+  // nominal K, t_d (start_parameters(); v, r stay `initial`). The path is planned for the
+  // l_r that results. Off by default: over the shipped range l_r of (9) is about 0.3 rad/s
+  // and the planner finds no eight within the bounds for it (docs/planner.md). Under the
+  // cautious start the ground protection assumes the weakest gain of the range.
+  // The range covers the kite over the wind envelope (docs/kite-model.md: K_eff -0.4..-5.6
+  // rad/(s m) from 6 to 20 m/s; fitted t_d 0.45..0.85 s from 100 to 300 m of line).
+  bool cautious_start = false;
+  double plausible_K_min = -5.0;    // [rad/(s m)] same sign as plausible_K_max
+  double plausible_K_max = -1.0;    // [rad/(s m)]
+  double plausible_t_d_min = 0.4;   // [s]
+  double plausible_t_d_max = 0.85;  // [s]
+
   // Planner: C0 and l_r (section 2.2).
   C0Policy c0_policy = C0Policy::kRobustStabilityMax;
   // The pure robust-stability maximum leaves no room for l_r in (9) (|W_m T0| -> 1 makes the
@@ -40,6 +59,11 @@ struct CascadeSettings {
   // width for the identified v/r (planner::omega_for_width), then capped by the rate bound
   // (the path grows when l_r is small). 0: planner.omega as configured.
   double path_width_rad = 1.2;
+  // A planned path that reaches below planner.theta_min is lifted (theta_c raised) so that
+  // its lowest point is this much above planner.theta_min, when it fits under theta_max
+  // (PlannerCore); before, such a path was refused (the planner kept the old one, or at start
+  // had none: a short line or a cautious start's small l_r).
+  double path_lift_margin_rad = 0.05;  // [rad] in [0, 0.5]
   bool rate_bound = true;  // false (ablation): l_r = 1e3 rad/s in the MPC, path rate unbounded
   bool adapt = true;       // false (ablation): parameters frozen at `initial`
   // Identified parameters accepted by the planner only within these bounds (else ignored).
@@ -103,6 +127,20 @@ struct CascadeSettings {
 };
 
 const char* to_string(C0Policy p);
+
+// The nominal model and its relative uncertainty of the cautious start (CascadeSettings).
+struct CautiousModel {
+  double K = 0.0;          // [rad/(s m)] middle of [plausible_K_min, plausible_K_max]
+  double t_d = 0.0;        // [s] middle of [plausible_t_d_min, plausible_t_d_max]
+  double dK_rel = 0.0;     // [-] half-width / |K|, < 1
+  double dtd_rel = 0.0;    // [-] half-width / t_d, < 1
+  double K_weakest = 0.0;  // [rad/(s m)] the end of the K range nearest to 0
+};
+CautiousModel cautious_model(const CascadeSettings& s) noexcept;
+
+// The parameters of the cascade before the first accepted identification: `initial`, with
+// K, t_d of cautious_model() when cautious_start.
+model::ModelParams start_parameters(const CascadeSettings& s) noexcept;
 
 // The excitation dither [m] at a stamp (see CascadeSettings::excitation_m).
 double excitation(const CascadeSettings& s, std::uint64_t stamp_ns) noexcept;

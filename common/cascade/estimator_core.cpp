@@ -37,7 +37,7 @@ KiteStateMsg to_state_msg(const estimation::KiteStateEstimate& e) {
 namespace {
 estimation::IdentifierSettings with_initial(estimation::IdentifierSettings s,
                                             const CascadeSettings& c) {
-  s.initial = c.initial;
+  s.initial = start_parameters(c);
   s.ts = c.ts;
   return s;
 }
@@ -55,7 +55,7 @@ guard::GuardSettings EstimatorCore::measurement_guard() { return guard::GuardSet
 
 ModelParametersMsg EstimatorCore::initial_parameters() const noexcept {
   ModelParametersMsg p;
-  p.params = cascade_.initial;
+  p.params = start_parameters(cascade_);
   p.quality = 0.0F;
   p.update_count = 0;
   p.valid = false;

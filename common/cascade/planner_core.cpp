@@ -13,13 +13,19 @@ PlannerCore::PlannerCore(const planner::PlannerSettings& planner,
                          const CascadeSettings& cascade)
     : planner_(planner), robust_(robust), grid_(grid), cascade_(cascade) {}
 
-void PlannerCore::update_limits(const model::ModelParams& p) {
+void PlannerCore::update_limits(const model::ModelParams& p, bool cautious) {
   TrackingLimitsMsg lim;
   bool ok = false;
   limits_error_.clear();
   robust::RobustSettings rs = robust_;
   rs.K = p.K;
   rs.t_d = p.t_d;
+  if (cautious) {
+    // Cautious start: the uncertainty is the whole plausible range around its middle.
+    const CautiousModel m = cautious_model(cascade_);
+    rs.dK_rel = m.dK_rel;
+    rs.dtd_rel = m.dtd_rel;
+  }
   lim.l_m = rs.l_m;
   lim.b_e = rs.b_e;
   lim.delta_k_rel = rs.dK_rel;
@@ -65,6 +71,7 @@ void PlannerCore::update_limits(const model::ModelParams& p) {
   if (!cascade_.rate_bound && ok) lim.l_r = 1e3;
   lim.valid = ok;
   have_limits_ = true;
+  limits_cautious_ = cautious;
   limits_K_ = p.K;
   limits_t_d_ = p.t_d;
   limits_cache_ = lim;
@@ -103,7 +110,10 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params, std::ui
   // 1. Tracking limits (section 2.2): C0 and l_r. They depend on K and t_d only (the rest of
   // the robust settings is fixed): an update that carries the K, t_d of the previous one (a
   // rejected fit still updates v, r) reuses its limits instead of repeating the bisections.
-  if (!have_limits_ || p.K != limits_K_ || p.t_d != limits_t_d_) update_limits(p);
+  const bool cautious = cascade_.cautious_start && !params.valid;
+  if (!have_limits_ || p.K != limits_K_ || p.t_d != limits_t_d_ || cautious != limits_cautious_) {
+    update_limits(p, cautious);
+  }
   TrackingLimitsMsg lim = limits_cache_;
   lim.header = params.header;
   out_.error = limits_error_;
@@ -127,6 +137,16 @@ const PlannerOutput& PlannerCore::step(const ModelParametersMsg& params, std::ui
     }
   }
   planner::PlanResult plan = planner::plan_adaptive(ps, p, path_lr, &shapes_);
+  // A path below planner.theta_min (a large eight: small l_r, as in the cautious start, or a
+  // short line) is lifted: theta_c raised by the shortfall plus path_lift_margin_rad, while it
+  // still fits under theta_max (a few passes: the shape depends a little on theta_c).
+  for (int pass = 0; pass < 3 && !plan.ok && plan.height > 0.0 && plan.theta_low < ps.theta_min;
+       ++pass) {
+    const double lift = ps.theta_min + cascade_.path_lift_margin_rad - plan.theta_low;
+    if (plan.theta_high + lift > ps.theta_max || ps.theta_c + lift >= ps.theta_max) break;
+    ps.theta_c += lift;
+    plan = planner::plan_adaptive(ps, p, path_lr, &shapes_);
+  }
   if (plan.ok) {
     have_plan_ = true;
     last_omega_ = plan.path.omega;

@@ -3,6 +3,9 @@
 // (sections 2.1, 3.2).
 //
 // step(params):
+//  0. cautious start (CascadeSettings::cautious_start): while params.valid is false (no
+//     accepted identification) the uncertainty of the robust analysis is the whole plausible
+//     range (cautious_model()), not dK_rel, dtd_rel of the robust settings.
 //  1. C0: policy kRobustStabilityMax: c0_margin x the largest C0 with robust stability
 //     (|W_m T0| < 1 for dK_rel, dtd_rel uncertainty), then l_r = the largest satisfying (9);
 //     policy kMaximiseLr: the robustly stable C0 maximising l_r of (9). l_r capped at l_r_max.
@@ -63,9 +66,12 @@ class PlannerCore {
   double last_omega_ = 0.0, last_vr_ = 0.0, last_width_ = 0.0;
   // Computes the tracking limits for p.K, p.t_d into the cache below (header left unset,
   // valid = false and limits_error_ set when they cannot be found).
-  void update_limits(const model::ModelParams& p);
+  // `cautious`: the cautious start (CascadeSettings::cautious_start, no accepted
+  // identification yet): dK_rel, dtd_rel of cautious_model() instead of the robust settings'.
+  void update_limits(const model::ModelParams& p, bool cautious);
   // The limits of the last update and the K, t_d they were computed for.
   bool have_limits_ = false;
+  bool limits_cautious_ = false;
   double limits_K_ = 0.0, limits_t_d_ = 0.0;
   TrackingLimitsMsg limits_cache_;
   std::string limits_error_;

@@ -70,6 +70,7 @@ std::string TrackingCore::set_params(const ModelParametersMsg& params) {
   if (!e.empty()) return e;
   if (!smith_.set_parameters(p)) return "Smith predictor refused K, t_d";
   params_ = p;
+  params_identified_ = params.valid;
   return {};
 }
 
@@ -295,8 +296,14 @@ const SteeringCommandMsg& TrackingCore::step(std::uint64_t now_ns, const KiteSta
   // Ground protection: priority over the command (header).
   if (cascade_.min_elevation_rad > 0.0) {
     const double vr = anchor_r_ > 0.0 ? std::max(anchor_v_, 0.0) / anchor_r_ : 0.0;
-    const double w_up = std::max(
-        cascade_.ground_turn_authority * std::fabs(params_.K) * smith_settings_.delta_max, 1e-3);
+    // The gain of the turn up: the model's; under the cautious start, before the first
+    // accepted identification, the weakest of the plausible range if that is weaker.
+    const double k_up =
+        cascade_.cautious_start && !params_identified_
+            ? std::min(std::fabs(params_.K), std::fabs(cautious_model(cascade_).K_weakest))
+            : std::fabs(params_.K);
+    const double w_up =
+        std::max(cascade_.ground_turn_authority * k_up * smith_settings_.delta_max, 1e-3);
     // The heading once the inputs sent have acted (the sum the Smith predictor adds, eq. 5).
     double pending = 0.0;
     for (int i = 0; i < smith_.delay_samples(); ++i) pending += smith_.applied_increment(i);

@@ -151,6 +151,7 @@ class TrackingCore {
   double blend_step_ = 0.0;       // [rad] per cycle
   double gamma_fallback_ = 0.0;   // heading command of the safe fallback while turning
   bool fallback_turning_ = false;
+  bool params_identified_ = false;  // the last set_params carried an accepted identification
   bool ground_protecting_ = false;  // the ground protection steers (hysteresis state)
   double ground_turn_dir_ = 1.0;    // its latched turn direction (+1: gamma increasing)
   double last_gamma_cmd_ = 0.0;     // [rad] heading tracked in the previous cycle

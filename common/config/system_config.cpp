@@ -177,11 +177,20 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get_enum(k("c0_policy"), &c->c0_policy,
              {{"robust_stability_max", cascade::C0Policy::kRobustStabilityMax},
               {"maximise_lr", cascade::C0Policy::kMaximiseLr}});
+  r.get(k("cautious_start"), &c->cautious_start);
+  r.get(k("plausible_K_min"), &c->plausible_K_min, Range<double>::closed(-100.0, 100.0),
+        "rad/(s m)");
+  r.get(k("plausible_K_max"), &c->plausible_K_max, Range<double>::closed(-100.0, 100.0),
+        "rad/(s m)");
+  r.get(k("plausible_t_d_min"), &c->plausible_t_d_min, kPositive, "s");
+  r.get(k("plausible_t_d_max"), &c->plausible_t_d_max, kPositive, "s");
   r.get(k("c0_margin"), &c->c0_margin, Range<double>::open_closed(0.0, 1.0));
   r.get(k("l_r_max"), &c->l_r_max, kPositive, "rad/s");
   r.get(k("l_r_min"), &c->l_r_min, kPositive, "rad/s");
   r.get(k("path_rate_fraction"), &c->path_rate_fraction, Range<double>::open_closed(0.0, 1.0));
   r.get(k("path_width_rad"), &c->path_width_rad, Range<double>::closed(0.0, 3.0), "rad");
+  r.get(k("path_lift_margin_rad"), &c->path_lift_margin_rad, Range<double>::closed(0.0, 0.5),
+        "rad");
   r.get(k("rate_bound"), &c->rate_bound);
   r.get(k("adapt"), &c->adapt);
   r.get(k("min_quality"), &c->min_quality, Range<double>::closed(0.0, 1.0));

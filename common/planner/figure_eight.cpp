@@ -291,6 +291,8 @@ PlanResult plan(const PlannerSettings& s, const model::ModelParams& p, double l_
   }
   r.width = ph_hi - ph_lo;
   r.height = th_hi - th_lo;
+  r.theta_low = th_lo;
+  r.theta_high = th_hi;
   const double omega = 2.0 * kPi / (n * s.ts);
 
   std::ostringstream os;

@@ -65,6 +65,8 @@ struct PlanResult {
   double width = 0.0;          // [rad] phi range
   double height = 0.0;         // [rad] theta range
   double theta_cross = 0.0;    // [rad] elevation of the self-intersection
+  double theta_low = 0.0;      // [rad] lowest elevation of the path (set when it was built)
+  double theta_high = 0.0;     // [rad] highest elevation of the path
 };
 
 // The closed reference for settings.omega. Refused (ok = false, error says why and what
