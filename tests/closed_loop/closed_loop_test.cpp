@@ -101,6 +101,34 @@ TEST(ClosedLoop, SameScenarioAndSeedGiveTheSameSummary) {
   EXPECT_NE(a.dump(), other.dump());  // the seed matters (sensor noise)
 }
 
+// Ground protection (CascadeSettings::min_elevation_rad, docs/mpc.md) in the closed loop:
+// the paper scenario at 20 m/s, where the MPC's heading commands (|gamma_cmd| = l_m at the
+// bottom of the eight, after an identification that put |K| above the plant's) fly the kite
+// into the ground after 12 s without the rule (issue 15). With it: not crashed, lowest
+// elevation above the stated minimum minus 0.05 rad (measured 0.057 rad).
+TEST(ClosedLoop, GroundProtectionKeepsTheKiteUpAtTwentyMetresPerSecond) {
+  const std::string paper = std::string(KITE_SOURCE_DIR) + "/config/scenarios/paper_reelout.yaml";
+  FlightOptions o;
+  o.duration_s = 60.0;
+  o.record = false;
+  auto fly = [&](const std::string& min_el) {
+    const auto l = config::load_system_config(
+        kDefault, {paper}, {"sim.wind.speed_mps=20", "cascade.min_elevation_rad=" + min_el});
+    EXPECT_TRUE(l.ok()) << config::format_errors(l.errors);
+    Flight f;
+    EXPECT_EQ(f.setup(l.config, o), "");
+    f.run();
+    return f.summary();
+  };
+  const Summary off = fly("0");
+  EXPECT_TRUE(off.crashed);  // the case the rule is for
+  EXPECT_EQ(off.ground_protect_cycles, 0);
+  const Summary on = fly("0.1");
+  EXPECT_FALSE(on.crashed);
+  EXPECT_GT(on.ground_protect_cycles, 0);
+  EXPECT_GT(on.min_elevation_rad, 0.1 - 0.05);
+}
+
 TEST(ClosedLoop, UnknownScenarioKeyIsRejectedWithItsName) {
   const auto l = config::load_system_config(kDefault, {kConstant}, {"cascade.c0_margn=0.5"});
   ASSERT_FALSE(l.ok());

@@ -64,6 +64,17 @@ TEST(SystemConfig, CrossFieldChecks) {
   ASSERT_EQ(c.errors.size(), 1u);
 }
 
+TEST(SystemConfig, GroundMinimumBelowTheSoftBoundAndThePathBound) {
+  // cascade.min_elevation_rad < mpc.theta_min_rad and <= planner.theta_min (docs/mpc.md).
+  const auto a = load_system_config(kDefault, {"cascade.min_elevation_rad=0.25"});
+  ASSERT_EQ(a.errors.size(), 1u) << format_errors(a.errors);
+  EXPECT_EQ(a.errors[0].key, "cascade.min_elevation_rad");
+  const auto b = load_system_config(kDefault, {"cascade.min_elevation_rad=0.15"});
+  ASSERT_EQ(b.errors.size(), 1u) << format_errors(b.errors);  // above planner.theta_min 0.1
+  const auto c = load_system_config(kDefault, {"cascade.min_elevation_rad=0"});  // off
+  EXPECT_TRUE(c.ok()) << format_errors(c.errors);
+}
+
 TEST(SystemConfig, DdsSectionDefaultsAreTheLoopbackProfile) {
   const auto l = load_system_config(kDefault, {});
   ASSERT_TRUE(l.ok()) << format_errors(l.errors);
