@@ -137,11 +137,20 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get_enum(k("c0_policy"), &c->c0_policy,
              {{"robust_stability_max", cascade::C0Policy::kRobustStabilityMax},
               {"maximise_lr", cascade::C0Policy::kMaximiseLr}});
+  r.get(k("cautious_start"), &c->cautious_start);
+  r.get(k("plausible_K_min"), &c->plausible_K_min, Range<double>::closed(-100.0, 100.0),
+        "rad/(s m)");
+  r.get(k("plausible_K_max"), &c->plausible_K_max, Range<double>::closed(-100.0, 100.0),
+        "rad/(s m)");
+  r.get(k("plausible_t_d_min"), &c->plausible_t_d_min, kPositive, "s");
+  r.get(k("plausible_t_d_max"), &c->plausible_t_d_max, kPositive, "s");
   r.get(k("c0_margin"), &c->c0_margin, Range<double>::open_closed(0.0, 1.0));
   r.get(k("l_r_max"), &c->l_r_max, kPositive, "rad/s");
   r.get(k("l_r_min"), &c->l_r_min, kPositive, "rad/s");
   r.get(k("path_rate_fraction"), &c->path_rate_fraction, Range<double>::open_closed(0.0, 1.0));
   r.get(k("path_width_rad"), &c->path_width_rad, Range<double>::closed(0.0, 3.0), "rad");
+  r.get(k("path_lift_margin_rad"), &c->path_lift_margin_rad, Range<double>::closed(0.0, 0.5),
+        "rad");
   r.get(k("rate_bound"), &c->rate_bound);
   r.get(k("adapt"), &c->adapt);
   r.get(k("min_quality"), &c->min_quality, Range<double>::closed(0.0, 1.0));
@@ -156,6 +165,10 @@ void bind(ConfigReader& r, const std::string& prefix, cascade::CascadeSettings* 
   r.get(k("stamp_resync_samples"), &c->stamp_resync_samples, Range<int>{2, 1000}, "samples");
   r.get(k("safe_heading_rad"), &c->safe_heading_rad, Range<double>::closed(-1.5, 1.5), "rad");
   r.get(k("safe_heading_rate"), &c->safe_heading_rate, kPositive, "rad/s");
+  r.get(k("min_elevation_rad"), &c->min_elevation_rad, Range<double>::closed(0.0, 1.0), "rad");
+  r.get(k("ground_release_rad"), &c->ground_release_rad, Range<double>::closed(0.0, 0.5), "rad");
+  r.get(k("ground_turn_authority"), &c->ground_turn_authority,
+        Range<double>::open_closed(0.0, 1.0));
   r.get(k("excitation_m"), &c->excitation_m, Range<double>::closed(0.0, 0.2), "m");
   r.get(k("excitation_bit_s"), &c->excitation_bit_s, kPositive, "s");
   r.add_validation(prefix, c->validate());
@@ -352,6 +365,14 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   if (c->identifier.delay_max > c->smith.t_d_max) {
     r.add_error(join_key(prefix, "identifier.delay_max"), format_number(c->identifier.delay_max),
                 "must be <= smith.t_d_max = " + format_number(c->smith.t_d_max));
+  }
+  // Ground protection (docs/mpc.md): the stated minimum lies below the MPC's soft bound and
+  // not above the planner's path bound, so that path following and the soft bound act first.
+  const double min_el = c->cascade.min_elevation_rad;
+  if (min_el > 0.0 && !(min_el < c->mpc.theta_min_rad && min_el <= c->planner.theta_min)) {
+    r.add_error(join_key(prefix, "cascade.min_elevation_rad"), format_number(min_el),
+                "must be < mpc.theta_min_rad = " + format_number(c->mpc.theta_min_rad) +
+                    " and <= planner.theta_min = " + format_number(c->planner.theta_min));
   }
 }
 
