@@ -5,7 +5,7 @@ if(NOT KITE_BUILD_BENCH)
   return()
 endif()
 add_library(kite_guidance_bench_common STATIC bench_common.cpp)
-target_link_libraries(kite_guidance_bench_common PUBLIC kite_mpc kite_planner kite_qp PRIVATE kite_warnings)
+target_link_libraries(kite_guidance_bench_common PUBLIC kite_stats kite_mpc kite_planner kite_qp PRIVATE kite_warnings)
 target_include_directories(kite_guidance_bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(guidance-bench guidance_bench.cpp)

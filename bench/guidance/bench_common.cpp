@@ -9,13 +9,6 @@
 
 namespace kite::bench {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1.0);
-  return v[std::min(k, v.size() - 1)];
-}
-
 Interference probe_interference(double seconds) {
   using Clock = std::chrono::steady_clock;
   Interference r;
@@ -58,10 +51,8 @@ CostModel fit_cost_model(const std::vector<double>& iterations, const std::vecto
   std::vector<double> xs, ys;
   for (auto& [it, v] : by) {
     if (v.size() < std::max<std::size_t>(min_count, 1)) continue;
-    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
     xs.push_back(it);
-    ys.push_back(*mid);
+    ys.push_back(stats::percentile_in_place(v.begin(), v.end(), 0.5));
   }
   CostModel m;
   if (xs.size() < 2) return m;

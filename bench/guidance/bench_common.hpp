@@ -6,6 +6,7 @@
 
 #include "mpc/path_following_mpc.hpp"
 #include "planner/reference_path.hpp"
+#include "stats/percentile.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -48,8 +49,8 @@ class TimedSolver final : public mpc::QpSolverInterface {
   double last_cpu_us_ = 0.0;
 };
 
-// Nearest-rank percentile, p in (0, 1] (1: the maximum); 0 for an empty vector.
-double percentile(std::vector<double> v, double p);
+// The project's percentile rule (nearest rank, common/stats/percentile.hpp); 0 when empty.
+using stats::percentile;
 
 // What the machine takes from a thread that never blocks: the thread reads the monotonic
 // clock in a tight loop for `seconds` and every step between two reads above 2 us is a
@@ -67,7 +68,7 @@ struct Interference {
 };
 Interference probe_interference(double seconds);
 
-// Least-squares line through the median QP time per iteration count (counts seen at least
+// Least-squares line through the median (the 0.5 percentile) QP time per iteration count (counts seen at least
 // min_count times): the solver's cost per iteration and per solve at that moment. Fewer
 // than two such counts: points = 0 and both figures 0.
 struct CostModel {

@@ -7,6 +7,7 @@
 //       and prints {"qp_solve_us": {"p50","p99","max"}, "iterations": {...}, ...} as JSON.
 #include "qp/riccati_ipm.hpp"
 #include "qp/test/qp_instances.hpp"
+#include "stats/percentile.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -74,11 +75,7 @@ BENCHMARK_CAPTURE(BM_Solve, violated_soft, InstanceKind::kViolatedSoft)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Solve, generic, InstanceKind::kGeneric)->Unit(benchmark::kMicrosecond);
 
-double pct(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(k, v.size() - 1)];
-}
+double pct(const std::vector<double>& v, double p) { return kite::stats::percentile(v, p); }
 
 int figures(int n, bool warm, bool stress) {
   const std::vector<Qp> qps = make_instances(n, stress);

@@ -14,6 +14,7 @@
 //                                      deadline; prints received=N missed_deadlines=M
 #include "dds/messages.hpp"
 #include "dds/participant.hpp"
+#include "stats/percentile.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -43,9 +44,7 @@ struct WriteTimes {
   void print() {
     if (us.empty()) return;
     std::sort(us.begin(), us.end());
-    const auto q = [&](double p) {
-      return us[std::min(us.size() - 1, static_cast<size_t>(p * static_cast<double>(us.size())))];
-    };
+    const auto q = [&](double p) { return kite::stats::percentile_of_sorted(us, p); };
     const auto over = [&](uint32_t t) {
       return static_cast<long>(us.end() - std::upper_bound(us.begin(), us.end(), t));
     };

@@ -15,7 +15,11 @@ messages/s is 5 messages/s, so a single 100 ms stall (about 50 messages late) ev
 """
 import argparse
 import csv
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "common", "stats"))
+import percentile  # noqa: E402  (the project's one percentile rule, nearest rank)
 
 
 def main():
@@ -31,10 +35,10 @@ def main():
         print("no rows")
         return 1
     err = sorted(r[1] - r[0] for r in rows)
-    q = lambda p: err[min(len(err) - 1, int(p * len(err)))] * 1e-6
+    q = lambda p: percentile.percentile_of_sorted(err, p) * 1e-6
     dur = (rows[-1][0] - rows[0][0]) * 1e-9
     wr = sorted(r[2] - r[1] for r in rows)
-    wq = lambda p: wr[min(len(wr) - 1, int(p * len(wr)))] * 1e-6
+    wq = lambda p: percentile.percentile_of_sorted(wr, p) * 1e-6
     late_ns = a.late_ms * 1e6
     late = [i for i, r in enumerate(rows) if r[1] - r[0] > late_ns]
     print(f"n={len(rows)} over {dur:.1f} s; timing error [ms] p50 {q(0.5):.3f} p99 {q(0.99):.3f} "

@@ -20,6 +20,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "stats/percentile.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
     auto count_over = [&](std::int64_t ns) {
       return late.end() - std::upper_bound(late.begin(), late.end(), ns);
     };
-    const double p999 = late.empty() ? 0.0 : late[late.size() * 999 / 1000] * 1e-3;
+    const double p999 = static_cast<double>(kite::stats::percentile_of_sorted(late, 0.999)) * 1e-3;
     std::printf(
         "cpu %d: %zu wake-ups, lateness p99.9 %.0f us, max %.2f ms; gaps over 1 ms %td, "
         "5 ms %td, 10 ms %td\n",

@@ -1,2 +1,2 @@
 kite_library(NAME kite_qp SOURCES riccati_ipm.cpp DEPS Eigen3::Eigen)
-kite_test(NAME qp_test SOURCES test/riccati_ipm_test.cpp DEPS kite_qp LABELS unit TIMEOUT 120)
+kite_test(NAME qp_test SOURCES test/riccati_ipm_test.cpp DEPS kite_qp kite_stats LABELS unit TIMEOUT 120)

@@ -21,6 +21,7 @@
 #include "model/kinematics.hpp"
 #include "service/cli_checks.hpp"
 #include "service/service.hpp"
+#include "stats/percentile.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -55,14 +56,6 @@ constexpr const char* kCsvHeader =
     "true_r,true_gamma,gamma_cmd,gamma_hat,delta,mode,ref_theta,ref_phi,"
     "path_error_rad,l_r,C0,K,t_d,v,r,K_eff_true,t_d_eff_true,qp_iterations,"
     "qp_time_us,path_id,latency_us";
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(
-      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size()))));
-  return v[i];
-}
 
 // Great-circle distance between two (theta, phi) points of the unit sphere [rad].
 double sphere_distance(double th1, double ph1, double th2, double ph2) {
@@ -326,8 +319,8 @@ class MonitorNode : public kite::service::Node {
     if (g_opt.summary.empty()) return;
     nlohmann::json j;
     j["latency_us"] = {
-        {"p50", percentile(latency_us_, 0.5)},
-        {"p99", percentile(latency_us_, 0.99)},
+        {"p50", kite::stats::percentile(latency_us_, 0.5)},
+        {"p99", kite::stats::percentile(latency_us_, 0.99)},
         {"max",
          latency_us_.empty() ? 0.0 : *std::max_element(latency_us_.begin(), latency_us_.end())},
         {"samples", latency_us_.size()}};

@@ -5,6 +5,6 @@ target_include_directories(kite_replay_io PUBLIC ${CMAKE_SOURCE_DIR}/services)
 
 if(TARGET kite_mcap)
   add_executable(kite-replay main.cpp)
-  target_link_libraries(kite-replay PRIVATE kite_recording kite_replay_io kite_replay_core kite_service kite_svc kite_mcap
+  target_link_libraries(kite-replay PRIVATE kite_stats kite_recording kite_replay_io kite_replay_core kite_service kite_svc kite_mcap
                         kite_dds spdlog::spdlog CLI11::CLI11 kite_warnings)
 endif()

@@ -35,6 +35,7 @@
 #include "replay/topic_io.hpp"
 #include "service/cli_checks.hpp"
 #include "service/service.hpp"
+#include "stats/percentile.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -554,9 +555,7 @@ class ReplayNode : public kite::service::Node {
     if (e.empty()) return;
     std::sort(e.begin(), e.end());
     auto q = [&](double p) {
-      const size_t i =
-          std::min(e.size() - 1, static_cast<size_t>(p * static_cast<double>(e.size())));
-      return static_cast<double>(e[i]) * 1e-6;
+      return static_cast<double>(kite::stats::percentile_of_sorted(e, p)) * 1e-6;
     };
     ctx_.logger->info(
         "timing error [ms] (write - schedule, n={}): p50 {:.3f} p99 {:.3f} max {:.3f}", e.size(),

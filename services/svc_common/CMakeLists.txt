@@ -4,4 +4,4 @@
 add_library(kite_svc STATIC convert.cpp health.cpp runtime.cpp core_settings.cpp)
 target_include_directories(kite_svc PUBLIC ${CMAKE_SOURCE_DIR}/services)
 target_link_libraries(kite_svc PUBLIC kite_dds kite_cascade kite_service kite_config kite_sim
-                      kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_warnings)
+                      kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_stats kite_warnings)

@@ -1,5 +1,7 @@
 #include "svc_common/health.hpp"
 
+#include "stats/percentile.hpp"
+
 #include <algorithm>
 
 namespace kite::svc {
@@ -19,8 +21,9 @@ void CycleStats::take(std::uint32_t* p50, std::uint32_t* p99, std::uint32_t* max
   std::copy(buf_.begin(), buf_.begin() + n_, sorted_.begin());
   auto* b = sorted_.data();
   std::sort(b, b + n_);
-  *p50 = b[(n_ - 1) / 2];
-  *p99 = b[std::min(n_ - 1, (n_ * 99) / 100)];
+  const auto n = static_cast<std::size_t>(n_);
+  *p50 = b[stats::percentile_index(n, 0.5)];
+  *p99 = b[stats::percentile_index(n, 0.99)];
   *max = b[n_ - 1];
   n_ = 0;
   head_ = 0;

@@ -4,7 +4,7 @@ kite_test(NAME dds_roundtrip_test SOURCES roundtrip_test.cpp DEPS kite_dds LABEL
 
 foreach(_p dds_test_writer dds_test_reader)
   add_executable(${_p} ${_p}.cpp)
-  target_link_libraries(${_p} PRIVATE kite_dds kite_warnings)
+  target_link_libraries(${_p} PRIVATE kite_dds kite_stats kite_warnings)
 endforeach()
 
 if(KITE_BUILD_TESTS)

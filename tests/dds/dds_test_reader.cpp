@@ -22,6 +22,7 @@
 #include "dds/realtime.hpp"
 #include "dds/socket_check.hpp"
 #include "net_args.hpp"
+#include "stats/percentile.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -39,11 +40,9 @@ long arg_long(int argc, char** argv, const char* name, long def) {
   return def;
 }
 
-double percentile_us(std::vector<int64_t> v, double q) {
+double percentile_us(const std::vector<int64_t>& v, double q) {
   if (v.empty()) return -1.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return static_cast<double>(v[k]) * 1e-3;
+  return static_cast<double>(kite::stats::percentile(v, q)) * 1e-3;
 }
 
 }  // namespace

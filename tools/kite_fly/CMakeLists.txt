@@ -2,7 +2,7 @@
 # The closed-loop runner is a library so that tests/closed_loop and bench/fly fly it too.
 add_library(kite_fly_lib STATIC flight.cpp output.cpp)
 target_include_directories(kite_fly_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_config kite_sim kite_hwlink kite_hwlink_convert
+target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_stats kite_config kite_sim kite_hwlink kite_hwlink_convert
                       nlohmann_json::nlohmann_json PRIVATE kite_warnings)
 
 add_executable(kite-fly main.cpp)

@@ -1,5 +1,7 @@
 #include "flight.hpp"
 
+#include "stats/percentile.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -410,11 +412,8 @@ const Summary& Flight::summary() {
   s.max_abs_gamma_cmd = max_abs_cmd_;
   s.qp_iterations_max = qp_iter_max_;
   if (!qp_times_.empty()) {
-    std::vector<double> q = qp_times_;
-    const std::size_t i99 = static_cast<std::size_t>(0.99 * static_cast<double>(q.size() - 1));
-    std::nth_element(q.begin(), q.begin() + static_cast<long>(i99), q.end());
-    s.qp_time_us_p99 = q[i99];
-    s.qp_time_us_max = *std::max_element(q.begin(), q.end());
+    s.qp_time_us_p99 = stats::percentile(qp_times_, 0.99);
+    s.qp_time_us_max = *std::max_element(qp_times_.begin(), qp_times_.end());
   }
   // Identification errors: parameters in use after each attempt (from eval_start_s) against
   // the plant truth averaged over the attempt's fit window.

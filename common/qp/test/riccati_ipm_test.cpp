@@ -4,6 +4,7 @@
 #include "qp/riccati_ipm.hpp"
 #include "qp/test/dense_qp_reference.hpp"
 #include "qp/test/qp_instances.hpp"
+#include "stats/percentile.hpp"
 
 #include <gtest/gtest.h>
 
@@ -386,10 +387,11 @@ TEST(RiccatiIpm, IterationCountsAtDefaults) {
     }
   std::sort(its.begin(), its.end());
   std::sort(its_stress.begin(), its_stress.end());
-  const int p50 = its[its.size() / 2];
-  const int p99 = its[its.size() * 99 / 100];
+  const int p50 = stats::percentile_of_sorted(its, 0.5);
+  const int p99 = stats::percentile_of_sorted(its, 0.99);
   std::printf("kite families: iterations p50 %d p99 %d max %d; generic/partial: p50 %d max %d\n",
-              p50, p99, its.back(), its_stress[its_stress.size() / 2], its_stress.back());
+              p50, p99, its.back(), stats::percentile_of_sorted(its_stress, 0.5),
+              its_stress.back());
   EXPECT_LE(p50, 15);
   EXPECT_LE(its.back(), 30);
   EXPECT_LE(its_stress.back(), 30);
