@@ -17,6 +17,27 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(KITE_WERROR "Treat warnings in project code as errors" ON)
 option(KITE_BUILD_TESTS "Build the tests" ON)
 option(KITE_BUILD_BENCH "Build the benchmarks" ON)
+# CI's second build (.ci/run, build dir build-asan): Debug, so that the asserts run, with
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target (generated code included);
+# any finding aborts the test that made it (no recovery).
+option(KITE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(KITE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets of the untrusted-input code (tests/fuzz: the hardware-link validator and
+# the MCAP reader), clang only, build dir build-fuzz; every target is also built with
+# ASan + UBSan so that a memory error or undefined behaviour is a crash the fuzzer reports.
+option(KITE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(KITE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KITE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++, deploy/setup.sh installs it)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
@@ -59,3 +80,6 @@ foreach(area common services tools bench tests)
     endif()
   endforeach()
 endforeach()
+
+# After every folder: the install layout of /opt/kite (cmake/install.cmake).
+include(cmake/install.cmake)

@@ -11,7 +11,6 @@ if(TARGET kite_recording AND Boost_FOUND)
   # GCC 12 flags Asio's own scheduler (inlined here, -O3) with -Wnull-dereference: a false
   # positive in /usr/include/boost/asio/detail/impl/scheduler.ipp, not in our code.
   set_source_files_properties(server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
-  install(TARGETS kite-viewer RUNTIME DESTINATION bin)
   install(DIRECTORY www/ DESTINATION share/kite_guidance/viewer/www)
 elseif(NOT Boost_FOUND)
   message(WARNING "kite-viewer not built: Boost (libboost-dev) not found; run deploy/setup.sh")

@@ -15,7 +15,6 @@ file(GLOB _kite_analyze_cmake ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cmake)
 foreach(_f ${_kite_analyze_cmake})
   include(${_f})
 endforeach()
-install(TARGETS kite-analyze RUNTIME DESTINATION bin)
 
 kite_test(NAME kite_analyze_test SOURCES test/kite_analyze_test.cpp
           DEPS nlohmann_json::nlohmann_json LABELS integration TIMEOUT 120)

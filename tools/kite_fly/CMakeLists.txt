@@ -8,7 +8,6 @@ target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_stats kite_config ki
 add_executable(kite-fly main.cpp)
 target_compile_definitions(kite-fly PRIVATE KITE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(kite-fly PRIVATE kite_fly_lib CLI11::CLI11 kite_warnings)
-install(TARGETS kite-fly RUNTIME DESTINATION bin)
 
 # The process itself: exit code 0 and a complete run directory (tools/kite_fly/test).
 if(KITE_BUILD_TESTS)

@@ -1,3 +1,2 @@
 add_executable(kite-version main.cpp)
 target_link_libraries(kite-version PRIVATE kite_service kite_warnings)
-install(TARGETS kite-version RUNTIME DESTINATION bin)
