@@ -12,6 +12,8 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev liblz4-dev libzstd-dev
   python3 python3-matplotlib python3-numpy
   clang-format clang-tidy iproute2 util-linux procps
+  clang libclang-rt-dev  # libFuzzer and the sanitizer runtimes of the fuzz targets (tests/fuzz)
+  python3-yaml  # tests/install reads the host maps
   libboost-dev chromium
   openssl libssl-dev tcpdump  # DDS Security: kite-keystore, the keystore checks, the capture test
 )
