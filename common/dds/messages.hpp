@@ -48,9 +48,13 @@ using HealthReader = Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>;
 
 // Bounds of the IDL sequences. fastddsgen 2.3 does NOT enforce them when serialising:
 // producers must stay within them (readers of a bounded type may drop larger samples).
-inline constexpr std::size_t kMaxPathPoints = 4096;    // ReferencePath.points
-inline constexpr std::size_t kMaxHorizon = 128;        // HeadingCommand sequences
-inline constexpr std::size_t kMaxHealthTopics = 16;    // Health.deadlines
-inline constexpr std::size_t kMaxHoldPlanPoints = 96;  // HoldPlan.delta
+// dds_roundtrip_test (IdlBounds) checks these against the text of idl/*.idl, and
+// services/svc_common/convert.cpp ties the cascade's capacities to them (static_assert).
+inline constexpr std::size_t kMaxPathPoints = 4096;          // ReferencePath.points
+inline constexpr std::size_t kMaxHorizon = 128;              // HeadingCommand.u_opt, du_opt
+inline constexpr std::size_t kMaxDelayPrediction = 256;      // HeadingCommand.delay_prediction
+inline constexpr std::size_t kMaxPredictedTrajectory = 129;  // HeadingCommand.predicted_trajectory
+inline constexpr std::size_t kMaxHealthTopics = 16;          // Health.deadlines
+inline constexpr std::size_t kMaxHoldPlanPoints = 96;        // HoldPlan.delta
 
 }  // namespace kite::dds

@@ -5,3 +5,5 @@ add_library(kite_svc STATIC convert.cpp health.cpp runtime.cpp core_settings.cpp
 target_include_directories(kite_svc PUBLIC ${CMAKE_SOURCE_DIR}/services)
 target_link_libraries(kite_svc PUBLIC kite_dds kite_cascade kite_service kite_config kite_sim
                       kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_stats kite_warnings)
+# Round trip of every IDL <-> cascade conversion (issue 17).
+kite_test(NAME svc_convert_test SOURCES test/convert_test.cpp DEPS kite_svc LABELS unit)

@@ -4,13 +4,34 @@
 
 namespace kite::svc {
 
+// The cascade's enumerations are the IDL's constants, value for value.
+static_assert(cascade::kEstimateInitializing == kite_msgs::ESTIMATE_INITIALIZING);
+static_assert(cascade::kEstimateOk == kite_msgs::ESTIMATE_OK);
+static_assert(cascade::kEstimateDegraded == kite_msgs::ESTIMATE_DEGRADED);
+static_assert(cascade::kEstimateInvalid == kite_msgs::ESTIMATE_INVALID);
+static_assert(cascade::kSolverOptimal == kite_msgs::SOLVER_OPTIMAL);
+static_assert(cascade::kSolverMaxIterations == kite_msgs::SOLVER_MAX_ITERATIONS);
+static_assert(cascade::kSolverInfeasible == kite_msgs::SOLVER_INFEASIBLE);
+static_assert(cascade::kSolverNumericalError == kite_msgs::SOLVER_NUMERICAL_ERROR);
+static_assert(cascade::kSolverNotRun == kite_msgs::SOLVER_NOT_RUN);
+static_assert(cascade::kSteeringNormal == kite_msgs::STEERING_NORMAL);
+static_assert(cascade::kSteeringFallback == kite_msgs::STEERING_FALLBACK);
+static_assert(cascade::kSteeringFault == kite_msgs::STEERING_FAULT);
+static_assert(cascade::kSteeringStarting == kite_msgs::STEERING_STARTING);
+// Every capacity of a cascade message fits its IDL sequence (dds/messages.hpp bounds, which
+// dds_roundtrip_test checks against idl/*.idl): nothing is cut in to_idl().
+static_assert(mpc::kMaxDelaySteps + 1 <= static_cast<int>(dds::kMaxDelayPrediction));
+static_assert(mpc::kMaxHorizon + 1 <= static_cast<int>(dds::kMaxPredictedTrajectory));
+static_assert(mpc::kMaxHorizon <= static_cast<int>(dds::kMaxHorizon));
+static_assert(static_cast<std::size_t>(tracking::kHoldPlanPoints) <= dds::kMaxHoldPlanPoints);
+
 void reserve_bounds(kite_msgs::HeadingCommand& m) {
-  m.delay_prediction().reserve(128);
-  m.predicted_trajectory().reserve(128);
-  m.u_opt().reserve(128);
-  m.du_opt().reserve(128);
+  m.delay_prediction().reserve(dds::kMaxDelayPrediction);
+  m.predicted_trajectory().reserve(dds::kMaxPredictedTrajectory);
+  m.u_opt().reserve(dds::kMaxHorizon);
+  m.du_opt().reserve(dds::kMaxHorizon);
 }
-void reserve_bounds(kite_msgs::ReferencePath& m) { m.points().reserve(4096); }
+void reserve_bounds(kite_msgs::ReferencePath& m) { m.points().reserve(dds::kMaxPathPoints); }
 void reserve_bounds(kite_msgs::HoldPlan& m) { m.delta().reserve(dds::kMaxHoldPlanPoints); }
 
 void to_msg(const kite_msgs::Header& in, cascade::Header* out) {
@@ -153,7 +174,7 @@ void to_idl(const cascade::ReferencePathMsg& in, kite_msgs::ReferencePath* out) 
   out->params().t_d(in.path.params.t_d);
   out->params().v(in.path.params.v);
   out->params().r(in.path.params.r);
-  const std::size_t n = std::min<std::size_t>(in.path.xi.size(), 4096);
+  const std::size_t n = std::min<std::size_t>(in.path.xi.size(), dds::kMaxPathPoints);
   out->points().resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     auto& p = out->points()[i];
@@ -177,13 +198,13 @@ void to_idl(const cascade::HeadingCommandMsg& in, const planner::ReferencePath* 
   out->reference_index(in.reference_index);
   out->path_version(in.path_version);
   auto& dp = out->delay_prediction();
-  dp.resize(static_cast<std::size_t>(std::min(in.delay_prediction.size(), 128)));
+  dp.resize(static_cast<std::size_t>(in.delay_prediction.size()));
   for (std::size_t i = 0; i < dp.size(); ++i) {
     dp[i].theta(in.delay_prediction[static_cast<int>(i)].x());
     dp[i].phi(in.delay_prediction[static_cast<int>(i)].y());
   }
   auto& pt = out->predicted_trajectory();
-  pt.resize(static_cast<std::size_t>(std::min(in.predicted_trajectory.size(), 128)));
+  pt.resize(static_cast<std::size_t>(in.predicted_trajectory.size()));
   for (std::size_t i = 0; i < pt.size(); ++i) {
     pt[i].theta(in.predicted_trajectory[static_cast<int>(i)].x());
     pt[i].phi(in.predicted_trajectory[static_cast<int>(i)].y());

@@ -6,6 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
 
 namespace {
 
@@ -298,6 +303,37 @@ TEST(Registry, QosOfEachKind) {
   EXPECT_EQ(hr.reliability().kind, f::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(hr.durability().kind, f::VOLATILE_DURABILITY_QOS);
   EXPECT_EQ(hr.history().depth, kite::dds::kHealthDepth);
+}
+
+// The sequence bounds of idl/*.idl are the constants of dds/messages.hpp (the producers'
+// limits and the static_asserts of services/svc_common/convert.cpp rest on them).
+TEST(IdlBounds, SequenceBoundsMatchTheConstants) {
+  std::map<std::string, long> bound;  // "file:field" -> bound
+  const std::regex seq(R"(sequence<\s*\w+\s*,\s*(\d+)\s*>\s*(\w+)\s*;)");
+  for (const char* f : {"heading_command", "reference_path", "health", "hold_plan"}) {
+    std::ifstream in(std::string(KITE_SOURCE_DIR) + "/idl/" + f + ".idl");
+    ASSERT_TRUE(in) << f;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    for (std::sregex_iterator it(text.begin(), text.end(), seq), end; it != end; ++it) {
+      bound[std::string(f) + ":" + (*it)[2].str()] = std::stol((*it)[1].str());
+    }
+  }
+  namespace d = kite::dds;
+  const std::map<std::string, std::size_t> want = {
+      {"heading_command:delay_prediction", d::kMaxDelayPrediction},
+      {"heading_command:predicted_trajectory", d::kMaxPredictedTrajectory},
+      {"heading_command:u_opt", d::kMaxHorizon},
+      {"heading_command:du_opt", d::kMaxHorizon},
+      {"reference_path:points", d::kMaxPathPoints},
+      {"health:deadlines", d::kMaxHealthTopics},
+      {"hold_plan:delta", d::kMaxHoldPlanPoints}};
+  EXPECT_EQ(bound.size(), want.size()) << "a bounded sequence without its constant";
+  for (const auto& [k, v] : want) {
+    ASSERT_EQ(bound.count(k), 1u) << k;
+    EXPECT_EQ(static_cast<std::size_t>(bound[k]), v) << k;
+  }
 }
 
 }  // namespace
