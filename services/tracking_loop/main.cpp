@@ -147,8 +147,9 @@ class TrackingNode : public kite::service::Node {
       hold_w_->write(hold_idl_);
     }
     health_.cycle_end();
-    if (out.mode != out_mode_ || steps_ == 0)
+    if (out.mode != out_mode_ || steps_ == 0) {
       log_->info("mode {}", c::steering_mode_name(out.mode));
+    }
     out_mode_ = out.mode;
     ++steps_;
   }

@@ -140,8 +140,9 @@ void Flight::apply_params(const cascade::ModelParametersMsg& p) {
     const auto& path = out.path.path;
     path_xi_ = path.xi;
     path_u_.resize(path.xi.size());
-    for (std::size_t i = 0; i < path.xi.size(); ++i)
+    for (std::size_t i = 0; i < path.xi.size(); ++i) {
       path_u_[i] = unit(path.xi[i](0), path.xi[i](1));
+    }
     near_index_ = -1;
     PathRecord rec;
     rec.t = time_s();
@@ -322,10 +323,11 @@ bool Flight::step() {
   // Azimuth crossings of the centre (hysteresis 0.05 rad), each direction.
   const int side = tr.phi_rad > 0.05 ? 1 : (tr.phi_rad < -0.05 ? -1 : side_);
   if (side_ != 0 && side != side_) {
-    if (side > 0)
+    if (side > 0) {
       ++summary_.azimuth_crossings_pos;
-    else
+    } else {
       ++summary_.azimuth_crossings_neg;
+    }
   }
   side_ = side;
   k_eff_sum_ += tr.K_eff;

@@ -191,7 +191,6 @@ class Flight {
   std::vector<double> qp_times_;
   double wall_s_ = 0.0;
   double cpu_s_ = 0.0;
-  double prev_true_phi_ = 0.0;
   int side_ = 0;
   double k_eff_sum_ = 0.0, td_eff_sum_ = 0.0;
   std::size_t next_snapshot_ = 0;
