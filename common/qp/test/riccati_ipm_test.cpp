@@ -20,10 +20,36 @@
 // ---- Heap allocation counter for the whole binary (glibc malloc interposition). ------
 // Every allocation path (operator new, Eigen's aligned_malloc, std containers) ends in
 // one of these, so counting here proves that solve() never touches the heap.
+// Under AddressSanitizer, ASan owns malloc: memory from __libc_malloc freed by ASan's
+// free() crashed the binary (found by the sanitizer build, issue 17), so there the count
+// comes from ASan's allocator hook, which sees every allocation as well.
+#if defined(__SANITIZE_ADDRESS__)
+#define KITE_QP_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define KITE_QP_TEST_ASAN 1
+#endif
+#endif
+#ifdef KITE_QP_TEST_ASAN
+// sanitizer/allocator_interface.h (clang ships it, GCC 12 does not; libasan has the symbol).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+#endif
 namespace {
 std::atomic<bool> g_count_allocs{false};
 std::atomic<long> g_allocs{0};
 }  // namespace
+#ifdef KITE_QP_TEST_ASAN
+namespace {
+void count_malloc(const volatile void* /*p*/, std::size_t /*n*/) {
+  if (g_count_allocs.load(std::memory_order_relaxed)) ++g_allocs;
+}
+void ignore_free(const volatile void* /*p*/) {}
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(count_malloc, ignore_free);
+}  // namespace
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -51,6 +77,7 @@ int posix_memalign(void** p, std::size_t al, std::size_t n) {
   return *p ? 0 : 12;
 }
 }
+#endif
 
 namespace kite::qp {
 namespace {
