@@ -4,7 +4,7 @@
 kite_library(NAME kite_sample_header SOURCES sample_header.cpp)
 if(TARGET kite_mcap)
   kite_library(NAME kite_replay_core SOURCES schedule.cpp compare.cpp engine.cpp
-               DEPS kite_mcap kite_sample_header)
+               DEPS kite_mcap kite_sample_header kite_stats)
   kite_test(NAME replay_core_test SOURCES test/replay_core_test.cpp DEPS kite_replay_core
             LABELS unit)
   kite_test(NAME replay_engine_test SOURCES test/replay_engine_test.cpp DEPS kite_replay_core

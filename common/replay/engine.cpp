@@ -6,6 +6,7 @@
 
 #include "replay/sample_header.hpp"
 #include "replay/schedule.hpp"
+#include "stats/percentile.hpp"
 
 namespace kite::replay {
 
@@ -301,8 +302,7 @@ TimingSummary summarize_timing(std::vector<int64_t> e) {
   if (e.empty()) return s;
   std::sort(e.begin(), e.end());
   auto q = [&](double p) {
-    const size_t i = std::min(e.size() - 1, static_cast<size_t>(p * static_cast<double>(e.size())));
-    return static_cast<double>(e[i]) * 1e-6;
+    return static_cast<double>(kite::stats::percentile_of_sorted(e, p)) * 1e-6;
   };
   s.n = e.size();
   s.p50_ms = q(0.5);

@@ -159,7 +159,7 @@ RunResult run_replay(mcap::McapReader& reader, const Plan& plan, const ReplayOpt
                      Port& port);
 
 // The timing error summary of a timed run [ms]; n = 0 if nothing was written.
-// Percentile p: the sorted value at index min(n - 1, floor(p * n)).
+// Percentiles by the project's one rule (common/stats, nearest rank).
 struct TimingSummary {
   size_t n = 0;
   double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;

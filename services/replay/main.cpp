@@ -11,6 +11,7 @@
 #include "replay/engine.hpp"
 #include "replay/options.hpp"
 #include "service/service.hpp"
+#include "stats/percentile.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>

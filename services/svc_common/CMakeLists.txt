@@ -5,10 +5,12 @@
 add_library(kite_svc STATIC convert.cpp health.cpp runtime.cpp core_settings.cpp loopback_udp.cpp)
 target_include_directories(kite_svc PUBLIC ${CMAKE_SOURCE_DIR}/services)
 target_link_libraries(kite_svc PUBLIC kite_dds kite_cascade kite_service kite_system_config kite_sim
-                      kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_warnings)
+                      kite_hwlink kite_hwlink_convert spdlog::spdlog CLI11::CLI11 PRIVATE kite_stats kite_warnings)
 
 # svc_common_test: the sim/truth conversion (unit); loopback_udp_test: the hardware-link
 # socket pair, in a network namespace (it binds sockets).
+# Round trip of every IDL <-> cascade conversion (issue 17).
+kite_test(NAME svc_convert_test SOURCES test/convert_test.cpp DEPS kite_svc LABELS unit)
 kite_test(NAME svc_common_test SOURCES test/svc_common_test.cpp DEPS kite_svc LABELS unit)
 if(KITE_BUILD_TESTS)
   add_executable(loopback_udp_test test/loopback_udp_test.cpp)

@@ -2,13 +2,12 @@
 # The closed-loop runner is a library so that tests/closed_loop and bench/fly fly it too.
 add_library(kite_fly_lib STATIC flight.cpp output.cpp)
 target_include_directories(kite_fly_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_system_config kite_sim kite_hwlink kite_hwlink_convert
+target_link_libraries(kite_fly_lib PUBLIC kite_cascade kite_stats kite_system_config kite_sim kite_hwlink kite_hwlink_convert
                       nlohmann_json::nlohmann_json PRIVATE kite_warnings)
 
 add_executable(kite-fly main.cpp)
 target_compile_definitions(kite-fly PRIVATE KITE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(kite-fly PRIVATE kite_fly_lib CLI11::CLI11 kite_warnings)
-install(TARGETS kite-fly RUNTIME DESTINATION bin)
 
 # The process itself: exit code 0 and a complete run directory (tools/kite_fly/test).
 if(KITE_BUILD_TESTS)

@@ -1,5 +1,7 @@
 #include "flight.hpp"
 
+#include "stats/percentile.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -138,8 +140,9 @@ void Flight::apply_params(const cascade::ModelParametersMsg& p) {
     const auto& path = out.path.path;
     path_xi_ = path.xi;
     path_u_.resize(path.xi.size());
-    for (std::size_t i = 0; i < path.xi.size(); ++i)
+    for (std::size_t i = 0; i < path.xi.size(); ++i) {
       path_u_[i] = unit(path.xi[i](0), path.xi[i](1));
+    }
     near_index_ = -1;
     PathRecord rec;
     rec.t = time_s();
@@ -325,10 +328,11 @@ bool Flight::step() {
   // Azimuth crossings of the centre (hysteresis 0.05 rad), each direction.
   const int side = tr.phi_rad > 0.05 ? 1 : (tr.phi_rad < -0.05 ? -1 : side_);
   if (side_ != 0 && side != side_) {
-    if (side > 0)
+    if (side > 0) {
       ++summary_.azimuth_crossings_pos;
-    else
+    } else {
       ++summary_.azimuth_crossings_neg;
+    }
   }
   side_ = side;
   k_eff_sum_ += tr.K_eff;
@@ -416,11 +420,8 @@ const Summary& Flight::summary() {
   s.max_abs_gamma_cmd = max_abs_cmd_;
   s.qp_iterations_max = qp_iter_max_;
   if (!qp_times_.empty()) {
-    std::vector<double> q = qp_times_;
-    const std::size_t i99 = static_cast<std::size_t>(0.99 * static_cast<double>(q.size() - 1));
-    std::nth_element(q.begin(), q.begin() + static_cast<long>(i99), q.end());
-    s.qp_time_us_p99 = q[i99];
-    s.qp_time_us_max = *std::max_element(q.begin(), q.end());
+    s.qp_time_us_p99 = stats::percentile(qp_times_, 0.99);
+    s.qp_time_us_max = *std::max_element(qp_times_.begin(), qp_times_.end());
   }
   // Identification errors: parameters in use after each attempt (from eval_start_s) against
   // the plant truth averaged over the attempt's fit window.
