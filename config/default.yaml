@@ -216,6 +216,10 @@ acquisition:  # the hardware-link receiver (common/hwlink/link_settings.hpp, doc
   resync_frames: 5                # [frames] 2..100 (5 = 50 ms blind after a restart)
   log_interval_s: 1.0             # [s] at most one log line per rejection reason per interval
 
+service:  # which instance of a service this process is (issue 14; docs/services.md "Standby and swap")
+  instance: ""                    # "" = the sole instance; else 1..32 of [A-Za-z0-9_-]; --instance overrides
+  ownership_strength: 0           # [-] 0..1000000: readers take the strongest live writer; --strength overrides
+
 dds:  # every DDS participant of the services (common/dds/settings.hpp, docs/dds.md)
   # DDS never leaves the machine unless a host map says so (deploy/hosts, docs/deployment.md).
   domain_id: 0                    # 0..232; --domain-id overrides (kite-run: one per run)

@@ -17,7 +17,8 @@ set(KITE_IDL_FILES
   steering_command.idl
   hold_plan.idl
   sim_truth.idl
-  health.idl)
+  health.idl
+  ownership.idl)
 
 set(KITE_MSGS_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(KITE_MSGS_OUT_DIR ${KITE_MSGS_INCLUDE_DIR}/kite_msgs)

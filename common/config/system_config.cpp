@@ -353,9 +353,21 @@ cascade::CascadeSettings SystemConfig::cascade_settings() const {
   return s;
 }
 
+void bind(ConfigReader& r, const std::string& prefix, dds::InstanceSettings* c) {
+  const std::string ik = join_key(prefix, "instance");
+  if (r.get(ik, &c->instance)) {
+    if (auto e = dds::check_instance_name(c->instance); !e.empty()) {
+      r.add_error(ik, c->instance, e);
+    }
+  }
+  r.get(join_key(prefix, "ownership_strength"), &c->ownership_strength,
+        Range<int>{0, dds::InstanceSettings::kMaxOwnershipStrength});
+}
+
 dds::DdsSettings SystemConfig::dds_settings() const {
   dds::DdsSettings s = dds;
   s.period_s = timing.ts_s;
+  s.ownership_strength = static_cast<uint32_t>(service.ownership_strength);
   return s;
 }
 
@@ -396,6 +408,7 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   const std::size_t errors_before_dds = r.errors().size();
   config::bind(r, join_key(prefix, "dds"), &c->dds);
   config::bind(r, join_key(prefix, "viewer"), &c->viewer);
+  config::bind(r, join_key(prefix, "service"), &c->service);
   // The rules between dds keys and timing.ts_s (messages name the dds.* keys), once every
   // dds key is well-formed on its own.
   if (r.errors().size() == errors_before_dds) r.add_validation("", c->dds_settings().validate());

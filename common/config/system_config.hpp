@@ -96,6 +96,7 @@ struct SystemConfig {
   dds::DdsSettings dds;
   viewer::ViewerSettings viewer;     // kite-viewer only (services/viewer)
   hwlink::LinkSettings acquisition;  // the hardware-link receiver (sensor_acquisition)
+  dds::InstanceSettings service;     // which instance of a service (issue 14: standbys)
 
   // The core settings with the shared keys filled in (ts, l_m, initial parameters).
   mpc::MpcSettings mpc_settings() const;
@@ -128,6 +129,8 @@ void bind(ConfigReader& r, const std::string& prefix, viewer::ViewerSettings* c)
 // acquisition.*: the fields declared by hwlink::for_each_setting, with their ranges; the
 // rules against timing.ts_s are checked by bind(..., SystemConfig*).
 void bind(ConfigReader& r, const std::string& prefix, hwlink::LinkSettings* c);
+// service.*: instance name and ownership strength (dds::InstanceSettings).
+void bind(ConfigReader& r, const std::string& prefix, dds::InstanceSettings* c);
 // Binds every section of SystemConfig under prefix ("" for the top level).
 void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c);
 

@@ -169,6 +169,7 @@ class ReaderBase {
 template <class T, class PubSubT>
 class Reader : public ReaderBase {
  public:
+  using Sample = T;
   // Creates the DataReader of `spec` with the registry QoS. `prepare` (optional) runs
   // once on every internal sample buffer, e.g. to reserve sequence capacity so that the
   // callback never allocates.
@@ -207,6 +208,23 @@ class Reader : public ReaderBase {
     const bool fresh = box_.update();
     if (is_new != nullptr) *is_new = fresh;
     return box_.has_value() ? &box_.value() : nullptr;
+  }
+
+  // kWait mode, loop thread only: takes every available valid sample into `scratch` and
+  // calls f(scratch, info) for each, oldest first (info.publication_handle names the
+  // writer: issue 14's owner checks). Returns the number taken. f must not keep references.
+  template <class F>
+  int take_each(T& scratch, F&& f) {
+    int n = 0;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&scratch, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++n;
+      f(static_cast<const T&>(scratch),
+        static_cast<const eprosima::fastdds::dds::SampleInfo&>(info));
+    }
+    counters_.samples.fetch_add(static_cast<uint64_t>(n), std::memory_order_relaxed);
+    return n;
   }
 
   // kWait mode, loop thread only: takes every available sample; `out` receives the

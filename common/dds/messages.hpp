@@ -14,6 +14,7 @@
 #include "kite_msgs/kite_statePubSubTypes.h"
 #include "kite_msgs/measurementPubSubTypes.h"
 #include "kite_msgs/model_parametersPubSubTypes.h"
+#include "kite_msgs/ownershipPubSubTypes.h"
 #include "kite_msgs/reference_pathPubSubTypes.h"
 #include "kite_msgs/sim_truthPubSubTypes.h"
 #include "kite_msgs/steering_commandPubSubTypes.h"
@@ -45,6 +46,8 @@ using SimTruthWriter = Writer<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType
 using SimTruthReader = Reader<kite_msgs::SimTruth, kite_msgs::SimTruthPubSubType>;
 using HealthWriter = Writer<kite_msgs::Health, kite_msgs::HealthPubSubType>;
 using HealthReader = Reader<kite_msgs::Health, kite_msgs::HealthPubSubType>;
+using OwnershipWriter = Writer<kite_msgs::OwnershipRequest, kite_msgs::OwnershipRequestPubSubType>;
+using OwnershipReader = Reader<kite_msgs::OwnershipRequest, kite_msgs::OwnershipRequestPubSubType>;
 
 // Bounds of the IDL sequences. fastddsgen 2.3 does NOT enforce them when serialising:
 // producers must stay within them (readers of a bounded type may drop larger samples).

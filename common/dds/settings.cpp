@@ -93,4 +93,25 @@ std::string DdsSettings::validate() const {
   return {};
 }
 
+std::string check_instance_name(const std::string& name) {
+  if (name.size() > 32) return "longer than 32 characters";
+  for (const char ch : name) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+    if (!ok) return "only letters, digits, '_' and '-' are allowed";
+  }
+  return {};
+}
+
+std::string InstanceSettings::validate() const {
+  if (auto e = check_instance_name(instance); !e.empty()) {
+    return "service.instance = '" + instance + "': " + e;
+  }
+  if (ownership_strength < 0 || ownership_strength > kMaxOwnershipStrength) {
+    return "service.ownership_strength = " + std::to_string(ownership_strength) +
+           ": allowed range 0.." + std::to_string(kMaxOwnershipStrength);
+  }
+  return {};
+}
+
 }  // namespace kite::dds

@@ -69,6 +69,10 @@ struct DdsSettings {
   std::vector<std::string> reliable_topics;
   DiscoveryServerSettings discovery_server;
   SecuritySettings security;
+  // [-] ownership strength of this participant's writers of the EXCLUSIVE topics
+  // (TopicSpec::exclusive). Not a dds.* key: SystemConfig::dds_settings() copies it from
+  // service.ownership_strength (InstanceSettings), --strength overrides it.
+  uint32_t ownership_strength = 0;
 
   // Empty when fine; otherwise names the field, its value and the allowed range.
   std::string validate() const;
@@ -79,6 +83,25 @@ struct DdsSettings {
   // deadline_s rounded to whole milliseconds (what the QoS carries).
   uint32_t deadline_ms() const;
 };
+
+// Which instance of a service a process is, when several run on the same topics (issue 14,
+// docs/services.md "Standby and swap"). Config section `service`; --instance / --strength
+// override it (svc_common/runtime.hpp).
+struct InstanceSettings {
+  // [-] instance name: "" = the sole instance; otherwise 1..32 characters of [A-Za-z0-9_-]
+  // (kite-run names its instances "a" and "b"). Reported on system/health.
+  std::string instance;
+  // [-] DDS ownership strength of the instance's output writers, 0..kMaxOwnershipStrength:
+  // readers of an EXCLUSIVE topic take the strongest live writer (equal strengths: the
+  // writer with the higher GUID, an arbitrary but stable choice).
+  int ownership_strength = 0;
+  static constexpr int kMaxOwnershipStrength = 1000000;
+  // Empty when fine; otherwise names the key (service.instance) and what is allowed.
+  std::string validate() const;
+};
+
+// Empty if `name` is a valid instance name (see InstanceSettings::instance), else why not.
+std::string check_instance_name(const std::string& name);
 
 // True if `a` is a dotted-quad IPv4 unicast address usable for binding (not 0.0.0.0,
 // not multicast, not broadcast).

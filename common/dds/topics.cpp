@@ -34,12 +34,14 @@ void apply_kind(Q& q, const TopicSpec& spec, const DdsSettings& s) {
       q.history().depth = 1;
       break;
     case TopicKind::kHealth:
+    case TopicKind::kCommand:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = kHealthDepth;
       break;
   }
+  q.ownership().kind = spec.exclusive ? fdds::EXCLUSIVE_OWNERSHIP_QOS : fdds::SHARED_OWNERSHIP_QOS;
 }
 
 }  // namespace
@@ -74,6 +76,7 @@ fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_kind(q, spec, s);
   if (!s.data_sharing) q.data_sharing().off();
+  if (spec.exclusive) q.ownership_strength().value = s.ownership_strength;
   if (spec.kind == TopicKind::kPeriodic && q.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
     // A lost sample can only be repaired before the next one replaces it (keep-last 1):
     // announce every period, answer a NACK at once, never block the writer.

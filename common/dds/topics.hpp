@@ -15,6 +15,16 @@
 // | guidance/reference_path  | kite_msgs::ReferencePath   | config   |                      "                       |
 // | guidance/limits          | kite_msgs::TrackingLimits  | config   |                      "                       |
 // | system/health            | kite_msgs::Health          | health   | reliable, volatile, keep-last 10             |
+// | system/ownership         | kite_msgs::OwnershipRequest| command  |                      "                       |
+//
+// Ownership (issue 14, docs/services.md "Standby and swap"): the output topics of the
+// services that may run as several instances (TopicSpec::exclusive: kite/state,
+// model/parameters, guidance/reference_path, guidance/limits, guidance/heading_command,
+// steering/command, steering/hold_plan) are EXCLUSIVE on topic, writers and readers: a
+// reader takes only the samples of the strongest live writer; the writer's strength is
+// DdsSettings::ownership_strength (service.ownership_strength / --strength), changeable at
+// run time (system/ownership). Every endpoint of such a topic, tools included, gets the same
+// kind from this registry (a SHARED reader would not match an EXCLUSIVE writer).
 //
 // A periodic topic named in dds.reliable_topics is sent reliable instead (keep-last 1,
 // heartbeat every period; docs/dds.md has the measured comparison).
@@ -39,6 +49,7 @@ enum class TopicKind {
   kPeriodic,  // 100 Hz stream: latest value only, a late sample is worthless
   kConfig,    // slow, must arrive, late joiners get the last value
   kHealth,    // status reports: must arrive, no history for late joiners
+  kCommand,   // requests to services (system/ownership): must arrive, no history
 };
 
 struct TopicSpec {
@@ -50,6 +61,9 @@ struct TopicSpec {
   // (deploy/security/kite-keystore, via `kite-topics --json`); the monitor names any other
   // writer it discovers. kAnyTopicWriters may publish every topic besides.
   const char* writers = "";
+  // EXCLUSIVE ownership (issue 14): readers take only the strongest live writer's samples.
+  // True for the outputs of the services that run hot standbys.
+  bool exclusive = false;
 };
 
 // Identities allowed to publish every topic: replay plays recorded topics back into a
@@ -62,28 +76,33 @@ inline constexpr const char* kSubscribeOnly = "monitor recorder viewer";
 inline constexpr TopicSpec kMeasurement{"kite/measurement", "kite_msgs::Measurement",
                                         TopicKind::kPeriodic, "sensor_acquisition"};
 inline constexpr TopicSpec kKiteState{"kite/state", "kite_msgs::KiteState", TopicKind::kPeriodic,
-                                      "estimator"};
+                                      "estimator", true};
 inline constexpr TopicSpec kModelParameters{"model/parameters", "kite_msgs::ModelParameters",
-                                            TopicKind::kConfig, "estimator"};
+                                            TopicKind::kConfig, "estimator", true};
 inline constexpr TopicSpec kReferencePath{"guidance/reference_path", "kite_msgs::ReferencePath",
-                                          TopicKind::kConfig, "path_planner"};
+                                          TopicKind::kConfig, "path_planner", true};
 inline constexpr TopicSpec kTrackingLimits{"guidance/limits", "kite_msgs::TrackingLimits",
-                                           TopicKind::kConfig, "path_planner"};
+                                           TopicKind::kConfig, "path_planner", true};
 inline constexpr TopicSpec kHeadingCommand{"guidance/heading_command", "kite_msgs::HeadingCommand",
-                                           TopicKind::kPeriodic, "mpc_guidance"};
+                                           TopicKind::kPeriodic, "mpc_guidance", true};
 inline constexpr TopicSpec kSteeringCommand{"steering/command", "kite_msgs::SteeringCommand",
-                                            TopicKind::kPeriodic, "tracking_loop"};
+                                            TopicKind::kPeriodic, "tracking_loop", true};
 inline constexpr TopicSpec kHoldPlan{"steering/hold_plan", "kite_msgs::HoldPlan",
-                                     TopicKind::kPeriodic, "tracking_loop"};
+                                     TopicKind::kPeriodic, "tracking_loop", true};
 inline constexpr TopicSpec kSimTruth{"sim/truth", "kite_msgs::SimTruth", TopicKind::kPeriodic,
                                      "kite_sim"};
 inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKind::kHealth,
                                    "sensor_acquisition estimator path_planner mpc_guidance "
                                    "tracking_loop kite_sim"};
 
-inline constexpr TopicSpec kAllTopics[] = {
-    kMeasurement,    kKiteState,       kModelParameters, kReferencePath, kTrackingLimits,
-    kHeadingCommand, kSteeringCommand, kHoldPlan,        kSimTruth,      kHealth};
+// Ownership requests (issue 14): written by deploy/kite-swap (identity "kite-swap").
+inline constexpr TopicSpec kOwnership{"system/ownership", "kite_msgs::OwnershipRequest",
+                                      TopicKind::kCommand, "kite-swap"};
+
+inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kModelParameters,
+                                           kReferencePath,   kTrackingLimits, kHeadingCommand,
+                                           kSteeringCommand, kHoldPlan,       kSimTruth,
+                                           kHealth,          kOwnership};
 
 // Looks a topic up by name; nullptr if it is not one of ours.
 const TopicSpec* find_topic(const char* name);
@@ -96,6 +115,7 @@ std::string check_reliable_topics(const std::vector<std::string>& names);
 inline constexpr int kHealthDepth = 10;
 
 eprosima::fastdds::dds::TopicQos topic_qos(const TopicSpec& spec);
+// The writer QoS; an exclusive topic's writer carries s.ownership_strength.
 eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicSpec& spec, const DdsSettings& s);
 

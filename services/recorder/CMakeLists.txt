@@ -7,7 +7,7 @@ if(TARGET kite_mcap AND TARGET kite_msgs)
 
   set(_idl_files header.idl measurement.idl kite_state.idl model_parameters.idl
       reference_path.idl tracking_limits.idl heading_command.idl steering_command.idl
-      hold_plan.idl       sim_truth.idl health.idl)
+      hold_plan.idl       sim_truth.idl health.idl ownership.idl)
   set(_idl_abs)
   foreach(_f ${_idl_files})
     list(APPEND _idl_abs ${KITE_IDL_DIR}/${_f})

@@ -27,6 +27,7 @@ inline const char* idl_file_of(const std::string& type_name) {
       {"kite_msgs::HoldPlan", "hold_plan.idl"},
       {"kite_msgs::SimTruth", "sim_truth.idl"},
       {"kite_msgs::Health", "health.idl"},
+      {"kite_msgs::OwnershipRequest", "ownership.idl"},
   };
   for (const Entry& e : kTable) {
     if (type_name == e.type) return e.file;

@@ -219,8 +219,10 @@ const TypeOps* find_type_ops(const std::string& type_name) {
   static const Ops<HoldPlan, HoldPlanPubSubType> hold("kite_msgs::HoldPlan");
   static const Ops<SimTruth, SimTruthPubSubType> truth("kite_msgs::SimTruth");
   static const Ops<Health, HealthPubSubType> health("kite_msgs::Health");
-  static const TypeOps* const all[] = {&measurement, &state,    &params, &path,  &limits,
-                                       &heading,     &steering, &hold,   &truth, &health};
+  static const Ops<OwnershipRequest, OwnershipRequestPubSubType> ownership(
+      "kite_msgs::OwnershipRequest");
+  static const TypeOps* const all[] = {&measurement, &state, &params, &path,   &limits,   &heading,
+                                       &steering,    &hold,  &truth,  &health, &ownership};
   for (const TypeOps* o : all) {
     if (type_name == o->type_name()) return o;
   }

@@ -39,6 +39,27 @@ void add_runtime_options(CLI::App& app, RuntimeOptions* o) {
       ->check(CLI::Range(-1, 1023))
       ->capture_default_str();
   app.add_flag("--mlock", o->mlock, "lock memory (mlockall)");
+  app.add_option_function<std::string>(
+         "--instance",
+         [o](const std::string& v) {
+           o->instance = v;
+           o->instance_given = true;
+         },
+         "instance name when several run (issue 14); default service.instance")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const std::string e = dds::check_instance_name(v);
+            return e.empty() ? std::string() : "'" + v + "': " + e;
+          },
+          "NAME", "instance name"));
+  app.add_option_function<std::uint32_t>(
+         "--strength",
+         [o](const std::uint32_t& v) {
+           o->strength = v;
+           o->strength_given = true;
+         },
+         "ownership strength of the output writers; default service.ownership_strength")
+      ->check(CLI::Range(0, dds::InstanceSettings::kMaxOwnershipStrength));
 }
 
 void apply_realtime(const RuntimeOptions& o, spdlog::logger& log) {
@@ -73,6 +94,14 @@ dds::DdsSettings dds_settings(const config::SystemConfig& c, const RuntimeOption
   dds::DdsSettings s = c.dds_settings();
   if (o.domain_id_given) s.domain_id = o.domain_id;
   if (o.deadline_given) s.deadline_s = o.deadline_ms * 1e-3;
+  if (o.strength_given) s.ownership_strength = o.strength;
+  return s;
+}
+
+dds::InstanceSettings instance_settings(const config::SystemConfig& c, const RuntimeOptions& o) {
+  dds::InstanceSettings s = c.service;
+  if (o.instance_given) s.instance = o.instance;
+  if (o.strength_given) s.ownership_strength = static_cast<int>(o.strength);
   return s;
 }
 

@@ -33,6 +33,11 @@ struct RuntimeOptions {
   int rt_priority = 0;           // [-] SCHED_FIFO priority 1..99, 0: normal scheduling
   int cpu = -1;                  // [-] pin the process to this CPU, -1: no affinity
   bool mlock = false;            // lock all current and future memory (mlockall)
+  // Issue 14 (docs/services.md "Standby and swap"): which instance this process is.
+  std::string instance;        // --instance NAME: overrides service.instance
+  std::uint32_t strength = 0;  // [-] --strength N: overrides service.ownership_strength
+  bool instance_given = false;
+  bool strength_given = false;
 };
 
 void add_runtime_options(CLI::App& app, RuntimeOptions* o);
@@ -46,5 +51,9 @@ void apply_realtime(const RuntimeOptions& o, spdlog::logger& log);
 // Participant::create validates the result again (a --deadline-ms that contradicts
 // timing.ts_s is refused there, naming dds.deadline_s).
 dds::DdsSettings dds_settings(const config::SystemConfig& c, const RuntimeOptions& o);
+
+// The instance of this process: service.instance / service.ownership_strength of the config
+// with --instance / --strength applied over them.
+dds::InstanceSettings instance_settings(const config::SystemConfig& c, const RuntimeOptions& o);
 
 }  // namespace kite::svc

@@ -32,6 +32,8 @@ const char* kind_name(kite::dds::TopicKind k) {
       return "config";
     case kite::dds::TopicKind::kHealth:
       return "health";
+    case kite::dds::TopicKind::kCommand:
+      return "command";
   }
   return "?";
 }
@@ -56,7 +58,8 @@ int main(int argc, char** argv) {
     j["topics"].push_back({{"name", t.name},
                            {"type", t.type_name},
                            {"kind", kind_name(t.kind)},
-                           {"writers", words(t.writers)}});
+                           {"writers", words(t.writers)},
+                           {"exclusive", t.exclusive}});
   }
   j["any_topic_writers"] = words(kite::dds::kAnyTopicWriters);
   j["subscribe_only"] = words(kite::dds::kSubscribeOnly);

@@ -45,6 +45,24 @@ TEST(SystemConfig, OverridesApply) {
   EXPECT_EQ(l.config.robust.be_rad, 0.5);
 }
 
+TEST(SystemConfig, ServiceInstanceKeys) {
+  const auto d = load_system_config(kDefault, {});
+  ASSERT_TRUE(d.ok()) << format_errors(d.errors);
+  EXPECT_EQ(d.config.service.instance, "");
+  EXPECT_EQ(d.config.service.ownership_strength, 0);
+  const auto l =
+      load_system_config(kDefault, {"service.instance=b", "service.ownership_strength=10"});
+  ASSERT_TRUE(l.ok()) << format_errors(l.errors);
+  EXPECT_EQ(l.config.service.instance, "b");
+  EXPECT_EQ(l.config.dds_settings().ownership_strength, 10u);
+  const auto bad =
+      load_system_config(kDefault, {"service.instance=a/b", "service.ownership_strength=-3"});
+  ASSERT_EQ(bad.errors.size(), 2u) << format_errors(bad.errors);
+  const std::string text = format_errors(bad.errors);
+  EXPECT_NE(text.find("service.instance"), std::string::npos) << text;
+  EXPECT_NE(text.find("service.ownership_strength"), std::string::npos) << text;
+}
+
 TEST(SystemConfig, AllErrorsReportedAtOnce) {
   const auto l = load_system_config(
       kDefault, {"mpc.horizon=0", "mpc.q_diag=[1]", "timing.ts_s=abc", "robust.nope=1"});

@@ -191,6 +191,43 @@ TEST(TopicQos, ReliableTopicsAreReliableAndOnlyPeriodicOnes) {
   EXPECT_NE(p.error().find("kite/bogus"), std::string::npos) << p.error();
 }
 
+TEST(TopicQos, ServiceOutputsAreExclusiveWithTheInstanceStrength) {
+  DdsSettings s;
+  s.ownership_strength = 17;
+  for (const TopicSpec* t : {&kKiteState, &kModelParameters, &kReferencePath, &kTrackingLimits,
+                             &kHeadingCommand, &kSteeringCommand, &kHoldPlan}) {
+    EXPECT_TRUE(t->exclusive) << t->name;
+    EXPECT_EQ(writer_qos(*t, s).ownership().kind, fdds::EXCLUSIVE_OWNERSHIP_QOS) << t->name;
+    EXPECT_EQ(reader_qos(*t, s).ownership().kind, fdds::EXCLUSIVE_OWNERSHIP_QOS) << t->name;
+    EXPECT_EQ(topic_qos(*t).ownership().kind, fdds::EXCLUSIVE_OWNERSHIP_QOS) << t->name;
+    EXPECT_EQ(writer_qos(*t, s).ownership_strength().value, 17u) << t->name;
+  }
+  // The clock, the plant and the status topics stay shared.
+  for (const TopicSpec* t : {&kMeasurement, &kSimTruth, &kHealth, &kOwnership}) {
+    EXPECT_FALSE(t->exclusive) << t->name;
+    EXPECT_EQ(reader_qos(*t, s).ownership().kind, fdds::SHARED_OWNERSHIP_QOS) << t->name;
+  }
+  // system/ownership: reliable, volatile, a short history (requests are rare).
+  EXPECT_EQ(writer_qos(kOwnership, s).reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(writer_qos(kOwnership, s).durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_STREQ(kOwnership.writers, "kite-swap");
+}
+
+TEST(InstanceSettings, NameAndStrengthAreChecked) {
+  InstanceSettings i;
+  EXPECT_EQ(i.validate(), "");  // the sole instance, strength 0
+  i.instance = "b-2_x";
+  i.ownership_strength = InstanceSettings::kMaxOwnershipStrength;
+  EXPECT_EQ(i.validate(), "");
+  i.instance = "a b";
+  EXPECT_NE(i.validate().find("service.instance"), std::string::npos);
+  i.instance = std::string(33, 'a');
+  EXPECT_NE(i.validate().find("32"), std::string::npos);
+  i.instance = "a";
+  i.ownership_strength = -1;
+  EXPECT_NE(i.validate().find("service.ownership_strength"), std::string::npos);
+}
+
 // The shipped XML profile for external tools is the same profile: load it with the
 // library (the 2.9.1 XSD is unreliable) and check the resulting QoS in code.
 TEST(QosCheck, ShippedXmlProfilePassesTheCheck) {
