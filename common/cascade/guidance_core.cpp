@@ -121,6 +121,14 @@ void GuidanceCore::tracking_report(const SteeringCommandMsg& steering) noexcept 
       Report{steering.header.seq, steering.header.stamp_ns, steering.gamma_cmd};
 }
 
+void GuidanceCore::owner_command(const Header& header, double gamma_cmd) noexcept {
+  SteeringCommandMsg s;
+  s.header = header;
+  s.gamma_cmd = gamma_cmd;
+  s.mode = kSteeringFallback;  // "not this instance's command": replace the history entry
+  tracking_report(s);
+}
+
 void GuidanceCore::apply_reports(std::uint64_t stamp_ns) noexcept {
   if (n_reports_ == 0 || !armed_) return;  // armed implies a first step
   if (stamp_ns < step_stamp_ns_) {         // time went back: the reports belong to another run

@@ -73,6 +73,13 @@ class GuidanceCore {
   // one arms the reports, the others are kept (rule above) and applied at the next step().
   void tracking_report(const SteeringCommandMsg& steering) noexcept;
 
+  // Hot standby (issue 14, docs/services.md "Standby and swap"): the OWNER instance's
+  // published command for one state (header = that kite/state) replaces this instance's
+  // history entry of the same state, by the rule of the FALLBACK reports above (matched by
+  // seq and stamp, applied at the next step()), so that a standby predicts the delay with
+  // the commands the tracking loop actually received. Not called on the owner (nor in a
+  // replay): the golden flights are unchanged.
+  void owner_command(const Header& header, double gamma_cmd) noexcept;
   // Steps of history the reports can reach (the MPC's history: kMaxDelaySteps + 2).
   static constexpr int kHistoryLen = mpc::kMaxDelaySteps + 2;
   static constexpr int kMaxReports = 16;

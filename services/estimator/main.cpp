@@ -10,6 +10,7 @@
 #include "svc_common/convert.hpp"
 #include "svc_common/core_settings.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/ownership.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -52,7 +53,9 @@ class EstimatorNode : public kite::service::Node {
     health_.watch(*cmd_r_);
     auto* sw = state_w_.get();
     health_.watch_writer(kite::dds::kKiteState.name, [sw] { return sw->missed_deadlines(); });
-    return {};
+    return standby_.configure(*participant_, "estimator",
+                              kite::svc::instance_settings(config, g_rt), log_,
+                              kite::dds::kKiteState, sw->raw(), {sw->raw(), params_w_->raw()});
   }
 
   std::string activate() override {
@@ -76,6 +79,8 @@ class EstimatorNode : public kite::service::Node {
       if (out.state_published) {
         kite::svc::to_idl(out.state, &state_);
         state_w_->write(state_);
+        double v[4];
+        standby_.own(state_.header().seq(), v, state_values(state_, v));
       }
       health_.cycle_end();
       // Gaps bridged and restarts are rare events: one line each (docs/estimation.md "Gaps").
@@ -112,7 +117,9 @@ class EstimatorNode : public kite::service::Node {
            : state_.status() == kite_msgs::ESTIMATE_OK ? kite_msgs::SERVICE_RUNNING
                                                        : kite_msgs::SERVICE_DEGRADED;
     }
+    standby_.poll(state_values);
     if (health_.due(st)) {
+      health_.ownership(standby_.report());
       // Rejected kite/measurement samples by reason (InputGuard), e.g. "future=10 stale=0 ...".
       core_->input_guard().format(text_, sizeof text_);
     }
@@ -129,6 +136,15 @@ class EstimatorNode : public kite::service::Node {
   }
 
  private:
+  // The values compared with the owner's (kite::standby::kEstimatorSync).
+  static std::size_t state_values(const kite_msgs::KiteState& s, double* v) {
+    v[0] = s.theta();
+    v[1] = s.phi();
+    v[2] = s.r();
+    v[3] = s.gamma();
+    return 4;
+  }
+
   std::shared_ptr<spdlog::logger> log_;
   std::optional<kite::cascade::EstimatorCore> core_;
   std::unique_ptr<kite::dds::Participant> participant_;
@@ -138,6 +154,7 @@ class EstimatorNode : public kite::service::Node {
   std::unique_ptr<kite::dds::ModelParametersWriter> params_w_;
   kite::dds::DataWaiter waiter_;
   kite::svc::HealthReporter health_;
+  kite::svc::Standby<kite::dds::KiteStateReader> standby_{kite::standby::kEstimatorSync};
   kite_msgs::Measurement meas_idl_;
   kite::cascade::MeasurementMsg meas_;
   kite_msgs::KiteState state_;

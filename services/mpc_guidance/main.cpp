@@ -12,6 +12,7 @@
 #include "svc_common/convert.hpp"
 #include "svc_common/core_settings.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/ownership.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -63,7 +64,10 @@ class GuidanceNode : public kite::service::Node {
     health_.watch(*steer_r_);
     auto* cw = cmd_w_.get();
     health_.watch_writer(d::kHeadingCommand.name, [cw] { return cw->missed_deadlines(); });
-    return {};
+    // Issue 14: strength, requests, the owner's commands read back (delay history, sync).
+    return standby_.configure(*participant_, "mpc_guidance",
+                              kite::svc::instance_settings(config, g_rt), log_, d::kHeadingCommand,
+                              cw->raw(), {cw->raw()});
   }
 
   kite::service::StepResult step() override {
@@ -88,13 +92,25 @@ class GuidanceNode : public kite::service::Node {
       if (!core_.state_rejected()) {  // a rejected state: nothing new to say
         kite::svc::to_idl(out, paths_.find(out.path_version), &cmd_);
         cmd_w_->write(cmd_);
+        standby_.own(cmd_.header().seq(), &out.gamma_cmd, 1);
       }
       health_.cycle_end();
       valid_ = out.valid;
       if (out.valid && out.solver.status != kite::cascade::kSolverOptimal) ++solver_problems_;
     }
+    // A standby's delay history: the owner's published commands (GuidanceCore::owner_command).
+    standby_.poll(
+        [](const kite_msgs::HeadingCommand& c, double* v) {
+          v[0] = c.gamma_cmd();
+          return 1;
+        },
+        [this](const kite_msgs::HeadingCommand& c) {
+          kite::svc::to_msg(c.header(), &owner_header_);
+          core_.owner_command(owner_header_, c.gamma_cmd());
+        });
     const uint8_t st = !valid_ ? kite_msgs::SERVICE_STARTING : kite_msgs::SERVICE_RUNNING;
     if (health_.due(st)) {
+      health_.ownership(standby_.report());
       // Rejected input samples of the four inputs by reason (InputGuard), after the problem.
       char counts[160];
       kite::guard::format(core_.input_counts(), counts, sizeof counts);
@@ -151,6 +167,8 @@ class GuidanceNode : public kite::service::Node {
   std::unique_ptr<kite::dds::HeadingCommandWriter> cmd_w_;
   kite::dds::DataWaiter waiter_;
   kite::svc::HealthReporter health_;
+  kite::svc::Standby<kite::dds::HeadingCommandReader> standby_{kite::standby::kMpcSync};
+  kite::cascade::Header owner_header_;
   kite::svc::PathStore paths_;
   kite_msgs::KiteState state_idl_;
   kite::cascade::KiteStateMsg state_;

@@ -9,6 +9,7 @@
 #include "svc_common/convert.hpp"
 #include "svc_common/core_settings.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/ownership.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -44,7 +45,9 @@ class PlannerNode : public kite::service::Node {
     path_w_ = std::move(*w);
     kite::svc::reserve_bounds(path_);
     if (auto e = health_.configure(*participant_, "path_planner"); !e.empty()) return e;
-    return {};
+    return standby_.configure(
+        *participant_, "path_planner", kite::svc::instance_settings(config, g_rt), log_,
+        kite::dds::kTrackingLimits, limits_w_->raw(), {limits_w_->raw(), path_w_->raw()});
   }
 
   kite::service::StepResult step() override {
@@ -62,6 +65,8 @@ class PlannerNode : public kite::service::Node {
       if (out.limits_updated) {
         kite::svc::to_idl(out.limits, &limits_);
         limits_w_->write(limits_);
+        double v[5];
+        standby_.own(limits_.header().seq(), v, limit_values(limits_, v));
       }
       if (out.path_updated) {
         kite::svc::to_idl(out.path, &path_);
@@ -85,7 +90,9 @@ class PlannerNode : public kite::service::Node {
     const uint8_t st = !planned_          ? kite_msgs::SERVICE_STARTING
                        : problem_.empty() ? kite_msgs::SERVICE_RUNNING
                                           : kite_msgs::SERVICE_DEGRADED;
+    standby_.poll(limit_values);
     if (health_.due(st)) {
+      health_.ownership(standby_.report());
       // Rejected model/parameters samples by reason (InputGuard) after the latest problem.
       char counts[160];
       kite::guard::format(core_->input_guard().counts(), counts, sizeof counts);
@@ -108,6 +115,16 @@ class PlannerNode : public kite::service::Node {
   }
 
  private:
+  // The values compared with the owner's (kite::standby::kPlannerSync).
+  static std::size_t limit_values(const kite_msgs::TrackingLimits& l, double* v) {
+    v[0] = l.c0();
+    v[1] = l.l_r();
+    v[2] = l.l_m();
+    v[3] = l.robust_stability_margin();
+    v[4] = l.robust_performance_margin();
+    return 5;
+  }
+
   std::shared_ptr<spdlog::logger> log_;
   std::optional<kite::cascade::PlannerCore> core_;
   std::unique_ptr<kite::dds::Participant> participant_;
@@ -115,6 +132,7 @@ class PlannerNode : public kite::service::Node {
   std::unique_ptr<kite::dds::TrackingLimitsWriter> limits_w_;
   std::unique_ptr<kite::dds::ReferencePathWriter> path_w_;
   kite::svc::HealthReporter health_;
+  kite::svc::Standby<kite::dds::TrackingLimitsReader> standby_{kite::standby::kPlannerSync};
   kite::cascade::ModelParametersMsg params_;
   kite_msgs::TrackingLimits limits_;
   kite_msgs::ReferencePath path_;

@@ -36,6 +36,7 @@ std::string HealthReporter::configure(dds::Participant& p, const std::string& se
   writer_ = std::move(*w);
   msg_.service(service);
   msg_.deadlines().reserve(16);
+  msg_.role(kite_msgs::ROLE_UNKNOWN);
   next_ = std::chrono::steady_clock::now();
   return {};
 }
@@ -83,6 +84,16 @@ void HealthReporter::poll(std::uint8_t state, const kite_msgs::Header& latest,
   msg_.rejected_frames(rejected_frames);
   msg_.text(text.size() > 255 ? text.substr(0, 255) : text);
   writer_->write(msg_);
+}
+
+void HealthReporter::ownership(const OwnershipReport& r) {
+  msg_.instance(r.instance.size() > 63 ? r.instance.substr(0, 63) : r.instance);
+  msg_.ownership_strength(r.strength);
+  msg_.role(static_cast<kite_msgs::OwnershipRole>(r.sync.role));
+  msg_.in_sync(r.sync.in_sync);
+  msg_.sync_cycles(r.sync.sync_cycles);
+  msg_.sync_max_diff(r.sync.max_diff);
+  msg_.sync_field(r.compared);
 }
 
 void HealthReporter::stopping(const kite_msgs::Header& latest) {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "dds/messages.hpp"
+#include "svc_common/ownership.hpp"
 
 #include <array>
 #include <chrono>
@@ -62,6 +63,9 @@ class HealthReporter {
   // header processed. `text`: the latest problem ("" when fine).
   void poll(std::uint8_t state, const kite_msgs::Header& latest, std::uint64_t rejected_inputs,
             std::uint64_t rejected_frames, const std::string& text, bool force = false);
+  // The ownership block of the next reports (issue 14). Without a call: instance "",
+  // role ROLE_UNKNOWN, strength 0.
+  void ownership(const OwnershipReport& r);
   // Publishes a final SERVICE_STOPPING report.
   void stopping(const kite_msgs::Header& latest);
 

@@ -14,6 +14,7 @@
 #include "svc_common/convert.hpp"
 #include "svc_common/core_settings.hpp"
 #include "svc_common/health.hpp"
+#include "svc_common/ownership.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -81,7 +82,9 @@ class TrackingNode : public kite::service::Node {
     auto* hwp = hold_w_.get();
     health_.watch_writer(d::kHoldPlan.name, [hwp] { return hwp->missed_deadlines(); });
     prev_wall_ = std::chrono::steady_clock::now();
-    return {};
+    return standby_.configure(*participant_, "tracking_loop",
+                              kite::svc::instance_settings(config, g_rt), log_, d::kSteeringCommand,
+                              sw->raw(), {sw->raw(), hwp->raw()});
   }
 
   kite::service::StepResult step() override {
@@ -117,7 +120,11 @@ class TrackingNode : public kite::service::Node {
                                                : kite_msgs::SERVICE_FAULT;
     }
     const auto& w = watchdog_->counters();
-    if (health_.due(st)) report_ = report();  // built at 2 Hz only, outside the hot path
+    standby_.poll(steer_values);
+    if (health_.due(st)) {
+      report_ = report();  // built at 2 Hz only, outside the hot path
+      health_.ownership(standby_.report());
+    }
     health_.poll(st, steer_.header(), core_->counters().rejected() + w.state_future + w.meas_future,
                  0, report_);
     return kite::service::StepResult::kContinue;
@@ -141,6 +148,8 @@ class TrackingNode : public kite::service::Node {
         core_->step(now, have_state_ ? &state_ : nullptr, have_cmd_ ? &cmd_ : nullptr);
     kite::svc::to_idl(out, &steer_);
     steer_w_->write(steer_);
+    double v[2];
+    standby_.own(steer_.header().seq(), v, steer_values(steer_, v));
     // What the actuator steers if this is the last command (docs/hardware-link.md).
     if (core_->hold_plan(&plan_)) {
       kite::svc::to_idl(plan_, steer_.header(), &hold_idl_);
@@ -151,6 +160,13 @@ class TrackingNode : public kite::service::Node {
       log_->info("mode {}", c::steering_mode_name(out.mode));
     out_mode_ = out.mode;
     ++steps_;
+  }
+
+  // The values compared with the owner's (kite::standby::kTrackingSync).
+  static std::size_t steer_values(const kite_msgs::SteeringCommand& s, double* v) {
+    v[0] = s.delta();
+    v[1] = static_cast<double>(s.mode());
+    return 2;
   }
 
   std::string report() const {
@@ -186,6 +202,7 @@ class TrackingNode : public kite::service::Node {
   std::unique_ptr<kite::dds::HoldPlanWriter> hold_w_;
   kite::dds::DataWaiter waiter_;
   kite::svc::HealthReporter health_;
+  kite::svc::Standby<kite::dds::SteeringCommandReader> standby_{kite::standby::kTrackingSync};
   kite::svc::PathStore paths_;
   kite_msgs::KiteState rx_idl_;
   c::KiteStateMsg state_;
