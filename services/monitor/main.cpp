@@ -8,7 +8,10 @@
 //          --events FILE  one line per event: "<wall_ns> <kind> <details>", kinds
 //                   mode (steering mode change), health (service state change), start,
 //                   security (DiscoveryWatch: unexpected writer, authentication or
-//                   access-control failure; also in the summary's "security")
+//                   access-control failure; also in the summary's "security"),
+//                   owner (a change of the writer of an EXCLUSIVE output topic, issue 14:
+//                   topic, gap since the previous owner's last sample; also in the
+//                   summary's "owner_changes" with the steering modes around it)
 //          --summary FILE  JSON written at exit (see write_summary), and a snapshot of it
 //                   (final: false) once a second, so that a monitor that is killed leaves
 //                   its figures up to the last second behind (deploy/kite-run restarts the
@@ -21,6 +24,7 @@
 #include "model/kinematics.hpp"
 #include "service/cli_checks.hpp"
 #include "service/service.hpp"
+#include "standby/owner_change.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>
@@ -123,6 +127,16 @@ class MonitorNode : public kite::service::Node {
     auto par = d::ModelParametersReader::create(*participant_, d::kModelParameters);
     if (!par) return par.error();
     params_r_ = std::move(*par);
+    // Changes of owner (issue 14): kWait readers of their own, taken every step.
+    auto os = d::KiteStateReader::create(*participant_, d::kKiteState, W::kWait);
+    if (!os) return os.error();
+    own_state_r_ = std::move(*os);
+    auto oc = d::HeadingCommandReader::create(*participant_, d::kHeadingCommand, W::kWait);
+    if (!oc) return oc.error();
+    own_cmd_r_ = std::move(*oc);
+    auto ol = d::TrackingLimitsReader::create(*participant_, d::kTrackingLimits, W::kWait);
+    if (!ol) return ol.error();
+    own_limits_r_ = std::move(*ol);
     for (d::ReaderBase* r :
          {static_cast<d::ReaderBase*>(health_r_.get()), static_cast<d::ReaderBase*>(steer_r_.get()),
           static_cast<d::ReaderBase*>(truth_r_.get())}) {
@@ -154,6 +168,7 @@ class MonitorNode : public kite::service::Node {
     take_steering();
     take_truth();
     take_security();
+    take_owners();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_snapshot_ >= std::chrono::seconds(1)) {
       // The csv and events up to here, and the summary that covers them.
@@ -191,13 +206,91 @@ class MonitorNode : public kite::service::Node {
     }
   }
 
+  // Receive time of a sample [ns] (the DDS reception timestamp; now_ns() if unset): one clock
+  // for the gaps and the mode window.
+  static std::uint64_t rx_ns(const eprosima::fastdds::dds::SampleInfo& info) {
+    const std::int64_t t = info.reception_timestamp.to_ns();
+    return t > 0 ? static_cast<std::uint64_t>(t) : kite::dds::now_ns();
+  }
+  static kite::standby::WriterId writer_id(const eprosima::fastdds::dds::SampleInfo& info) {
+    kite::standby::WriterId w{};
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = info.publication_handle.value[i];
+    return w;
+  }
+  static std::string short_id(const kite::standby::WriterId& w) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%02x%02x%02x%02x.%02x%02x%02x%02x", w[8], w[9], w[10], w[11], w[12],
+                  w[13], w[14], w[15]);
+    return b;
+  }
+
+  struct OwnerWatch {
+    const char* topic;
+    kite::standby::OwnerChangeTracker tracker;
+  };
+  struct ChangeSeen {
+    std::string topic;
+    kite::standby::OwnerChange c;
+    double sim_time_s = 0.0;
+    bool final = false;
+    kite::standby::ModeWindow::Counts modes;
+  };
+  // The window of steering modes of a change: from kModesBefore before the previous owner's
+  // last sample to kModesAfter after the new owner's first.
+  static constexpr std::uint64_t kModesBeforeNs = 500'000'000, kModesAfterNs = 1'000'000'000;
+
+  void owner_sample(OwnerWatch& w, const eprosima::fastdds::dds::SampleInfo& info) {
+    if (auto c = w.tracker.sample(writer_id(info), rx_ns(info))) {
+      event("owner", std::string(w.topic) + " change " + std::to_string(c->index) + " gap_ms " +
+                         std::to_string(static_cast<double>(c->gap_ns) * 1e-6) + " from " +
+                         short_id(c->from) + " to " + short_id(c->to) + " sim_time " +
+                         std::to_string(last_sim_time_));
+      if (changes_.size() < 1000) changes_.push_back({w.topic, *c, last_sim_time_, false, {}});
+    }
+  }
+
+  void take_owners() {
+    own_state_r_->take_each(
+        own_state_, [this](const auto&, const auto& info) { owner_sample(owners_[0], info); });
+    own_cmd_r_->take_each(
+        own_cmd_, [this](const auto&, const auto& info) { owner_sample(owners_[1], info); });
+    own_limits_r_->take_each(
+        own_limits_, [this](const auto&, const auto& info) { owner_sample(owners_[3], info); });
+    // Close the mode window of the changes whose window has passed.
+    const std::uint64_t now = kite::dds::now_ns();
+    for (auto& ch : changes_) {
+      if (ch.final) continue;
+      const std::uint64_t from =
+          ch.c.last_old_ns > kModesBeforeNs ? ch.c.last_old_ns - kModesBeforeNs : 0;
+      ch.modes = modes_.count(from, ch.c.first_new_ns + kModesAfterNs);
+      ch.final = now > ch.c.first_new_ns + kModesAfterNs + 100'000'000;
+    }
+  }
+
   void take_health() {
     kite_msgs::Health h;
     eprosima::fastdds::dds::SampleInfo info;
     while (health_r_->raw()->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const std::string svc = h.service().to_string();
+      // Several instances of a service (issue 14): one entry per instance.
+      const std::string svc = h.instance().size() == 0
+                                  ? h.service().to_string()
+                                  : h.service().to_string() + "." + h.instance().to_string();
       auto& s = services_[svc];
+      s.role = h.role() == kite_msgs::ROLE_OWNER     ? "owner"
+               : h.role() == kite_msgs::ROLE_STANDBY ? "standby"
+                                                     : "unknown";
+      s.strength = h.ownership_strength();
+      s.in_sync = h.in_sync();
+      s.sync_cycles = h.sync_cycles();
+      s.sync_max_diff = std::max(s.sync_max_diff, h.sync_max_diff());
+      s.sync_field = h.sync_field().to_string();
+      if (h.role() == kite_msgs::ROLE_STANDBY) {  // what it said while it was a standby
+        s.standby_reports++;
+        s.standby_in_sync_reports += h.in_sync() ? 1 : 0;
+        s.standby_sync_cycles_max = std::max<uint64_t>(s.standby_sync_cycles_max, h.sync_cycles());
+        s.standby_max_diff = std::max(s.standby_max_diff, h.sync_max_diff());
+      }
       const int st = static_cast<int>(h.state());
       if (st != s.state) event("health", svc + " " + state_name(st) + " " + h.text().to_string());
       s.state = st;
@@ -227,6 +320,8 @@ class MonitorNode : public kite::service::Node {
     eprosima::fastdds::dds::SampleInfo info;
     while (steer_r_->raw()->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      owner_sample(owners_[2], info);
+      modes_.add(rx_ns(info), c.mode());
       if (c.mode() != last_mode_) {
         // Stamps of what the tracking loop had (as seen here): the tests check the
         // fallback latency from stamps, not from the wall clock.
@@ -346,8 +441,37 @@ class MonitorNode : public kite::service::Node {
                     {"cycle_p99_us", s.cycle_p99_us},
                     {"cycle_max_us", s.cycle_max_us},
                     {"rejected_inputs", s.rejected_inputs},
-                    {"deadlines", s.deadlines}};
+                    {"deadlines", s.deadlines},
+                    {"role", s.role},
+                    {"ownership_strength", s.strength},
+                    {"in_sync", s.in_sync},
+                    {"sync_cycles", s.sync_cycles},
+                    {"sync_max_diff", s.sync_max_diff},
+                    {"sync_field", s.sync_field},
+                    {"standby_reports", s.standby_reports},
+                    {"standby_in_sync_reports", s.standby_in_sync_reports},
+                    {"standby_sync_cycles_max", s.standby_sync_cycles_max},
+                    {"standby_max_diff", s.standby_max_diff}};
     }
+    // Changes of owner (issue 14): gap since the previous owner's last sample as received
+    // here; the steering modes from 0.5 s before that sample to 1 s after the new owner's
+    // first ("final": the window has passed).
+    nlohmann::json oc = nlohmann::json::array();
+    for (const auto& ch : changes_) {
+      oc.push_back({{"topic", ch.topic},
+                    {"index", ch.c.index},
+                    {"gap_ms", static_cast<double>(ch.c.gap_ns) * 1e-6},
+                    {"from", short_id(ch.c.from)},
+                    {"to", short_id(ch.c.to)},
+                    {"sim_time_s", ch.sim_time_s},
+                    {"window_final", ch.final},
+                    {"modes",
+                     {{"normal", ch.modes.by_mode[kite_msgs::STEERING_NORMAL]},
+                      {"fallback", ch.modes.by_mode[kite_msgs::STEERING_FALLBACK]},
+                      {"fault", ch.modes.by_mode[kite_msgs::STEERING_FAULT]},
+                      {"starting", ch.modes.by_mode[kite_msgs::STEERING_STARTING]}}}});
+    }
+    j["owner_changes"] = oc;
     j["deadline_missed"] = dl;
     j["frames_rejected"] = frames;
     j["frames_rejected_by_reason"] = frames_text_;
@@ -390,6 +514,16 @@ class MonitorNode : public kite::service::Node {
     uint64_t rejected_inputs = 0;
     uint32_t cycle_p50_us = 0, cycle_p99_us = 0, cycle_max_us = 0;
     std::map<std::string, uint64_t> deadlines;
+    std::string role = "unknown";
+    uint32_t strength = 0;
+    bool in_sync = false;
+    uint64_t sync_cycles = 0;
+    double sync_max_diff = 0.0;  // largest over the run
+    std::string sync_field;
+    uint64_t standby_reports = 0;          // reports with role standby
+    uint64_t standby_in_sync_reports = 0;  // of those, in sync
+    uint64_t standby_sync_cycles_max = 0;
+    double standby_max_diff = 0.0;  // largest difference reported as a standby
   };
 
   std::shared_ptr<spdlog::logger> log_;
@@ -404,6 +538,18 @@ class MonitorNode : public kite::service::Node {
   std::unique_ptr<kite::dds::ReferencePathReader> path_r_;
   std::unique_ptr<kite::dds::TrackingLimitsReader> limits_r_;
   std::unique_ptr<kite::dds::ModelParametersReader> params_r_;
+  std::unique_ptr<kite::dds::KiteStateReader> own_state_r_;
+  std::unique_ptr<kite::dds::HeadingCommandReader> own_cmd_r_;
+  std::unique_ptr<kite::dds::TrackingLimitsReader> own_limits_r_;
+  kite_msgs::KiteState own_state_;
+  kite_msgs::HeadingCommand own_cmd_;
+  kite_msgs::TrackingLimits own_limits_;
+  OwnerWatch owners_[4] = {{kite::dds::kKiteState.name, {}},
+                           {kite::dds::kHeadingCommand.name, {}},
+                           {kite::dds::kSteeringCommand.name, {}},
+                           {kite::dds::kTrackingLimits.name, {}}};
+  std::vector<ChangeSeen> changes_;
+  kite::standby::ModeWindow modes_;
   kite::dds::DataWaiter waiter_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_snapshot_;
