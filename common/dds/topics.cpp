@@ -1,5 +1,6 @@
 #include "dds/topics.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace kite::dds {
@@ -8,6 +9,9 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::Duration_t;
 
 namespace {
+
+// Reader history depth of the EXCLUSIVE topics (reader_qos explains why not 1).
+constexpr int kExclusiveReaderDepth = 2;
 
 Duration_t millis(uint32_t ms) {
   return Duration_t(static_cast<int32_t>(ms / 1000), (ms % 1000) * 1000000u);
@@ -94,6 +98,13 @@ fdds::DataWriterQos writer_qos(const TopicSpec& spec, const DdsSettings& s) {
 fdds::DataReaderQos reader_qos(const TopicSpec& spec, const DdsSettings& s) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_kind(q, spec, s);
+  // EXCLUSIVE topics: room for one more sample than keep-last 1. Fast DDS 2.9 makes room in
+  // a full keep-last instance BEFORE the ownership check, so a standby's sample arriving
+  // just after the owner's (both compute the same input at once) evicted the owner's
+  // untaken sample and was then dropped itself: readers that take in their loop (kWait)
+  // saw nothing (measured: mpc_guidance never got a kite/state with an estimator standby).
+  // Every reader takes all samples and uses the newest, so depth 2 changes nothing else.
+  if (spec.exclusive) q.history().depth = std::max(q.history().depth, kExclusiveReaderDepth);
   if (!s.data_sharing) q.data_sharing().off();
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;

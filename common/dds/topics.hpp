@@ -95,9 +95,9 @@ inline constexpr TopicSpec kHealth{"system/health", "kite_msgs::Health", TopicKi
                                    "sensor_acquisition estimator path_planner mpc_guidance "
                                    "tracking_loop kite_sim"};
 
-// Ownership requests (issue 14): written by deploy/kite-swap (identity "kite-swap").
+// Ownership requests (issue 14): written by deploy/kite-swap (identity "kite_swap": identities are letters, digits and _).
 inline constexpr TopicSpec kOwnership{"system/ownership", "kite_msgs::OwnershipRequest",
-                                      TopicKind::kCommand, "kite-swap"};
+                                      TopicKind::kCommand, "kite_swap"};
 
 inline constexpr TopicSpec kAllTopics[] = {kMeasurement,     kKiteState,      kModelParameters,
                                            kReferencePath,   kTrackingLimits, kHeadingCommand,

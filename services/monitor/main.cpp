@@ -219,7 +219,8 @@ class MonitorNode : public kite::service::Node {
   }
   static std::string short_id(const kite::standby::WriterId& w) {
     char b[40];
-    std::snprintf(b, sizeof b, "%02x%02x%02x%02x.%02x%02x%02x%02x", w[8], w[9], w[10], w[11], w[12],
+    // GUID prefix bytes 4..7 (the process in Fast DDS 2.9) and the entity id.
+    std::snprintf(b, sizeof b, "%02x%02x%02x%02x.%02x%02x%02x%02x", w[4], w[5], w[6], w[7], w[12],
                   w[13], w[14], w[15]);
     return b;
   }

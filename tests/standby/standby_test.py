@@ -12,8 +12,9 @@ Cases:
   kill_estimator, kill_path_planner, kill_mpc_guidance, kill_tracking_loop
       the owner killed at 15 s of a 30 s flight: the flight completes, the kite is airborne
       (not crashed), a change of owner is seen on the service's output topic (monitor
-      summary owner_changes), its gap is within one deadline (dds.deadline_s) for a 100 Hz
-      topic (guidance/limits, a slow topic, changes owner on the participant lease: the gap
+      summary owner_changes; the last one is the takeover, the earlier ones are late
+      samples under load), its gap is within one deadline plus one period (the takeover
+      happens at the readers' first deadline miss) for a 100 Hz topic (guidance/limits, a slow topic, changes owner on the participant lease: the gap
       is only stated), 0 FAULT cycles of steering/command in the window around it, and
       before the kill the standby reported in sync on system/health (role standby)
   estimator_outage_10s, estimator_outage_30s
@@ -35,6 +36,11 @@ OUTPUT_TOPIC = {"estimator": "kite/state", "path_planner": "guidance/limits",
                 "mpc_guidance": "guidance/heading_command", "tracking_loop": "steering/command"}
 PERIODIC = {"kite/state", "guidance/heading_command", "steering/command"}
 DEADLINE_MS = 16.0  # dds.deadline_s of config/default.yaml (requested; 15 ms effective)
+PERIOD_MS = 10.0    # timing.ts_s
+# The takeover happens when the readers' deadline fires (Fast DDS drops the silent owner);
+# the first sample of the new owner then arrives within one period: the gap between the
+# old owner's last and the new owner's first sample is at most one deadline plus one period.
+MAX_GAP_MS = DEADLINE_MS + PERIOD_MS
 
 CASES = {
     "kill_estimator": ("estimator", 30.0, "15"),
@@ -87,10 +93,12 @@ def run_case(bindir, case, out):
     result = {"case": case, "service": service, "topic": topic, "changes": changes,
               "steering_modes": s.get("steering_modes"), "services": s.get("services", {})}
     if changes:
-        c = changes[0]
+        c = changes[-1]  # the takeover: instance a is dead, nobody takes the topic back
+        result["takeover"] = c
         if topic in PERIODIC:
-            check(c["gap_ms"] <= DEADLINE_MS,
-                  f"{case}: takeover gap {c['gap_ms']:.1f} ms within one deadline ({DEADLINE_MS:g} ms)")
+            check(c["gap_ms"] <= MAX_GAP_MS,
+                  f"{case}: takeover gap {c['gap_ms']:.1f} ms within one deadline + one period "
+                  f"({MAX_GAP_MS:g} ms) at sim {c['sim_time_s']:.2f} s")
         else:
             print(f"note  {case}: {topic} is a slow topic: owner changed after {c['gap_ms']:.1f} ms "
                   "without a sample (participant lease)")

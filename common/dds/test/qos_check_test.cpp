@@ -201,6 +201,8 @@ TEST(TopicQos, ServiceOutputsAreExclusiveWithTheInstanceStrength) {
     EXPECT_EQ(reader_qos(*t, s).ownership().kind, fdds::EXCLUSIVE_OWNERSHIP_QOS) << t->name;
     EXPECT_EQ(topic_qos(*t).ownership().kind, fdds::EXCLUSIVE_OWNERSHIP_QOS) << t->name;
     EXPECT_EQ(writer_qos(*t, s).ownership_strength().value, 17u) << t->name;
+    // One more than keep-last 1 (topics.cpp: a standby's sample must not evict the owner's).
+    EXPECT_EQ(reader_qos(*t, s).history().depth, 2) << t->name;
   }
   // The clock, the plant and the status topics stay shared.
   for (const TopicSpec* t : {&kMeasurement, &kSimTruth, &kHealth, &kOwnership}) {
@@ -210,7 +212,7 @@ TEST(TopicQos, ServiceOutputsAreExclusiveWithTheInstanceStrength) {
   // system/ownership: reliable, volatile, a short history (requests are rare).
   EXPECT_EQ(writer_qos(kOwnership, s).reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(writer_qos(kOwnership, s).durability().kind, fdds::VOLATILE_DURABILITY_QOS);
-  EXPECT_STREQ(kOwnership.writers, "kite-swap");
+  EXPECT_STREQ(kOwnership.writers, "kite_swap");
 }
 
 TEST(InstanceSettings, NameAndStrengthAreChecked) {
