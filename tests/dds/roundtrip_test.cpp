@@ -284,7 +284,9 @@ TEST(Registry, QosOfEachKind) {
   EXPECT_EQ(pw.reliability().kind, f::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(pr.reliability().kind, f::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(pw.durability().kind, f::VOLATILE_DURABILITY_QOS);
-  EXPECT_EQ(pr.history().depth, 1);
+  // Readers of EXCLUSIVE topics keep 2 (issue 14, topics.cpp); the others keep-last 1.
+  EXPECT_EQ(pr.history().depth, 2);
+  EXPECT_EQ(kite::dds::reader_qos(kite::dds::kMeasurement, s).history().depth, 1);
   EXPECT_EQ(pr.deadline().period.seconds, 0);
   EXPECT_EQ(pr.deadline().period.nanosec, 16000000u);
   EXPECT_LE(pw.deadline().period.to_ns(), pr.deadline().period.to_ns());  // offered <= requested
@@ -292,7 +294,7 @@ TEST(Registry, QosOfEachKind) {
   const auto cr = kite::dds::reader_qos(kite::dds::kReferencePath, s);
   EXPECT_EQ(cw.reliability().kind, f::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(cr.durability().kind, f::TRANSIENT_LOCAL_DURABILITY_QOS);
-  EXPECT_EQ(cr.history().depth, 1);
+  EXPECT_EQ(cr.history().depth, 2);  // exclusive (guidance/reference_path)
   EXPECT_EQ(cr.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   const auto hr = kite::dds::reader_qos(kite::dds::kHealth, s);
   EXPECT_EQ(hr.reliability().kind, f::RELIABLE_RELIABILITY_QOS);
