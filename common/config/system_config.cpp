@@ -270,6 +270,17 @@ void bind(ConfigReader& r, const std::string& prefix, viewer::ViewerSettings* c)
         Range<double>::closed(L::kJsonRateMin, L::kJsonRateMax), "Hz");
 }
 
+void bind(ConfigReader& r, const std::string& prefix, dds::InstanceSettings* c) {
+  const std::string ik = join_key(prefix, "instance");
+  if (r.get(ik, &c->instance)) {
+    if (auto e = dds::check_instance_name(c->instance); !e.empty()) {
+      r.add_error(ik, c->instance, e);
+    }
+  }
+  r.get(join_key(prefix, "ownership_strength"), &c->ownership_strength,
+        Range<int>{0, dds::InstanceSettings::kMaxOwnershipStrength});
+}
+
 void SystemConfig::resolve_shared() {
   const double ts = timing.ts_s;
   mpc.ts = ts;
@@ -284,6 +295,7 @@ void SystemConfig::resolve_shared() {
   identifier.initial = cascade.initial;
   robust.K = cascade.initial.K;
   robust.t_d = cascade.initial.t_d;
+  dds.ownership_strength = static_cast<uint32_t>(service.ownership_strength);
 }
 
 namespace {
@@ -346,7 +358,8 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   config::bind(r, join_key(prefix, "planner"), &c->planner);
   config::bind(r, join_key(prefix, "smith"), &c->smith);
   config::bind(r, join_key(prefix, "cascade"), &c->cascade);
-  c->resolve_shared();  // timing.ts_s, mpc.lm_rad, cascade.initial into every core
+  config::bind(r, join_key(prefix, "service"), &c->service);
+  c->resolve_shared();  // timing.ts_s, mpc.lm_rad, cascade.initial, the strength into every core
   const std::size_t errors_before_dds = r.errors().size();
   config::bind(r, join_key(prefix, "dds"), &c->dds);
   config::bind(r, join_key(prefix, "viewer"), &c->viewer);
