@@ -64,7 +64,10 @@ std::string check_writer(const std::string& topic, const std::string& type_name,
     return "type '" + type_name + "' on topic '" + topic + "' (the table says " + spec->type_name +
            ")";
   }
-  if (word_in(spec->writers, identity) || word_in(kAnyTopicWriters, identity)) return {};
+  // An instance identity "estimator.b" (a hot standby, a swap's replacement) has the grant
+  // of its service (deploy/security/kite-keystore, docs/services.md "Standby and swap").
+  const std::string base = identity.substr(0, identity.find('.'));
+  if (word_in(spec->writers, base) || word_in(kAnyTopicWriters, base)) return {};
   return "identity '" + identity + "' writes '" + topic + "' (allowed: " + spec->writers + ")";
 }
 

@@ -33,6 +33,16 @@ TEST(CheckWriter, AnotherTypeNameOrTopicIsUnexpected) {
             std::string::npos);
 }
 
+// An instance identity SERVICE.INSTANCE (hot standby, swap replacement) has the grant of
+// SERVICE and no other (docs/services.md "Standby and swap").
+TEST(CheckWriter, AnInstanceIdentityHasTheGrantOfItsService) {
+  EXPECT_EQ(check_writer("kite/state", "kite_msgs::KiteState", "estimator.b"), "");
+  EXPECT_EQ(check_writer("steering/command", "kite_msgs::SteeringCommand", "tracking_loop.c"), "");
+  EXPECT_NE(check_writer("steering/command", "kite_msgs::SteeringCommand", "estimator.b"), "");
+  EXPECT_NE(check_writer("kite/state", "kite_msgs::KiteState", "estimatorx.b"), "");
+  EXPECT_NE(check_writer("kite/state", "kite_msgs::KiteState", "monitor.estimator"), "");
+}
+
 TEST(TopicTable, EveryTopicHasAWriter) {
   for (const TopicSpec& t : kAllTopics) EXPECT_STRNE(t.writers, "") << t.name;
 }
