@@ -22,15 +22,30 @@
 #  - the samples crossed the veth (B's UDP InDatagrams; /dev/shm is shared by the
 #    namespaces, so SHM alone would not prove the network path);
 #  - every UDP socket of each namespace is on its host's address or its own loopback.
+#
+# MODE standby (4th argument; issue 14): the MPC owner (instance a, strength 10) on B, a hot
+# standby of it (instance b, strength 5, its own identity mpc_guidance.b) and the monitor on
+# A (tests/multihost/standby_map.yaml); at half the flight B's link goes down (vethB down).
+# Passes when every process ran to the end and stopped on SIGTERM, the kite flew (not
+# crashed, no FAULT cycle) and the tracking loop on A steered from guidance after the link
+# went down: at least 90 % NORMAL cycles from 1 s after it, which only A's standby MPC can
+# have provided (without it the tracking loop falls back to the last plan, then to the
+# zenith). The cross-host deadline and UDP checks are not made in this mode (the link is cut).
 # Exit 77 (skipped) when the binaries are missing or the services do not bind the `dds`
 # config section (probed with --check-config).
 set -u
 BIN=$1
 SRC=$2
 SECS=${3:-20}
+MODE=${4:-system}
 SERVICES_A="kite_sim sensor_acquisition estimator tracking_loop"
 SERVICES_B="path_planner mpc_guidance monitor"
 MAP="$SRC/tests/multihost/system_map.yaml"
+if [ "$MODE" = standby ]; then
+  SERVICES_A="kite_sim sensor_acquisition estimator tracking_loop monitor"
+  SERVICES_B="path_planner mpc_guidance"
+  MAP="$SRC/tests/multihost/standby_map.yaml"
+fi
 SCEN="$SRC/config/scenarios/constant_line.yaml"
 
 if [ "${KITE_MH_INNER:-}" != "1" ]; then
@@ -49,8 +64,12 @@ export KITE_MH_TIMEOUT=$((SECS + 50))  # + the keystore (kite-keystore init)
 DOMAIN=$((40 + RANDOM % 150))
 PORT=$((20000 + RANDOM % 20000))
 # Secured (docs/security.md): one keystore for the map, each host gets only its own keys.
-python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" >/dev/null ||
-  { echo "FAIL: kite-keystore init"; exit 1; }
+INST_ARG=()
+[ "$MODE" = standby ] && INST_ARG=(--instances b)
+python3 "$SRC/deploy/security/kite-keystore" init "$OUT/keystore" --bin "$BIN" --hosts "$MAP" \
+  "${INST_ARG[@]}" >/dev/null || { echo "FAIL: kite-keystore init"; exit 1; }
+# The standby's identity (the grant of mpc_guidance) goes to host A, where it runs.
+[ "$MODE" = standby ] && cp -r "$OUT/keystore/identities/mpc_guidance.b" "$OUT/keystore/hosts/A/identities/"
 # KITE_MH_INSECURE=1: render without DDS Security (for comparisons).
 for h in A B; do
   SEC_ARG=(--keystore "$OUT/keystore/hosts/$h")
@@ -78,8 +97,8 @@ rt_args() {
   [ "$prio" -gt 0 ] && echo "--rt-priority $prio"
   [ "$cpu" -ge 0 ] && echo "--cpu $cpu"
 }
-start() {  # start HOST SERVICE EXTRA...
-  local h=$1 s=$2
+start() {  # start HOST SERVICE EXTRA...   (KEY=NAME start ...: another instance, its own log)
+  local h=$1 s=$2 key=${KEY:-$2}
   shift 2
   local ns=$NS_A
   [ "$h" = B ] && ns=$NS_B
@@ -88,8 +107,8 @@ start() {  # start HOST SERVICE EXTRA...
   # SIGTERM below and `wait` see the service, not a subshell.
   nsenter -t "$ns" -n "$BIN/kite-$s" --config "$SRC/config/default.yaml" --overlay "$SCEN" \
     --overlay "$OUT/$h/$s.yaml" --set "dds.domain_id=$DOMAIN" --log-level warn \
-    $(rt_args "$s") "$@" > "$OUT/$s.log" 2>&1 &
-  PID_OF[$s]=$!
+    $(rt_args "$s") "$@" > "$OUT/$key.log" 2>&1 &
+  PID_OF[$key]=$!
   PIDS="$PIDS $!"
 }
 # The machine's own stalls, beside the run (not in a namespace: it only sleeps and wakes).
@@ -103,16 +122,34 @@ udp_errors() {  # InErrors + RcvbufErrors of a namespace
 }
 udp_err_a0=$(udp_errors "$NS_A")
 udp_err_b0=$(udp_errors "$NS_B")
-start B monitor --duration $((SECS + 2)) --settle 8 --summary "$OUT/monitor.json" \
-  --events "$OUT/events.log"
+MON_HOST=B
+[ "$MODE" = standby ] && MON_HOST=A
+start $MON_HOST monitor --duration $((SECS + 2)) --settle 8 --summary "$OUT/monitor.json" \
+  --events "$OUT/events.log" --csv "$OUT/timeseries.csv"
 start B path_planner
-start B mpc_guidance
+if [ "$MODE" = standby ]; then
+  start B mpc_guidance --instance a --strength 10
+  # The standby on A: A's DDS settings (any A overlay: they are the host's), its own identity.
+  KEY=mpc_guidance.b start A mpc_guidance --overlay "$OUT/A/tracking_loop.yaml" --instance b \
+    --strength 5 --set dds.security.identity=mpc_guidance.b
+else
+  start B mpc_guidance
+fi
 start A estimator
 start A tracking_loop
 start A sensor_acquisition --udp-port $PORT
 sleep 2  # discovery across the veth and the transient-local slow topics
 start A kite_sim --udp-port $PORT
+T_SIM=$(date +%s.%N)
 sleep 3
+LINK_DOWN_S=-1
+if [ "$MODE" = standby ]; then
+  # B's link goes down at half the flight (sim time ~ wall time since kite_sim started).
+  sleep "$(python3 -c "import time; print(max(0.0, $T_SIM + $SECS / 2 - time.time()))")"
+  LINK_DOWN_S=$(python3 -c "import time; print(round(time.time() - $T_SIM, 3))")
+  inB "$IP" link set vethB down
+  echo "host B link down at $LINK_DOWN_S s after the simulator started"
+fi
 # The rendered lists hold 127.0.0.1 on every host (render.py: the sensor link and local
 # tools); each namespace has its own loopback, unreachable from the other.
 check_ns "host A" "$NS_A" "$ADDR_A,127.0.0.1"
@@ -121,11 +158,13 @@ udp_in_b0=$(awk '/^Udp: [0-9]/ { print $2 }' /proc/$NS_B/net/snmp)
 # Fly until the monitor ends; any other process ending early fails the run.
 end=$(( $(date +%s) + SECS + 10 ))
 while kill -0 "${PID_OF[monitor]}" 2>/dev/null && [ "$(date +%s)" -lt $end ]; do sleep 0.5; done
-for s in $SERVICES_A path_planner mpc_guidance; do
+CONTROL="${SERVICES_A/monitor/} path_planner mpc_guidance"
+[ "$MODE" = standby ] && CONTROL="$CONTROL mpc_guidance.b"
+for s in $CONTROL; do
   kill -0 "${PID_OF[$s]}" 2>/dev/null || die "$s ended early: $(tail -3 "$OUT/$s.log")"
 done
-for s in $SERVICES_A path_planner mpc_guidance; do kill -TERM "${PID_OF[$s]}" 2>/dev/null; done
-for s in $SERVICES_A $SERVICES_B; do
+for s in $CONTROL; do kill -TERM "${PID_OF[$s]}" 2>/dev/null; done
+for s in $CONTROL monitor; do
   wait "${PID_OF[$s]}"; rc=$?
   [ $rc -eq 0 ] || die "$s exit $rc: $(tail -3 "$OUT/$s.log")"
 done
@@ -135,10 +174,11 @@ udp_err=$(( $(udp_errors "$NS_A") - udp_err_a0 + $(udp_errors "$NS_B") - udp_err
 [ -s "$OUT/monitor.json" ] || { die "no monitor summary"; exit 1; }
 grep -h "warn" "$OUT"/*.log | grep -i "refused" | sort -u | head -3
 python3 - "$OUT/monitor.json" "$SECS" "$((udp_in_b - udp_in_b0))" "$OUT/events.log" "$udp_err" \
-  "$OUT/probe.log" <<'PY' || fail=1
-import json, math, os, sys
+  "$OUT/probe.log" "$MODE" "$LINK_DOWN_S" "$OUT/timeseries.csv" <<'PY' || fail=1
+import csv, json, math, os, sys
 m = json.load(open(sys.argv[1]))
 secs, udp_in, udp_err = float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[5])
+mode, link_down_s = sys.argv[7], float(sys.argv[8])
 stalls = []  # ends of the probe's gaps over 5 ms (CLOCK_REALTIME ns), any CPU
 if os.path.exists(sys.argv[6]):
     for line in open(sys.argv[6]):
@@ -156,6 +196,25 @@ xing = m.get("azimuth_crossings") or {}
 if sum(xing.values()) < 2: bad.append(f"azimuth crossings {xing}: not flying figures")
 modes = m.get("steering_modes") or {}
 total = sum(modes.values())
+if mode == "standby":
+    # The hand-over to A's standby when B's link went down: steering from guidance after it.
+    rows = []
+    for r in csv.DictReader(open(sys.argv[9])):
+        try:
+            rows.append((float(r["t"]), int(float(r["mode"]))))
+        except (KeyError, ValueError):
+            pass
+    t0 = rows[0][0] if rows else 0.0
+    after = [md for t, md in rows if t - t0 >= link_down_s + 1.0]
+    normal = sum(1 for md in after if md == 0)
+    print(f"standby: link down at {link_down_s} s; after it + 1 s: {normal} of {len(after)} cycles "
+          f"NORMAL, {sum(1 for md in after if md == 1)} FALLBACK, {sum(1 for md in after if md == 2)} FAULT")
+    if len(after) < 100 * (secs / 2 - 3) * 0.8: bad.append(f"only {len(after)} rows after the link went down")
+    if normal < 0.9 * max(1, len(after)):
+        bad.append(f"{normal} of {len(after)} cycles NORMAL after B's link went down: A's standby MPC did not take over")
+    if modes.get("fault", 0) != 0: bad.append(f"{modes.get('fault')} FAULT cycles")
+    for b in bad: print("FAIL:", b)
+    sys.exit(1 if bad else 0)
 # Steering from the MPC plan (computed on B): all but the start-up and at most a few
 # cycles of the whole flight.
 if total < 50 * secs or modes.get("normal", 0) < 0.9 * total:
