@@ -96,7 +96,7 @@ def swaps(args, base):
     runs.append(("mpc_guidance", ["--swap-args", "--timeout 12 --set mpc.q_diag=[5,1]"]))
     for i, (svc, extra) in enumerate(runs):
         rc, s = fly(args.bin, os.path.join(base, f"swap_{i}_{svc}"), 35.0,
-                    ["--swap", f"12:{svc}"] + (extra or ["--swap-args", "--min-sync-cycles 200 --timeout 15"]))
+                    ["--swap", f"12:{svc}"] + (extra or ["--swap-args", "--timeout 20"]))
         for r in (s.get("swaps") or {}).get("list", []):
             k = r.get("result") if r.get("result") in ("done", "refused") else "other"
             res[k] += 1
