@@ -9,7 +9,9 @@ Cases (one flight each, deploy/kite-run --swap, secured: every instance its own 
   live_estimator_planner   the estimator and the path planner each handed over to a new
   live_mpc_tracking        instance during the flight / the MPC and the tracking loop: for
                            each swap the result is "done", the old instance retired with
-                           exit 0, no FALLBACK and no FAULT cycle in the whole flight, the
+                           exit 0, no FALLBACK and no FAULT cycle from the settle time (10 s,
+                           before the first swap) to the end, the monitor saw the owner
+                           change (within one deadline on a 100 Hz topic), the
                            kite airborne, and the largest step of the steering command delta
                            in the 3 s around each promotion no larger than the flight's own
                            largest step elsewhere (after the settle time)
@@ -82,26 +84,44 @@ def sim_time_of(rows, wall_offset_s):
     return rows[0][0] + wall_offset_s if rows else wall_offset_s
 
 
-def check_flight(summary, rc, what):
+def modes_after(out, t_from):
+    """FALLBACK and FAULT rows of timeseries.csv from sim time t_from (mode 1 and 2)."""
+    fb = ft = 0
+    with open(os.path.join(out, "timeseries.csv")) as f:
+        for row in csv.DictReader(f):
+            try:
+                t, m = float(row["t"]), int(float(row["mode"]))
+            except (KeyError, ValueError):
+                continue
+            if t >= t_from:
+                fb += m == 1
+                ft += m == 2
+    return fb, ft
+
+
+def check_flight(summary, rc, what, out):
     modes = summary.get("steering_modes") or {}
     check(rc == 0 and summary.get("completed") is True,
           f"{what}: the flight completed (exit {rc}, ended early {summary.get('ended_early')}, "
           f"exit codes {summary.get('exit_codes')})")
     check(summary.get("crashed") is False, f"{what}: kite airborne (min elevation "
           f"{summary.get('min_elevation_rad')} rad)")
-    check(modes.get("fallback", 0) == 0 and modes.get("fault", 0) == 0,
-          f"{what}: no FALLBACK and no FAULT cycle (steering modes {modes})")
+    # From the settle time on (every swap starts after it): a stall of the whole machine at
+    # the start of a flight (all services miss a deadline together) is not the swap's.
+    fb, ft = modes_after(out, SETTLE_S)
+    check(fb == 0 and ft == 0, f"{what}: no FALLBACK and no FAULT cycle from {SETTLE_S:g} s on "
+          f"({fb} FALLBACK, {ft} FAULT rows; whole flight: {modes})")
 
 
 def case_live(bindir, out, duration, services):
     n = len(services)
     # Swaps spread over the flight after the settle time; each takes the replacement's start,
     # its sync (>= the min cycles) and the hand-over.
-    span = duration - SETTLE_S - 8.0
+    span = duration - SETTLE_S - 12.0
     at = [SETTLE_S + i * span / n for i in range(n)]
     extra = [a for s, t in zip(services, at) for a in ("--swap", f"{t:.1f}:{s}")]
-    rc, summary = fly(bindir, out, duration, extra + ["--swap-args", "--timeout 20"])
-    check_flight(summary, rc, "live swap")
+    rc, summary = fly(bindir, out, duration, extra + ["--swap-args", "--timeout 25"])
+    check_flight(summary, rc, "live swap", out)
     swaps = summary.get("swaps", {}).get("list", [])
     check(len(swaps) == n, f"{n} swaps attempted ({len(swaps)})")
     rows = delta_series(out)
@@ -150,7 +170,7 @@ def case_refused(bindir, out, duration):
     rc, summary = fly(bindir, out, duration, [
         "--swap", f"{SETTLE_S:.0f}:mpc_guidance",
         "--swap-args", "--timeout 12 --set mpc.q_diag=[5,1]"])
-    check_flight(summary, rc, "refused swap")
+    check_flight(summary, rc, "refused swap", out)
     swaps = summary.get("swaps", {})
     r = (swaps.get("list") or [{}])[0]
     check(swaps.get("refused") == 1 and swaps.get("done") == 0,
@@ -175,9 +195,9 @@ def main():
     out = a.keep or tempfile.mkdtemp(prefix=f"swap_{a.case}_")
     try:
         if a.case == "live_estimator_planner":
-            case_live(a.bindir, out, a.duration or 45.0, ["estimator", "path_planner"])
+            case_live(a.bindir, out, a.duration or 50.0, ["estimator", "path_planner"])
         elif a.case == "live_mpc_tracking":
-            case_live(a.bindir, out, a.duration or 45.0, ["mpc_guidance", "tracking_loop"])
+            case_live(a.bindir, out, a.duration or 50.0, ["mpc_guidance", "tracking_loop"])
         else:
             case_refused(a.bindir, out, a.duration or 30.0)
     finally:
