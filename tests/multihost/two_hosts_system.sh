@@ -130,8 +130,9 @@ start B path_planner
 if [ "$MODE" = standby ]; then
   start B mpc_guidance --instance a --strength 10
   # The standby on A: A's DDS settings (any A overlay: they are the host's), its own identity.
-  KEY=mpc_guidance.b start A mpc_guidance --overlay "$OUT/A/tracking_loop.yaml" --instance b \
-    --strength 5 --set dds.security.identity=mpc_guidance.b
+  cp "$OUT/A/tracking_loop.yaml" "$OUT/A/mpc_guidance.yaml"
+  KEY=mpc_guidance.b start A mpc_guidance --instance b --strength 5 \
+    --set dds.security.identity=mpc_guidance.b
 else
   start B mpc_guidance
 fi
