@@ -16,7 +16,7 @@
 //    (receive time here) and the largest jump of their measurement sequence number, from
 //    the promotion to --observe seconds after it.
 // The result (JSON) goes to --result and stdout. Exit 0 when the hand-over is done.
-// Its participant's identity is "kite-swap" (permissions: publish system/ownership only).
+// Its participant's identity is "kite_swap" (permissions: publish system/ownership only).
 #include "dds/data_waiter.hpp"
 #include "dds/messages.hpp"
 #include "dds/participant.hpp"
@@ -80,7 +80,7 @@ class SwapNode : public kite::service::Node {
     if (g_opt.new_instance == g_opt.old_instance) {
       return "--new-instance and --old-instance are both '" + g_opt.new_instance + "'";
     }
-    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "kite-swap");
+    auto p = kite::dds::Participant::create(kite::svc::dds_settings(config, g_opt.rt), "kite_swap");
     if (!p) return p.error();
     participant_ = std::move(*p);
     namespace d = kite::dds;
@@ -330,7 +330,7 @@ class SwapNode : public kite::service::Node {
 
 int main(int argc, char** argv) {
   kite::service::ServiceSpec spec;
-  spec.name = "kite-swap";
+  spec.name = "kite_swap";
   spec.description = "the DDS part of a checked hand-over (deploy/kite-swap)";
   spec.factory = [](const kite::service::ServiceContext& ctx) {
     return std::make_unique<SwapNode>(ctx);
