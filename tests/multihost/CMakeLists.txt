@@ -26,6 +26,12 @@ if(KITE_BUILD_TESTS AND KITE_IP_TOOL AND KITE_UNSHARE)
   # buffers of the discovery (metatraffic) sockets; dds.socket_receive_buffer_bytes (4 MiB)
   # fixed that (docs/security.md, "Start-up burst").
   set_tests_properties(multihost_system PROPERTIES LABELS integration TIMEOUT 90 SKIP_RETURN_CODE 77)
+  # Issue 14: a hot standby of the MPC on host A takes over when host B (the owner's) loses
+  # its link (two_hosts_system.sh MODE standby, 30 s, secured: the standby's own identity).
+  add_test(NAME multihost_standby
+           COMMAND ${_mh}/two_hosts_system.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} 30 standby)
+  set_tests_properties(multihost_standby PROPERTIES LABELS "integration;standby" TIMEOUT 120
+                       SKIP_RETURN_CODE 77)
 endif()
 
 # Host maps and systemd units: render every host of every shipped map, verify the units.
