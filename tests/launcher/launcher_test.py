@@ -166,6 +166,15 @@ def case_bad_options(bindir, tmp):
         no_survivors(tag, what, grace=0.5)
 
 
+def wait_flying(tag, n=7, timeout=30.0):
+    """Wait until the run's n processes exist (the keystore for a secured run is made
+    first: seconds of openssl on a loaded machine), then 4 s for discovery and the start."""
+    t0 = time.time()
+    while len(tagged(tag)) < n and time.time() - t0 < timeout:
+        time.sleep(0.2)
+    time.sleep(4.0)
+
+
 def case_survivors(bindir, tmp):
     # A normal end.
     tag = uuid.uuid4().hex
@@ -180,7 +189,7 @@ def case_survivors(bindir, tmp):
         tag = uuid.uuid4().hex
         out = os.path.join(tmp, "sig_" + sig.name)
         p = kite_run(bindir, ["--quiet", "--duration", "30", "--out", out] + extra, tag, wait=False)
-        time.sleep(6.0)  # flying (1.5 s discovery, then the simulator)
+        wait_flying(tag)
         check(len(tagged(tag)) >= 7, f"{sig.name}: the flight runs ({len(tagged(tag))} tagged processes)")
         t0 = time.time()
         p.send_signal(sig)
@@ -199,7 +208,7 @@ def case_survivors(bindir, tmp):
     tag = uuid.uuid4().hex
     out = os.path.join(tmp, "sigkill")
     p = kite_run(bindir, ["--quiet", "--duration", "30", "--out", out], tag, wait=False)
-    time.sleep(6.0)
+    wait_flying(tag)
     check(len(tagged(tag)) >= 7, f"SIGKILL: the flight runs ({len(tagged(tag))} tagged processes)")
     p.kill()
     p.communicate(timeout=30)
@@ -210,7 +219,8 @@ def case_monitor_killed(bindir, tmp):
     tag = uuid.uuid4().hex
     out = os.path.join(tmp, "monitor_killed")
     p = kite_run(bindir, ["--quiet", "--duration", "20", "--out", out], tag, wait=False)
-    time.sleep(9.0)
+    wait_flying(tag)
+    time.sleep(3.0)
     mon = [q for q in tagged(tag) if "kite-monitor" in cmdline(q)]
     check(len(mon) == 1, f"one monitor running ({len(mon)})")
     for q in mon:
