@@ -369,6 +369,12 @@ bool Flight::step() {
   rec.qp_iterations = static_cast<int>(cmd.solver.iterations);
   rec.qp_time_us = qp_us;
   rec.path_id = paths_.empty() ? 0 : paths_.back().path_id;
+  const std::size_t np = cmd.delay_prediction.size();
+  const bool solved = cmd.valid && np > 0;
+  rec.pred_theta = solved ? cmd.delay_prediction[np - 1](0) : std::nan("");
+  rec.pred_phi = solved ? cmd.delay_prediction[np - 1](1) : std::nan("");
+  rec.delay_steps = solved ? cmd.delay_steps : 0;
+  rec.ref_distance = solved ? cmd.ref_distance : std::nan("");
   if (options_.record) records_.push_back(rec);
 
   // 7. The plant moves on by one period.

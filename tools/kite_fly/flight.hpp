@@ -68,6 +68,12 @@ struct CycleRecord {
   int qp_iterations;
   double qp_time_us;  // wall clock of the guidance step
   std::uint32_t path_id;
+  // Guidance internals (prediction.csv): the delay prediction's end xi_hat_{k+d} the MPC
+  // starts from (section 3.1), d, and |xi_hat_{k+d} - xi*_l| (HeadingCommandMsg); NaN and
+  // d = 0 when the guidance did not solve this cycle.
+  double pred_theta, pred_phi;
+  int delay_steps;
+  double ref_distance;
 };
 
 struct Snapshot {

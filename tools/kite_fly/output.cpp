@@ -153,6 +153,18 @@ std::string write_outputs(const Flight& f, const config::SystemConfig& c, Ablati
     }
     const bool ok = w.close();
     if (!ok) return "cannot write " + dir + "/timeseries.csv";
+    // The guidance's delay prediction per cycle (the path-error budget of issue 15, item 3:
+    // bench/envelope/path_error_budget.py); beside timeseries.csv, whose columns the monitor
+    // shares.
+    std::FILE* fq = std::fopen((dir + "/prediction.csv").c_str(), "w");
+    if (fq == nullptr) return "cannot write " + dir + "/prediction.csv";
+    bool qok = std::fputs("t,pred_theta,pred_phi,delay_steps,ref_distance\n", fq) >= 0;
+    for (const CycleRecord& r : f.records()) {
+      qok = qok && std::fprintf(fq, "%.2f,%.6f,%.6f,%d,%.6f\n", r.t, r.pred_theta, r.pred_phi,
+                                r.delay_steps, r.ref_distance) > 0;
+    }
+    qok = std::fclose(fq) == 0 && qok;
+    if (!qok) return "cannot write " + dir + "/prediction.csv";
   }
 
   nlohmann::json snaps = nlohmann::json::array();
