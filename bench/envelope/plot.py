@@ -1,7 +1,7 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot of the envelope study (bench/envelope/envelope.py output), before and after.
 
-    python3 bench/envelope/plot.py OUT.png RESULT.json [RESULT2.json ...]
+    /usr/bin/python3 bench/envelope/plot.py OUT.png RESULT.json[+MORE.json] [RESULT2.json ...]
 
 One column per result file (e.g. before, after); rows: crashes per cell (of the seeds),
 lowest elevation over the seeds [rad], median path error RMS [rad]; each panel has mean wind
@@ -22,9 +22,17 @@ def main():
         return 2
     out, files = sys.argv[1], sys.argv[2:]
     data = []
-    for p in files:
-        with open(p) as f:
-            data.append(json.load(f))
+    for arg in files:  # "a.json+b.json": the cells of both in one column (cells without flights dropped)
+        d = None
+        for p in arg.split("+"):
+            with open(p) as f:
+                x = json.load(f)
+            x["cells"] = [c for c in x["cells"] if c["flights"] > 0]
+            if d is None:
+                d = x
+            else:
+                d["cells"] += x["cells"]
+        data.append(d)
     rows = [("crashes", "crashes per cell"), ("min_elevation_rad", "lowest elevation [rad]"),
             ("path_error_rms_median_rad", "path error RMS, median [rad]")]
     fig, axes = plt.subplots(len(rows), len(data), figsize=(5.2 * len(data), 9), squeeze=False,
