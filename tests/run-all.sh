@@ -27,7 +27,8 @@ ctest --test-dir "$build" --output-on-failure -j1 -L integration "$@" 2>&1 | tee
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 
 # Skips: ctest marks them "(Skipped)" or "(Not Run)" in its closing list.
-mapfile -t skipped < <(cat "$logs"/*.log | sed -n -E 's/^[[:space:]]*[0-9]+ - ([^ ]+) \((Skipped|Not Run)\).*/\1/p' | sort -u)
+# A name may hold spaces (value-parameterized gtests: "Suite.Case/(6, 1)").
+mapfile -t skipped < <(cat "$logs"/*.log | sed -n -E 's/^[[:space:]]*[0-9]+ - (.+) \((Skipped|Not Run|Disabled)\)[[:space:]]*$/\1/p' | sort -u)
 mapfile -t allowed < <(sed -e 's/[[:space:]]*#.*//' -e '/^[[:space:]]*$/d' tests/allowed-skips.txt)
 bad=()
 for t in "${skipped[@]}"; do

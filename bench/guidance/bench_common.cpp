@@ -33,9 +33,10 @@ Interference probe_interference(double seconds) {
   if (r.seconds <= 0.0) return r;
   r.gaps_per_s = static_cast<double>(gaps.size()) / r.seconds;
   r.lost_fraction = lost / (1e6 * r.seconds);
-  r.gap_p50_us = percentile(gaps, 0.5);
-  r.gap_p90_us = percentile(gaps, 0.9);
-  r.gap_max_us = percentile(gaps, 1.0);
+  std::sort(gaps.begin(), gaps.end());
+  r.gap_p50_us = stats::percentile_of_sorted(gaps, 0.5);
+  r.gap_p90_us = stats::percentile_of_sorted(gaps, 0.9);
+  r.gap_max_us = stats::percentile_of_sorted(gaps, 1.0);
   return r;
 }
 

@@ -382,9 +382,9 @@ void bind(ConfigReader& r, const std::string& prefix, SystemConfig* c) {
   // Ground protection (docs/mpc.md): the stated minimum lies below the MPC's soft bound and
   // not above the planner's path bound, so that path following and the soft bound act first.
   const double min_el = c->cascade.min_elevation_rad;
-  if (min_el > 0.0 && !(min_el < c->mpc.theta_min_rad && min_el <= c->planner.theta_min)) {
+  if (min_el > 0.0 && !(min_el < c->mpc.theta_min && min_el <= c->planner.theta_min)) {
     r.add_error(join_key(prefix, "cascade.min_elevation_rad"), format_number(min_el),
-                "must be < mpc.theta_min_rad = " + format_number(c->mpc.theta_min_rad) +
+                "must be < mpc.theta_min_rad = " + format_number(c->mpc.theta_min) +
                     " and <= planner.theta_min = " + format_number(c->planner.theta_min));
   }
 }
