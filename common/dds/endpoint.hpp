@@ -92,15 +92,15 @@ class Writer {
     if (!topic) return Error{topic.error()};
     std::unique_ptr<Writer> w(new Writer(p, spec));
     w->writer_ =
-        p.publisher()->create_datawriter(*topic, writer_qos(spec, p.settings()), &w->listener_,
-                                         eprosima::fastdds::dds::StatusMask::all());
+        p.publisher(spec)->create_datawriter(*topic, writer_qos(spec, p.settings()), &w->listener_,
+                                             eprosima::fastdds::dds::StatusMask::all());
     if (w->writer_ == nullptr) {
       return Error{std::string("could not create the writer of '") + spec.name + "'"};
     }
     return w;
   }
   ~Writer() {
-    if (writer_ != nullptr) participant_.publisher()->delete_datawriter(writer_);
+    if (writer_ != nullptr) participant_.publisher(spec_)->delete_datawriter(writer_);
   }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -187,15 +187,15 @@ class Reader : public ReaderBase {
     mask << f::StatusMask::subscription_matched() << f::StatusMask::sample_lost();
     // In wait mode the data-available status must stay with the StatusCondition.
     if (mode == ReaderMode::kLatestBox) mask << f::StatusMask::data_available();
-    r->reader_ = p.subscriber()->create_datareader(*topic, reader_qos(spec, p.settings()),
-                                                   &r->listener_, mask);
+    r->reader_ = p.subscriber(spec)->create_datareader(*topic, reader_qos(spec, p.settings()),
+                                                       &r->listener_, mask);
     if (r->reader_ == nullptr) {
       return Error{std::string("could not create the reader of '") + spec.name + "'"};
     }
     return r;
   }
   ~Reader() override {
-    if (reader_ != nullptr) participant_.subscriber()->delete_datareader(reader_);
+    if (reader_ != nullptr) participant_.subscriber(spec_)->delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;

@@ -3,6 +3,9 @@
 #include "dds/security.hpp"
 #include "dds/socket_check.hpp"
 #include "dds/topics.hpp"
+#include "kite_msgs/type_objects.h"
+
+#include <fastrtps/types/TypeObjectFactory.h>
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -305,11 +308,6 @@ Result<std::unique_ptr<Participant>> Participant::create(
   std::unique_ptr<Participant> out(new Participant(s, name, *p));
   out->watch_ = dynamic_cast<DiscoveryWatch*>(listener);
   out->own_watch_ = std::move(own);
-  out->publisher_ = (*p)->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  out->subscriber_ = (*p)->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (out->publisher_ == nullptr || out->subscriber_ == nullptr) {
-    return Error{"participant '" + name + "': could not create publisher/subscriber"};
-  }
   return out;
 }
 
@@ -324,14 +322,71 @@ Result<fdds::Topic*> Participant::topic(const TopicSpec& spec, const fdds::TypeS
   auto it = topics_.find(spec.name);
   if (it != topics_.end()) return it->second;
   if (participant_->find_type(spec.type_name).empty()) {
+    // The TypeObjects first: the EDP fills each endpoint's TypeInformation from them, and
+    // a remote reader refuses a writer whose type hash differs (docs/security.md "Type
+    // consistency").
+    kite_msgs::register_type_objects();
+    // The TypeObjects stay local (type_partition): sent in discovery, Fast DDS 2.9.1
+    // crashes the remote participant (SIGSEGV in PDP::check_and_notify_type_discovery ->
+    // TypeObjectFactory::build_dynamic_type, seen with the recorder's readers of types
+    // with sequences, docs/security.md), and its own check refuses nothing we need.
+    type->auto_fill_type_object(false);
+    type->auto_fill_type_information(false);
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       return Error{std::string("could not register type ") + spec.type_name};
     }
+  }
+  if (publishers_.count(spec.type_name) == 0) {
+    const std::string partition = type_partition(spec.type_name);
+    if (partition.empty()) {
+      return Error{std::string("type ") + spec.type_name +
+                   " has no TypeObject (fastddsgen -typeobject)"};
+    }
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    pq.partition().push_back(partition.c_str());
+    fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sq.partition().push_back(partition.c_str());
+    fdds::Publisher* pub = participant_->create_publisher(pq);
+    fdds::Subscriber* sub = participant_->create_subscriber(sq);
+    if (pub == nullptr || sub == nullptr) {
+      return Error{std::string("could not create the publisher/subscriber of ") + spec.type_name +
+                   " (partition " + partition + ")"};
+    }
+    publishers_.emplace(spec.type_name, pub);
+    subscribers_.emplace(spec.type_name, sub);
   }
   fdds::Topic* t = participant_->create_topic(spec.name, spec.type_name, topic_qos(spec));
   if (t == nullptr) return Error{std::string("could not create topic '") + spec.name + "'"};
   topics_.emplace(spec.name, t);
   return t;
+}
+
+fdds::Publisher* Participant::publisher(const TopicSpec& spec) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = publishers_.find(spec.type_name);
+  return it == publishers_.end() ? nullptr : it->second;
+}
+
+fdds::Subscriber* Participant::subscriber(const TopicSpec& spec) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subscribers_.find(spec.type_name);
+  return it == subscribers_.end() ? nullptr : it->second;
+}
+
+std::string type_partition(const char* type_name, bool register_kite_types) {
+  if (register_kite_types) kite_msgs::register_type_objects();
+  const eprosima::fastrtps::types::TypeIdentifier* id =
+      eprosima::fastrtps::types::TypeObjectFactory::get_instance()->get_type_identifier(type_name,
+                                                                                        true);
+  if (id == nullptr || id->_d() != eprosima::fastrtps::types::EK_COMPLETE) return {};
+  static const char kHex[] = "0123456789abcdef";
+  std::string out = std::string(type_name) + "@";
+  const eprosima::fastrtps::types::octet* hash = id->equivalence_hash();
+  for (size_t i = 0; i < sizeof(eprosima::fastrtps::types::EquivalenceHash); ++i) {
+    out += kHex[hash[i] >> 4];
+    out += kHex[hash[i] & 15];
+  }
+  return out;
 }
 
 }  // namespace kite::dds

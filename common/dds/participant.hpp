@@ -94,6 +94,17 @@ void destroy_participant(fdds::DomainParticipant* p);
 // RAII owner of a participant with one publisher and one subscriber and the topics
 // created on it (each topic and type once). Readers and writers refer to it and must be
 // destroyed before it. Setup-time only; not thread-safe against concurrent teardown.
+// The DDS partition of the endpoints of a kite_msgs type: "<type name>@<hash>", the hash
+// being the 14-byte equivalence hash (hex) of the type's complete XTypes TypeObject, which
+// fastddsgen -typeobject generates from the IDL (idl/CMakeLists.txt). Two endpoints of
+// the same type name and another layout (e.g. a service built from another IDL version)
+// are in different partitions, so the EDP never matches them: Fast DDS 2.9.1's own
+// TypeInformation/TypeObject check does not refuse them (measured, docs/security.md
+// "Type consistency"). Empty when the type has no registered TypeObject.
+// `register_kite_types` = false: the TypeObject already registered under that name is used
+// (tests/security/type_probe, a type of another layout).
+std::string type_partition(const char* type_name, bool register_kite_types = true);
+
 class Participant {
  public:
   static Result<std::unique_ptr<Participant>> create(
@@ -104,16 +115,20 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   fdds::DomainParticipant* raw() const { return participant_; }
-  fdds::Publisher* publisher() const { return publisher_; }
-  fdds::Subscriber* subscriber() const { return subscriber_; }
+  // The publisher / subscriber of the type of `spec` (created by topic(); nullptr before).
+  // Each type has its own, in the partition type_partition(spec.type_name): the guard of
+  // type consistency (docs/security.md "Type consistency").
+  fdds::Publisher* publisher(const TopicSpec& spec);
+  fdds::Subscriber* subscriber(const TopicSpec& spec);
   const DdsSettings& settings() const { return settings_; }
   const std::string& name() const { return name_; }
   // The DiscoveryWatch of this participant (its own, or the listener given to create() when
   // that is one); nullptr when another listener was given.
   DiscoveryWatch* discovery_watch() const { return watch_; }
 
-  // The topic `spec` with type `type` (registered on first use). Refuses a type whose
-  // name differs from spec.type_name, so a topic can never carry the wrong type.
+  // The topic `spec` with type `type` (registered on first use), and the publisher and
+  // subscriber of its type. Refuses a type whose name differs from spec.type_name, so a
+  // topic can never carry the wrong type.
   Result<fdds::Topic*> topic(const TopicSpec& spec, const fdds::TypeSupport& type);
 
  private:
@@ -123,10 +138,10 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   std::unique_ptr<DiscoveryWatch> own_watch_;  // destroyed after participant_ (~Participant)
   DiscoveryWatch* watch_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, fdds::Publisher*> publishers_;    // by type name
+  std::map<std::string, fdds::Subscriber*> subscribers_;  // by type name
 };
 
 }  // namespace kite::dds

@@ -54,7 +54,8 @@ class TypedReader final : public SampleReader, public fdds::DataReaderListener {
     if (!topic) return dds::Error{topic.error()};
     fdds::StatusMask mask = fdds::StatusMask::data_available();
     mask << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
-    r->reader_ = p.subscriber()->create_datareader(*topic, recording_reader_qos(spec, p.settings()),
+    r->subscriber_ = p.subscriber(named);
+    r->reader_ = r->subscriber_->create_datareader(*topic, recording_reader_qos(spec, p.settings()),
                                                    r.get(), mask);
     if (r->reader_ == nullptr) {
       return dds::Error{"could not create the recording reader of '" + r->name_ + "'"};
@@ -64,7 +65,7 @@ class TypedReader final : public SampleReader, public fdds::DataReaderListener {
   ~TypedReader() override {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
-      participant_.subscriber()->delete_datareader(reader_);
+      subscriber_->delete_datareader(reader_);
     }
   }
 
@@ -106,6 +107,7 @@ class TypedReader final : public SampleReader, public fdds::DataReaderListener {
  private:
   TypedReader(dds::Participant& p, SampleSink sink) : participant_(p), sink_(std::move(sink)) {}
   dds::Participant& participant_;
+  fdds::Subscriber* subscriber_ = nullptr;
   SampleSink sink_;
   std::string name_;
   fdds::DataReader* reader_ = nullptr;

@@ -44,6 +44,30 @@ inline std::vector<std::string> arg_list(int argc, char** argv, const char* name
   return out;
 }
 
+// DDS Security from a keystore: `ks` (--keystore) or else KITE_DDS_KEYSTORE; identity
+// `id` (--identity) or else KITE_DDS_IDENTITY (empty: the participant's name). Nothing
+// when neither names a keystore. The one rule of every DDS test program, the in-process
+// gtests included (apply_keystore(s) reads the environment only).
+inline void apply_keystore(kite::dds::DdsSettings& s, const char* ks = nullptr,
+                           const char* id = nullptr) {
+  if (ks == nullptr) ks = std::getenv("KITE_DDS_KEYSTORE");
+  if (ks == nullptr || *ks == '\0') return;
+  s.security.enabled = true;
+  s.security.keystore = ks;
+  if (id == nullptr) id = std::getenv("KITE_DDS_IDENTITY");
+  if (id != nullptr) s.security.identity = id;
+}
+
+// The same keystore for a service a test starts (kite-recorder, kite-replay, ...): its
+// `--set` options (the service's identity is its own name). Empty without
+// KITE_DDS_KEYSTORE.
+inline std::vector<std::string> keystore_set_args() {
+  const char* ks = std::getenv("KITE_DDS_KEYSTORE");
+  if (ks == nullptr || *ks == '\0') return {};
+  return {"--set", "dds.security.enabled=true", "--set",
+          std::string("dds.security.keystore=") + ks};
+}
+
 // Applies --allowed LIST, --discovery-server ADDRESS:PORT, --keystore DIR [--identity NAME]
 // and the flags --shm (add the SHM transport) and --data-sharing (both off by default,
 // DdsSettings) to the settings.
@@ -53,15 +77,7 @@ inline void apply_network_args(int argc, char** argv, kite::dds::DdsSettings& s)
     if (std::strcmp(argv[i], "--shm") == 0) s.shared_memory = true;
     if (std::strcmp(argv[i], "--data-sharing") == 0) s.data_sharing = true;
   }
-  const char* ks = arg_str(argc, argv, "--keystore");
-  if (ks == nullptr) ks = std::getenv("KITE_DDS_KEYSTORE");
-  if (ks != nullptr && *ks != '\0') {
-    s.security.enabled = true;
-    s.security.keystore = ks;
-    const char* id = arg_str(argc, argv, "--identity");
-    if (id == nullptr) id = std::getenv("KITE_DDS_IDENTITY");
-    if (id != nullptr) s.security.identity = id;
-  }
+  apply_keystore(s, arg_str(argc, argv, "--keystore"), arg_str(argc, argv, "--identity"));
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--discovery-server") != 0) continue;
     const std::string v = argv[i + 1];

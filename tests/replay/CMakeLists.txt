@@ -19,6 +19,13 @@ if(TARGET kite-recorder AND TARGET kite-replay)
     add_test(NAME replay_process
              COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:replay_process_test>)
     set_tests_properties(replay_process PROPERTIES LABELS integration TIMEOUT 180)
+    # The same, secured: a fresh keystore, the in-process participants, the test
+    # publishers and kite-recorder / kite-replay all with DDS Security (docs/security.md).
+    add_test(NAME replay_process_secured
+             COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh
+                     ${CMAKE_SOURCE_DIR}/tests/security/with_keystore.sh ${CMAKE_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:replay_process_test>)
+    set_tests_properties(replay_process_secured PROPERTIES LABELS integration TIMEOUT 240)
   endif()
 endif()
 

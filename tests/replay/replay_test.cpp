@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "../dds/net_args.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
 #include "mcap/idl.hpp"
@@ -52,6 +53,10 @@ Child spawn(const std::string& exe, const std::vector<std::string>& args, const 
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     std::vector<std::string> copy = args;
+    // A service (kite-recorder, kite-replay) gets the test's keystore by its --set options.
+    if (exe == kBin + "kite-recorder" || exe == kBin + "kite-replay") {
+      for (auto& a : kite::testprog::keystore_set_args()) copy.push_back(a);
+    }
     std::string path = exe;
     std::vector<char*> argv{path.data()};
     for (auto& a : copy) argv.push_back(a.data());
@@ -244,6 +249,7 @@ TEST(Replay, TimedRemappedStartEnd) {
   ASSERT_EQ(meas.size(), 300u);
 
   kite::dds::DdsSettings settings;
+  kite::testprog::apply_keystore(settings);
   auto p = kite::dds::Participant::create(settings, "replay_test_sink");
   ASSERT_TRUE(static_cast<bool>(p)) << p.error();
   auto sink = subscribe(**p, kite::dds::kMeasurement, "test/measurement");
@@ -382,6 +388,7 @@ TEST(Replay, DamagedRecordingIsRefusedOrReplayedLenientlyWithCounts) {
   }
 
   kite::dds::DdsSettings settings;
+  kite::testprog::apply_keystore(settings);
   auto p = kite::dds::Participant::create(settings, "replay_test_damage_sink");
   ASSERT_TRUE(static_cast<bool>(p)) << p.error();
   auto sink = subscribe(**p, kite::dds::kMeasurement, "test/measurement");
@@ -485,6 +492,7 @@ TEST(RecorderReplay, DdsSectionOfTheConfig) {
   EXPECT_EQ(msgs["kite/measurement"].size(), 100u) << text(rec);
 
   kite::dds::DdsSettings settings;
+  kite::testprog::apply_keystore(settings);
   settings.domain_id = static_cast<uint32_t>(domain);
   auto p = kite::dds::Participant::create(settings, "replay_test_dds_sink");
   ASSERT_TRUE(static_cast<bool>(p)) << p.error();

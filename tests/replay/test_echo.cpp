@@ -6,6 +6,7 @@
 // Runs until SIGTERM/SIGINT or --max N outputs.
 //
 //   replay_test_echo [--bias 0.0] [--max 0]
+#include "../dds/net_args.hpp"
 #include "dds/messages.hpp"
 #include "dds/participant.hpp"
 
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   kite::dds::DdsSettings s;
+  kite::testprog::apply_keystore(s);  // KITE_DDS_KEYSTORE: secured (tests/dds/net_args.hpp)
   auto p = kite::dds::Participant::create(s, "replay_test_echo");
   if (!p) {
     std::fprintf(stderr, "%s\n", p.error().c_str());
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
   f::DataReaderQos q = kite::dds::reader_qos(kite::dds::kMeasurement, (*p)->settings());
   q.history().depth = 100;
   q.data_sharing().off();
-  f::DataReader* meas = (*p)->subscriber()->create_datareader(*topic, q);
+  f::DataReader* meas = (*p)->subscriber(kite::dds::kMeasurement)->create_datareader(*topic, q);
   auto params = kite::dds::ModelParametersReader::create(**p, kite::dds::kModelParameters);
   auto state = kite::dds::KiteStateWriter::create(**p, kite::dds::kKiteState);
   if (meas == nullptr || !params || !state) {

@@ -7,6 +7,7 @@
 //   replay_test_publisher --count 300 [--period-ms 10] [--linger-ms 500] [--readers 1]
 //                         [--domain 0]
 //   (--readers: matched kite/measurement readers to wait for, up to --wait-ms)
+#include "../dds/net_args.hpp"
 #include "dds/messages.hpp"
 #include "dds/participant.hpp"
 
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   }
   kite::dds::DdsSettings s;
   s.domain_id = static_cast<uint32_t>(domain);
+  kite::testprog::apply_keystore(s);  // KITE_DDS_KEYSTORE: secured (tests/dds/net_args.hpp)
   auto p = kite::dds::Participant::create(s, "replay_test_publisher");
   if (!p) {
     std::fprintf(stderr, "%s\n", p.error().c_str());
