@@ -142,7 +142,7 @@ kite_option_test(kite_analyze_mpc_dtheta "--dtheta: inf is not a finite number" 
                  --dtheta inf)
 kite_option_test(kite_analyze_mpc_config_fifo "--config = /dev/zero: is a character device" kite-analyze
                  mpc --config /dev/zero)
-kite_option_test(kite_analyze_robust_td "t_d = -1 is out of range" kite-analyze robust --td -1)
+kite_option_test(kite_analyze_robust_td "t_d = -1: must be \\(0, 10\\] s" kite-analyze robust --td -1)
 # The common service options (svc_common/runtime.cpp), through one service each.
 kite_option_test(service_domain_id "--domain-id: Value 233 not in range" kite-estimator --domain-id 233)
 kite_option_test(service_domain_id_negative "--domain-id" kite-estimator --domain-id -1)

@@ -5,6 +5,8 @@
 // topics and the key=value report lines.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -51,7 +53,10 @@ std::vector<uint8_t> sample(uint64_t seq, uint64_t publish, double cost = 2.0) {
 // at sample 5), "out" (the service's output, one per "in", seq = the input's), and "cdr_x"
 // (not a project topic).
 std::vector<uint8_t> make_recording(uint64_t n = 10, const std::string& in_type = "s::In") {
-  const std::string path = ::testing::TempDir() + "replay_engine_rec.mcap";
+  // One file per process and call: CTest runs the cases of this binary in parallel.
+  static int calls = 0;
+  const std::string path = ::testing::TempDir() + "replay_engine_rec_" +
+                           std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".mcap";
   mcap::McapWriter w;
   EXPECT_TRUE(w.open(path).ok());
   const uint16_t sc = w.add_schema("s::Out", "omgidl", std::string(kIdl));
@@ -496,11 +501,11 @@ TEST(ReplayReport, TimingSummaryAndKeyValueLines) {
   for (int i = 100; i >= 1; --i) e.push_back(i * 1000);  // 1..100 us, unsorted
   t = summarize_timing(e);
   EXPECT_EQ(t.n, 100u);
-  EXPECT_DOUBLE_EQ(t.p50_ms, 0.051);  // index floor(0.5 * 100) = 50
-  EXPECT_DOUBLE_EQ(t.p99_ms, 0.100);
+  EXPECT_DOUBLE_EQ(t.p50_ms, 0.050);  // nearest rank (common/stats): the ceil(0.5 * 100) = 50th
+  EXPECT_DOUBLE_EQ(t.p99_ms, 0.099);
   EXPECT_DOUBLE_EQ(t.max_ms, 0.100);
   EXPECT_EQ(timing_lines(t),
-            "timing_n=100\ntiming_p50_ms=0.0510\ntiming_p99_ms=0.1000\ntiming_max_ms=0.1000\n");
+            "timing_n=100\ntiming_p50_ms=0.0500\ntiming_p99_ms=0.0990\ntiming_max_ms=0.1000\n");
   EXPECT_EQ(output_lines({{"b", 3}, {"a", 1}}, true, 2),
             "output_b=3\noutput_a=1\nlockstep_timeouts=2\n");
   EXPECT_EQ(output_lines({{"b", 3}}, false, 2), "output_b=3\n");
