@@ -27,6 +27,11 @@ if(KITE_BUILD_TESTS)
   add_test(NAME dds_inprocess
            COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh $<TARGET_FILE:dds_inprocess_test>)
   set_tests_properties(dds_inprocess PROPERTIES LABELS integration TIMEOUT 60)
+  add_test(NAME dds_inprocess_secured
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/netns/run_in_netns.sh
+                   ${CMAKE_SOURCE_DIR}/tests/security/with_keystore.sh ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:dds_inprocess_test>)
+  set_tests_properties(dds_inprocess_secured PROPERTIES LABELS integration TIMEOUT 120)
 endif()
 
 # Discovery-server client mode against `fastdds discovery` with the project server profile.

@@ -5,6 +5,7 @@
 #include "dds/data_waiter.hpp"
 #include "dds/messages.hpp"
 #include "dds/socket_check.hpp"
+#include "net_args.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,9 +15,12 @@
 namespace kite::dds {
 namespace {
 
+// Secured when KITE_DDS_KEYSTORE names a keystore (tests/dds/net_args.hpp; CTest
+// dds_inprocess_secured through tests/security/with_keystore.sh).
 DdsSettings settings(uint32_t domain) {
   DdsSettings s;
   s.domain_id = domain;
+  kite::testprog::apply_keystore(s);
   return s;
 }
 
