@@ -24,8 +24,8 @@
 #include "model/kinematics.hpp"
 #include "service/cli_checks.hpp"
 #include "service/service.hpp"
-#include "stats/percentile.hpp"
 #include "standby/owner_change.hpp"
+#include "stats/percentile.hpp"
 #include "svc_common/runtime.hpp"
 
 #include <spdlog/spdlog.h>

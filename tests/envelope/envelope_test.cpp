@@ -42,14 +42,17 @@ struct OpenCell {
   const char* why;
 };
 constexpr OpenCell kOpenCells[] = {
-    {"gusty 6 m/s seed 1", "below the flyable wind with gusts: crash at ~10 s with the steering "
-                           "saturated upwards; too-little-wind parking is not built"},
+    {"gusty 6 m/s seed 1",
+     "below the flyable wind with gusts: crash at ~10 s with the steering "
+     "saturated upwards; too-little-wind parking is not built"},
     {"gusty 6 m/s seed 2", "as seed 1"},
     {"gusty 6 m/s seed 3", "as seed 1"},
-    {"guess K x0.5 t_d x0.5", "crash at ~11.6 s before the first accepted identification "
-                              "(the cautious start is off by default: no eight fits its l_r)"},
-    {"guess K x0.5 t_d x2", "no initial path: the eight for the doubled t_d leaves the azimuth "
-                            "bounds (the path lift handles elevation only)"},
+    {"guess K x0.5 t_d x0.5",
+     "crash at ~11.6 s before the first accepted identification "
+     "(the cautious start is off by default: no eight fits its l_r)"},
+    {"guess K x0.5 t_d x2",
+     "no initial path: the eight for the doubled t_d leaves the azimuth "
+     "bounds (the path lift handles elevation only)"},
     {"guess K x2 t_d x2", "as K x0.5 t_d x2"},
 };
 
@@ -112,9 +115,9 @@ TEST_P(GustyEnvelope, DoesNotCrashAndStaysAboveTheGroundProtectionMinimum) {
   if (s.crashed) {
     problem = "crashed at t = " + num(s.duration_s) + " s";
   } else if (!(s.min_elevation_rad > min_elevation - kMarginRad)) {
-    problem = "lowest elevation " + num(s.min_elevation_rad) + " rad at t = " +
-              num(s.min_elevation_t_s) + " s, minimum " + num(min_elevation) + " - margin " +
-              num(kMarginRad);
+    problem = "lowest elevation " + num(s.min_elevation_rad) +
+              " rad at t = " + num(s.min_elevation_t_s) + " s, minimum " + num(min_elevation) +
+              " - margin " + num(kMarginRad);
   }
   judge("gusty " + num(wind) + " m/s seed " + std::to_string(seed), problem);
 }
