@@ -54,6 +54,7 @@ struct ParamBinder {
   template <class V, std::enable_if_t<param::detail::IsList<V>::value, int> = 0>
   void operator()(const param::Spec& s, V& v) const {
     std::vector<double> x;
+    x.reserve(static_cast<std::size_t>(v.size()));
     for (int i = 0; i < static_cast<int>(v.size()); ++i) x.push_back(v[i]);
     const std::size_t n = x.size();
     if (r.get(key(s), &x, SizeRange{n, n}, to_range(s), s.unit) && x.size() == n) {

@@ -2,10 +2,6 @@
 
 namespace kite::config {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
-
 void bind(ConfigReader& r, const std::string& prefix, TimingConfig* c) {
   bind_params(r, prefix, c);
 }

@@ -130,12 +130,14 @@ struct Checker {
   const char* prefix;
   std::string* error;
   void operator()(const Spec& s, double& v) const {
-    if (error->empty() && !contains(s, v))
+    if (error->empty() && !contains(s, v)) {
       *error = range_error(join(prefix, s.key), v, describe(s));
+    }
   }
   void operator()(const Spec& s, int& v) const {
-    if (error->empty() && !contains(s, v))
+    if (error->empty() && !contains(s, v)) {
       *error = range_error(join(prefix, s.key), v, describe(s));
+    }
   }
   void operator()(const Spec&, bool&) const {}
   void operator()(const Spec&, std::string&) const {}
