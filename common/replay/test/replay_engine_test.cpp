@@ -19,35 +19,16 @@
 #include "replay/compare.hpp"
 #include "replay/engine.hpp"
 #include "replay/sample_header.hpp"
+#include "test_samples.hpp"
 
 namespace kite::replay {
 namespace {
 
-const char* kIdl =
-    "module s { struct Header { unsigned long long stamp_ns; unsigned long long seq; "
-    "unsigned long long publish_stamp_ns; }; struct Solver { double solve_time_us; "
-    "double cost; }; struct Out { Header header; Solver solver; }; };";
+using test::kIdl;
+using test::sample;
 
 constexpr uint64_t kT0 = 1'700'000'000'000'000'000ULL;
 constexpr uint64_t kPeriod = 10'000'000ULL;  // [ns] 100 Hz
-
-void put_u64(std::vector<uint8_t>& b, uint64_t v) {
-  for (int i = 0; i < 8; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
-}
-
-std::vector<uint8_t> sample(uint64_t seq, uint64_t publish, double cost = 2.0) {
-  std::vector<uint8_t> b{0x00, 0x01, 0x00, 0x00};
-  put_u64(b, 1000 + seq);
-  put_u64(b, seq);
-  put_u64(b, publish);
-  uint64_t v = 0;
-  const double solve = 1.0;
-  std::memcpy(&v, &solve, 8);
-  put_u64(b, v);
-  std::memcpy(&v, &cost, 8);
-  put_u64(b, v);
-  return b;
-}
 
 // "in" (periodic, seq 0..n-1 at 100 Hz), "cfg" (config, at samples 2 and 7), "ev" (health,
 // at sample 5), "out" (the service's output, one per "in", seq = the input's), and "cdr_x"
@@ -476,7 +457,7 @@ TEST(ReplayCompareTopics, TheEchoOfTheRecordingPassesAChangedSampleIsNamed) {
   EXPECT_TRUE(c.total.passed());
   EXPECT_EQ(c.total.equal, 10u);
 
-  outs[4] = sample(4, 42, 3.0);  // another cost
+  outs[4] = sample(4, 42, 1.0, 3.0);  // another cost
   c = compare_topics(f.reader, o.outputs, r.recorded, replayed, r.triggered, {});
   EXPECT_FALSE(c.total.passed());
   EXPECT_EQ(c.total.differ, 1u);
